@@ -1,0 +1,151 @@
+//! The real `cobotsense bridge` binary: serves the app, says hello on `/ws`, checks origins.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+
+use futures_util::StreamExt;
+use tokio_tungstenite::tungstenite::client::IntoClientRequest;
+use tokio_tungstenite::tungstenite::{Error as WsError, Message};
+
+/// A bridge process on a free port, killed on drop.
+struct Bridge {
+    child: Child,
+    address: String,
+    _static_dir: TempDir,
+}
+
+impl Drop for Bridge {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+struct TempDir(PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn static_dir(name: &str) -> TempDir {
+    let dir = std::env::temp_dir().join(format!("cobotsense-serve-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("index.html"),
+        "<!doctype html><title>cobotsense test page</title>",
+    )
+    .unwrap();
+    std::fs::write(dir.join("style.css"), "body{}").unwrap();
+    TempDir(dir)
+}
+
+fn start_bridge(name: &str) -> Bridge {
+    let static_dir = static_dir(name);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args(["bridge", "--listen", "127.0.0.1:0", "--static"])
+        .arg(&static_dir.0)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let address = line
+        .trim()
+        .strip_prefix("cobotsense: open http://")
+        .and_then(|rest| rest.strip_suffix('/'))
+        .unwrap_or_else(|| panic!("unexpected first line: {line:?}"))
+        .to_owned();
+    Bridge {
+        child,
+        address,
+        _static_dir: static_dir,
+    }
+}
+
+fn http_get(address: &str, path: &str) -> String {
+    let mut stream = TcpStream::connect(address).unwrap();
+    write!(
+        stream,
+        "GET {path} HTTP/1.1\r\nHost: {address}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut response = String::new();
+    stream.read_to_string(&mut response).unwrap();
+    response
+}
+
+#[test]
+fn serves_the_app_and_falls_back_to_index() {
+    let bridge = start_bridge("static");
+    let index = http_get(&bridge.address, "/");
+    assert!(index.starts_with("HTTP/1.1 200"), "{index}");
+    assert!(index.contains("cobotsense test page"));
+    let css = http_get(&bridge.address, "/style.css");
+    assert!(css.contains("text/css"), "{css}");
+    assert!(http_get(&bridge.address, "/some/app/route").contains("cobotsense test page"));
+}
+
+#[tokio::test]
+async fn ws_says_hello_first() {
+    let bridge = start_bridge("hello");
+    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
+        .await
+        .unwrap();
+    let Some(Ok(Message::Text(text))) = socket.next().await else {
+        panic!("no hello")
+    };
+    let message = cobotsense_core::protocol::Message::from_json(&text).unwrap();
+    let cobotsense_core::protocol::Message::Hello(hello) = message;
+    assert_eq!(hello.version, cobotsense_core::protocol::PROTOCOL_VERSION);
+    assert_eq!(hello.session_id.len(), 16);
+}
+
+#[tokio::test]
+async fn ws_refuses_foreign_origins_with_403() {
+    let bridge = start_bridge("origin");
+    let url = format!("ws://{}/ws", bridge.address);
+    let mut request = url.clone().into_client_request().unwrap();
+    request
+        .headers_mut()
+        .insert("Origin", "http://evil.example".parse().unwrap());
+    match tokio_tungstenite::connect_async(request).await {
+        Err(WsError::Http(response)) => assert_eq!(response.status(), 403),
+        other => panic!("foreign origin was not refused: {other:?}"),
+    }
+    let port = bridge.address.rsplit(':').next().unwrap();
+    let mut request = url.into_client_request().unwrap();
+    request
+        .headers_mut()
+        .insert("Origin", format!("http://localhost:{port}").parse().unwrap());
+    assert!(tokio_tungstenite::connect_async(request).await.is_ok());
+}
+
+#[test]
+fn refuses_non_loopback_without_allow_remote_and_missing_app() {
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args(["bridge", "--listen", "0.0.0.0:0"])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--allow-remote"));
+
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args([
+            "bridge",
+            "--listen",
+            "127.0.0.1:0",
+            "--static",
+            "/nonexistent/cobotsense",
+        ])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("make web"));
+}

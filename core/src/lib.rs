@@ -1,0 +1,6 @@
+//! cobotsense-core: everything cobotsense computes, as pure functions and types.
+//!
+//! No I/O, no threads, no platform APIs: the same code runs natively (bridge, offline CLI) and in the
+//! browser (wasm32). `ARCHITECTURE.md` maps each feature to its module.
+
+pub mod protocol;

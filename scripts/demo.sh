@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job: installs what it needs, builds the web app and the bridge, and runs the bridge serving
+# the app at a printed http://127.0.0.1 URL. Extra arguments go to `cobotsense bridge`
+# (e.g. `scripts/demo.sh --listen 127.0.0.1:9000`).
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+cd "$ROOT"
+
+scripts/setup.sh demo
+scripts/models.sh
+scripts/media.sh
+scripts/build-web.sh
+cargo build --quiet --release -p cobotsense-bridge
+exec "$CARGO_TARGET_DIR/release/cobotsense" bridge --static "$ROOT/dist" "$@"

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Installs what the demo (`scripts/setup.sh demo`) or the whole test suite (`scripts/setup.sh test`,
+# the default) needs on a Debian machine. Idempotent: each step checks first and prints nothing when its
+# tool is already there.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PURPOSE="${1:-test}"
+case "$PURPOSE" in demo|test) ;; *) echo "usage: scripts/setup.sh [demo|test]" >&2; exit 2 ;; esac
+
+WASM_BINDGEN_VERSION=0.2.130
+WASM_PACK_VERSION=0.15.1
+APT_PACKAGES=(pkg-config libudev-dev ffmpeg)
+[ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat)
+
+say() { printf 'setup: %s\n' "$*" >&2; }
+
+as_root() {
+  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else
+    say "need root for: $*"; exit 1
+  fi
+}
+
+missing_apt=()
+for pkg in "${APT_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'install ok installed' || missing_apt+=("$pkg")
+done
+if [ ${#missing_apt[@]} -gt 0 ]; then
+  say "apt install ${missing_apt[*]}"
+  apt_log=$(mktemp)
+  if ! { as_root apt-get update -qq && as_root env DEBIAN_FRONTEND=noninteractive \
+      apt-get install -y -qq --no-install-recommends "${missing_apt[@]}"; } >"$apt_log" 2>&1; then
+    cat "$apt_log" >&2; say "apt install failed"; exit 1
+  fi
+  rm -f "$apt_log"
+fi
+
+# Debian's binaryen (wasm-opt 108) miscompiles Rust 1.95 wasm; the build uses npm's binaryen by path,
+# but a stray one on PATH would be picked up by wasm-pack, so refuse to run beside it.
+if command -v wasm-opt >/dev/null && wasm-opt --version 2>/dev/null | grep -q 'version 108'; then
+  say "Debian's binaryen (wasm-opt 108) is on PATH and produces broken wasm: remove it (apt-get remove binaryen)"
+  exit 1
+fi
+
+if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+  say "rustup target add wasm32-unknown-unknown"
+  rustup target add wasm32-unknown-unknown >/dev/null
+fi
+
+if ! wasm-bindgen --version 2>/dev/null | grep -q " $WASM_BINDGEN_VERSION"; then
+  say "cargo install wasm-bindgen-cli $WASM_BINDGEN_VERSION (about 10 minutes on 2 cores)"
+  cargo install --quiet wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+fi
+
+if [ "$PURPOSE" = test ] && ! wasm-pack --version 2>/dev/null | grep -q " $WASM_PACK_VERSION"; then
+  say "cargo install wasm-pack $WASM_PACK_VERSION (about 9 minutes on 2 cores)"
+  cargo install --quiet --locked wasm-pack --version "$WASM_PACK_VERSION"
+fi
+
+# playwright-core (drives Debian's Chromium) and a working wasm-opt, pinned by tests/package-lock.json.
+if [ ! -x tests/node_modules/.bin/wasm-opt ] || [ ! -d tests/node_modules/playwright-core ] ||
+   ! cmp -s tests/package-lock.json tests/node_modules/.package-lock.json.installed; then
+  say "npm ci (playwright-core, binaryen)"
+  (cd tests && npm ci --silent --no-audit --no-fund >/dev/null &&
+    cp package-lock.json node_modules/.package-lock.json.installed)
+fi

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The whole test suite, from a fresh clone: installs what it needs, then runs formatting and lint checks,
+# native tests, wasm tests in headless Chromium, and the end-to-end tests against the real bridge serving
+# the real built app. Ends with every runner's own summary lines.
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+cd "$ROOT"
+
+LOGS="$CARGO_TARGET_DIR/../test-logs"
+rm -rf "$LOGS"
+mkdir -p "$LOGS"
+STEPS=()
+STARTED=$SECONDS
+
+summary() {
+  local status=$?
+  printf '\n==== summary (%d s) ====\n' "$((SECONDS - STARTED))"
+  for step in "${STEPS[@]}"; do
+    printf -- '-- %s\n' "$step"
+    grep -h -E '^test result:|^# (tests|pass|fail|cancelled|skipped) [0-9]+$' "$LOGS/$step.log" || true
+  done
+  [ "$status" -eq 0 ] && echo "ALL PASSED" || echo "FAILED (exit $status); logs in $LOGS"
+}
+trap summary EXIT
+
+# step NAME COMMAND...: runs the command, output to the terminal and to $LOGS/NAME.log.
+step() {
+  local name=$1; shift
+  STEPS+=("$name")
+  printf '\n==== %s: %s\n' "$name" "$*"
+  local started=$SECONDS
+  "$@" 2>&1 | tee "$LOGS/$name.log"
+  printf '==== %s: ok (%d s)\n' "$name" "$((SECONDS - started))"
+}
+
+WASM_TEST=(wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install)
+
+step setup scripts/setup.sh test
+step models scripts/models.sh
+step media scripts/media.sh
+step fmt cargo fmt --all -- --check
+step clippy cargo clippy --quiet --workspace --all-targets -- -D warnings
+step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web --target wasm32-unknown-unknown \
+  --all-targets -- -D warnings
+step native-tests cargo test --workspace
+step wasm-core-tests "${WASM_TEST[@]}" core --test browser
+step wasm-web-tests "${WASM_TEST[@]}" web --test web
+step build-web scripts/build-web.sh
+mkdir -p tests/artifacts
+step e2e-tests env COBOTSENSE_BIN="$CARGO_TARGET_DIR/debug/cobotsense" COBOTSENSE_DIST="$ROOT/dist" \
+  bash -c 'cd tests && node --test --test-reporter=tap e2e/'

@@ -1,0 +1,50 @@
+// Shared end-to-end harness: starts the real bridge binary on a free port serving the real built app,
+// and launches Debian's Chromium through playwright-core with the flags from ../shared/TOOLCHAIN.md.
+import { spawn } from "node:child_process";
+import { createInterface } from "node:readline";
+import { chromium } from "playwright-core";
+
+export const CHROMIUM_ARGS = [
+  "--no-sandbox", "--disable-dev-shm-usage", "--disable-background-networking",
+  "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
+  "--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader",
+  "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+];
+
+function required(name) {
+  const value = process.env[name];
+  if (!value) throw new Error(`${name} is not set: run the end-to-end tests through scripts/test.sh`);
+  return value;
+}
+
+/** Starts `cobotsense bridge` and resolves once it prints the URL it serves. */
+export async function startBridge(extraArgs = []) {
+  const bin = required("COBOTSENSE_BIN");
+  const staticDir = required("COBOTSENSE_DIST");
+  const child = spawn(bin, ["bridge", "--listen", "127.0.0.1:0", "--static", staticDir, ...extraArgs], {
+    stdio: ["ignore", "pipe", "pipe"],
+  });
+  const stderr = [];
+  child.stderr.on("data", (chunk) => stderr.push(chunk));
+  const url = await new Promise((resolve, reject) => {
+    const lines = createInterface({ input: child.stdout });
+    lines.on("line", (line) => {
+      const match = line.match(/^cobotsense: open (http:\/\/\S+)$/);
+      if (match) resolve(match[1]);
+    });
+    child.on("exit", (code) => reject(new Error(`bridge exited (${code}): ${Buffer.concat(stderr)}`)));
+  });
+  return { url, stop: () => child.kill("SIGTERM"), stderr: () => Buffer.concat(stderr).toString() };
+}
+
+/** A headless Chromium page that records every console error and uncaught exception. */
+export async function openPage(url) {
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: CHROMIUM_ARGS });
+  const page = await browser.newPage();
+  const errors = [];
+  page.on("console", (message) => { if (message.type() === "error") errors.push(message.text()); });
+  page.on("pageerror", (error) => errors.push(String(error)));
+  page.on("requestfailed", (request) => errors.push(`request failed: ${request.url()}`));
+  await page.goto(url);
+  return { browser, page, errors };
+}

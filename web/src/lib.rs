@@ -1,0 +1,24 @@
+//! cobotsense-web: the page a user opens. Leptos CSR app, compiled to wasm32.
+//!
+//! `connection` holds the bridge link as plain state (native-testable); the UI and browser glue only
+//! exist on wasm32.
+
+pub mod connection;
+
+#[cfg(target_arch = "wasm32")]
+mod app;
+#[cfg(target_arch = "wasm32")]
+mod bridge_socket;
+#[cfg(target_arch = "wasm32")]
+mod test_hook;
+
+#[cfg(target_arch = "wasm32")]
+pub use app::{App, ConnectionBadge};
+
+/// Entry point: mounts the app on `<body>` when the wasm module loads.
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen(start)]
+pub fn start() {
+    console_error_panic_hook::set_once();
+    leptos::mount::mount_to_body(App);
+}
