@@ -4,3 +4,5 @@
 //! browser (wasm32). `ARCHITECTURE.md` maps each feature to its module.
 
 pub mod protocol;
+pub mod rng;
+pub mod ultrasonic;

@@ -1,0 +1,111 @@
+//! ΔD: first-order propagation of the input errors through D(d1, d2, L) (seed 000 eq. 4, analytic
+//! Jacobian), with each source's share kept so the app can show what dominates.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Mode, Position, SonarGeometry};
+use crate::ultrasonic::sound::{speed_of_sound_m_s, speed_of_sound_slope_m_s_per_c};
+
+/// One-sigma errors of the inputs (defaults from INTERFACES.md: the HC-SR04's 3 mm resolution, ±1 µs
+/// timing, ±1 mm baseline, ±1.5° axis angle, ±1 °C temperature).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ErrorBudget {
+    pub resolution_m: f64,
+    pub timing_us: f64,
+    pub baseline_m: f64,
+    pub axis_angle_deg: f64,
+    pub temp_c: f64,
+}
+
+impl Default for ErrorBudget {
+    fn default() -> Self {
+        Self {
+            resolution_m: 0.003,
+            timing_us: 1.0,
+            baseline_m: 0.001,
+            axis_angle_deg: 1.5,
+            temp_c: 1.0,
+        }
+    }
+}
+
+/// ΔD and the share of each source (each the |∂D/∂q|·Δq term; `total_m` is their root sum square).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DistanceError {
+    pub total_m: f64,
+    pub resolution_m: f64,
+    pub timing_m: f64,
+    pub baseline_m: f64,
+    /// Always 0: D is where the two range circles meet, which does not depend on where the sensors
+    /// point (the axis angle only decides whether the object is in the beams). The seed's eq. 3 puts
+    /// the angle into D and so gets a non-zero term; see `seed_000`.
+    pub axis_m: f64,
+    pub temperature_m: f64,
+}
+
+impl DistanceError {
+    fn from_terms(resolution_m: f64, timing_m: f64, baseline_m: f64, temperature_m: f64) -> Self {
+        let total_m =
+            (resolution_m.powi(2) + timing_m.powi(2) + baseline_m.powi(2) + temperature_m.powi(2)).sqrt();
+        Self {
+            total_m,
+            resolution_m,
+            timing_m,
+            baseline_m,
+            axis_m: 0.0,
+            temperature_m,
+        }
+    }
+}
+
+/// ∂D/∂d1, ∂D/∂d2, ∂D/∂L from D² = (d1² + d2²)/2 - L²/4.
+fn partials(position: &Position) -> (f64, f64, f64) {
+    let two_d = 2.0 * position.distance_m;
+    (
+        position.d1_m / two_d,
+        position.d2_m / two_d,
+        -position.baseline_m / (2.0 * two_d),
+    )
+}
+
+/// Errors of a sample measured as two distances (no times, no temperature involved).
+pub(super) fn from_distances(budget: &ErrorBudget, position: &Position) -> DistanceError {
+    let (dd1, dd2, dl) = partials(position);
+    DistanceError::from_terms(
+        dd1.hypot(dd2) * budget.resolution_m,
+        0.0,
+        dl.abs() * budget.baseline_m,
+        0.0,
+    )
+}
+
+/// Errors of a sample measured as two echo times at `temp_c`.
+pub(super) fn from_times(
+    geometry: &SonarGeometry,
+    budget: &ErrorBudget,
+    position: &Position,
+    t1_us: f64,
+    t2_us: f64,
+    temp_c: f64,
+) -> DistanceError {
+    let (dd1, dd2, dl) = partials(position);
+    let speed_m_s = speed_of_sound_m_s(temp_c);
+    let (t1_s, t2_s) = (t1_us * 1e-6, t2_us * 1e-6);
+    // Jacobian of (d1, d2) with respect to (t1, t2, v).
+    let (d1_t1, d1_t2, d1_v) = (speed_m_s / 2.0, 0.0, t1_s / 2.0);
+    let (d2_t1, d2_t2, d2_v) = match geometry.mode {
+        Mode::Monostatic => (0.0, speed_m_s / 2.0, t2_s / 2.0),
+        Mode::Bistatic => (-speed_m_s / 2.0, speed_m_s, t2_s - t1_s / 2.0),
+    };
+    let timing_s = budget.timing_us * 1e-6;
+    let along_t1 = dd1 * d1_t1 + dd2 * d2_t1;
+    let along_t2 = dd1 * d1_t2 + dd2 * d2_t2;
+    let along_v = dd1 * d1_v + dd2 * d2_v;
+    DistanceError::from_terms(
+        dd1.hypot(dd2) * budget.resolution_m,
+        along_t1.hypot(along_t2) * timing_s,
+        dl.abs() * budget.baseline_m,
+        (along_v * speed_of_sound_slope_m_s_per_c(temp_c)).abs() * budget.temp_c,
+    )
+}

@@ -1,0 +1,233 @@
+use proptest::prelude::*;
+
+use super::*;
+use crate::rng::Rng;
+
+fn geometry(mode: Mode) -> SonarGeometry {
+    SonarGeometry {
+        mode,
+        ..SonarGeometry::default()
+    }
+}
+
+/// Echo times (µs) an ideal pair would measure for an object at (x, y), at `temp_c`.
+fn ideal_times_us(mode: Mode, baseline_m: f64, x_m: f64, y_m: f64, temp_c: f64) -> (f64, f64) {
+    let v = speed_of_sound_m_s(temp_c);
+    let d1 = (x_m + baseline_m / 2.0).hypot(y_m);
+    let d2 = (x_m - baseline_m / 2.0).hypot(y_m);
+    match mode {
+        Mode::Monostatic => (2.0 * d1 / v * 1e6, 2.0 * d2 / v * 1e6),
+        Mode::Bistatic => (2.0 * d1 / v * 1e6, (d1 + d2) / v * 1e6),
+    }
+}
+
+#[test]
+fn hand_checked_object_straight_ahead() {
+    // Object at (0, 0.5): d1 = d2 = sqrt(0.1² + 0.5²) = 0.509902 m.
+    let fix = solve_distances(
+        &SonarGeometry::default(),
+        &ErrorBudget::default(),
+        0.509902,
+        0.509902,
+    );
+    assert!(fix.valid());
+    assert!(fix.x_m.unwrap().abs() < 1e-9);
+    assert!((fix.y_m.unwrap() - 0.5).abs() < 1e-6);
+    assert!((fix.distance_m.unwrap() - 0.5).abs() < 1e-6);
+    assert!(fix.in_beam);
+    // ∂D/∂d1 = ∂D/∂d2 = d/(2D) = 0.509902; resolution term = sqrt(2)·0.509902·3 mm = 2.1633 mm.
+    let error = fix.distance_error.unwrap();
+    assert!((error.resolution_m - 0.0021633).abs() < 1e-6, "{error:?}");
+    // ∂D/∂L = -L/(4D) = -0.1; baseline term 0.1 mm.
+    assert!((error.baseline_m - 0.0001).abs() < 1e-9);
+}
+
+#[test]
+fn hand_checked_offset_object_from_times() {
+    // (0.1, 0.3) at 20 °C: d1 = sqrt(0.2² + 0.3²) = 0.360555, d2 = 0.3; v = 343.2146 m/s.
+    let (t1, t2) = ideal_times_us(Mode::Monostatic, 0.2, 0.1, 0.3, 20.0);
+    assert!((t1 - 2101.05).abs() < 0.01, "{t1}");
+    let fix = solve_times(&SonarGeometry::default(), &ErrorBudget::default(), t1, t2, None);
+    assert!((fix.x_m.unwrap() - 0.1).abs() < 1e-9 && (fix.y_m.unwrap() - 0.3).abs() < 1e-9);
+    assert!((fix.distance_m.unwrap() - 0.1f64.hypot(0.3)).abs() < 1e-9);
+}
+
+#[test]
+fn bistatic_path_is_circle_and_ellipse() {
+    let (t1, t2) = ideal_times_us(Mode::Bistatic, 0.2, -0.05, 0.8, 25.0);
+    let fix = solve_times(
+        &geometry(Mode::Bistatic),
+        &ErrorBudget::default(),
+        t1,
+        t2,
+        Some(25.0),
+    );
+    assert!((fix.x_m.unwrap() + 0.05).abs() < 1e-9);
+    assert!((fix.y_m.unwrap() - 0.8).abs() < 1e-9);
+}
+
+#[test]
+fn temperature_changes_distances() {
+    let (t1, t2) = ideal_times_us(Mode::Monostatic, 0.2, 0.0, 1.0, 35.0);
+    let right = solve_times(
+        &SonarGeometry::default(),
+        &ErrorBudget::default(),
+        t1,
+        t2,
+        Some(35.0),
+    );
+    let assumed = solve_times(&SonarGeometry::default(), &ErrorBudget::default(), t1, t2, None);
+    assert!((right.distance_m.unwrap() - 1.0).abs() < 1e-9);
+    // At 20 °C assumed instead of 35 °C, the distance reads ~2.5 % short.
+    assert!(
+        (assumed.distance_m.unwrap() - 0.9746).abs() < 1e-3,
+        "{:?}",
+        assumed.distance_m
+    );
+}
+
+#[test]
+fn problems_are_flagged_never_nan() {
+    let g = SonarGeometry::default();
+    let b = ErrorBudget::default();
+    assert_eq!(
+        solve_times(&g, &b, 0.0, 1000.0, None).problem,
+        Some(SonarProblem::NoEcho { sensor: 1 })
+    );
+    assert_eq!(
+        solve_times(&g, &b, 1000.0, 0.0, None).problem,
+        Some(SonarProblem::NoEcho { sensor: 2 })
+    );
+    assert_eq!(
+        solve_distances(&g, &b, 0.5, 0.9).problem,
+        Some(SonarProblem::NoIntersection)
+    );
+    assert_eq!(
+        solve_distances(&g, &b, 0.05, 0.04).problem,
+        Some(SonarProblem::NoIntersection)
+    );
+    assert!(matches!(
+        solve_distances(&g, &b, 0.01, 0.01).problem,
+        Some(SonarProblem::OutOfRange { sensor: 1, .. })
+    ));
+    assert!(matches!(
+        solve_distances(&g, &b, 4.5, 4.5).problem,
+        Some(SonarProblem::OutOfRange { .. })
+    ));
+    assert_eq!(
+        solve_times(&g, &b, f64::NAN, 1.0, None).problem,
+        Some(SonarProblem::NotFinite)
+    );
+    assert_eq!(
+        solve_times(&g, &b, -5.0, 1.0, None).problem,
+        Some(SonarProblem::NotFinite)
+    );
+    assert_eq!(
+        solve_distances(&g, &b, 0.1, 0.1).problem,
+        Some(SonarProblem::OnBaseline)
+    );
+}
+
+#[test]
+fn outside_the_beams_is_computed_but_flagged() {
+    // 0.5 m to the side at 0.5 m forward: 45° off both axes.
+    let (t1, t2) = ideal_times_us(Mode::Monostatic, 0.2, 0.5, 0.5, 20.0);
+    let fix = solve_times(&SonarGeometry::default(), &ErrorBudget::default(), t1, t2, None);
+    assert!(fix.valid() && !fix.in_beam);
+    // Tilting the axes toward the midline does not move the position.
+    let tilted = SonarGeometry {
+        axis_tilt_deg: 7.5,
+        ..SonarGeometry::default()
+    };
+    let again = solve_times(&tilted, &ErrorBudget::default(), t1, t2, None);
+    assert_eq!(again.distance_m, fix.distance_m);
+}
+
+/// Monte Carlo: perturb every input by its budget (Gaussian, one sigma) and compare the spread of D
+/// with the first-order ΔD.
+fn monte_carlo_std_m(mode: Mode, x_m: f64, y_m: f64, budget: &ErrorBudget, draws: usize) -> f64 {
+    let temp_c = 20.0;
+    let (t1, t2) = ideal_times_us(mode, 0.2, x_m, y_m, temp_c);
+    let mut rng = Rng::new(42);
+    let mut values = Vec::with_capacity(draws);
+    while values.len() < draws {
+        let baseline_m = 0.2 + rng.normal() * budget.baseline_m;
+        let g = SonarGeometry {
+            mode,
+            baseline_m,
+            ..SonarGeometry::default()
+        };
+        let measured_temp_c = temp_c + rng.normal() * budget.temp_c;
+        let v = speed_of_sound_m_s(measured_temp_c);
+        let t1n = t1 + rng.normal() * budget.timing_us;
+        let t2n = t2 + rng.normal() * budget.timing_us;
+        let (d1, d2) = distances_m(mode, t1n, t2n, v);
+        let d1 = d1 + rng.normal() * budget.resolution_m;
+        let d2 = d2 + rng.normal() * budget.resolution_m;
+        if let Some(distance) = solve_distances(&g, &ErrorBudget::default(), d1, d2).distance_m {
+            values.push(distance);
+        }
+    }
+    let mean = values.iter().sum::<f64>() / draws as f64;
+    (values.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (draws - 1) as f64).sqrt()
+}
+
+#[test]
+fn first_order_error_matches_monte_carlo() {
+    let budget = ErrorBudget::default();
+    for mode in [Mode::Monostatic, Mode::Bistatic] {
+        for (x_m, y_m) in [(0.0, 0.3), (0.05, 0.6), (-0.1, 1.0), (0.0, 2.0)] {
+            let (t1, t2) = ideal_times_us(mode, 0.2, x_m, y_m, 20.0);
+            let fix = solve_times(&geometry(mode), &budget, t1, t2, Some(20.0));
+            let predicted = fix.distance_error.unwrap().total_m;
+            let simulated = monte_carlo_std_m(mode, x_m, y_m, &budget, 40_000);
+            let ratio = simulated / predicted;
+            assert!(
+                (0.95..1.05).contains(&ratio),
+                "{mode:?} ({x_m},{y_m}): MC {simulated} vs {predicted}"
+            );
+        }
+    }
+}
+
+#[test]
+fn seed_formulas_with_the_seed_constants() {
+    let theta = 15f64.to_radians();
+    let d = 0.1f64.hypot(0.5);
+    // Eq. 3 for an object 0.5 m ahead: d·sqrt(1 - cos 15°) = 0.094123 m, not 0.5 m.
+    assert!((seed_000::distance_eq3_m(d, d, theta) - 0.094123).abs() < 1e-5);
+    // deltaD = sqrt(0.003² + (0.2·sin 15°)²) = 0.051850 m, at every distance.
+    assert!((seed_000::delta_d_code_m(0.003, 0.2, theta) - 0.051850).abs() < 1e-5);
+    let eq4 = seed_000::delta_d_eq4_m(d, d, theta, 0.003, 1.5f64.to_radians()).unwrap();
+    assert!(eq4.is_finite() && eq4 > 0.0);
+    assert_eq!(seed_000::delta_d_eq4_m(0.3, 0.3, 0.0, 0.003, 0.01), None);
+}
+
+proptest! {
+    #[test]
+    fn any_input_is_a_fix_or_a_flag_never_nan(
+        t1 in proptest::num::f64::ANY, t2 in proptest::num::f64::ANY,
+        temp in proptest::option::of(proptest::num::f64::ANY),
+        bistatic: bool, baseline_m in proptest::num::f64::ANY,
+    ) {
+        let mode = if bistatic { Mode::Bistatic } else { Mode::Monostatic };
+        let g = SonarGeometry { mode, baseline_m, ..SonarGeometry::default() };
+        let fix = solve_times(&g, &ErrorBudget::default(), t1, t2, temp);
+        let values = [fix.d1_m, fix.d2_m, fix.x_m, fix.y_m, fix.distance_m, fix.distance_error.map(|e| e.total_m)];
+        prop_assert!(values.iter().flatten().all(|v| v.is_finite()));
+        prop_assert_eq!(fix.valid(), fix.distance_m.is_some());
+    }
+
+    #[test]
+    fn positions_in_front_round_trip(x_m in -1.5f64..1.5, y_m in 0.05f64..3.5, temp_c in -10f64..40.0, bistatic: bool) {
+        let mode = if bistatic { Mode::Bistatic } else { Mode::Monostatic };
+        let (t1, t2) = ideal_times_us(mode, 0.2, x_m, y_m, temp_c);
+        let fix = solve_times(&geometry(mode), &ErrorBudget::default(), t1, t2, Some(temp_c));
+        let d1 = (x_m + 0.1).hypot(y_m);
+        let d2 = (x_m - 0.1).hypot(y_m);
+        prop_assume!(d1 <= 4.0 && d2 <= 4.0);
+        prop_assert!(fix.valid(), "{:?}", fix.problem);
+        prop_assert!((fix.x_m.unwrap() - x_m).abs() < 1e-6);
+        prop_assert!((fix.y_m.unwrap() - y_m).abs() < 1e-6);
+    }
+}
