@@ -2,3 +2,4 @@
 
 pub mod sonar;
 pub mod sound;
+pub mod tof;
