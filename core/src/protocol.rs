@@ -19,6 +19,18 @@ pub enum Stream {
     Tof,
 }
 
+/// Where the bridge's samples come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Source {
+    /// Real boards on serial ports.
+    Serial,
+    /// The built-in physical simulator (no hardware attached).
+    Simulator,
+    /// A recording played back.
+    Replay,
+}
+
 /// First message on every connection: who is talking and what it will send.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Hello {
@@ -28,8 +40,109 @@ pub struct Hello {
     pub session_id: String,
     /// Version of the bridge binary (`CARGO_PKG_VERSION`).
     pub bridge_version: String,
-    /// The streams this bridge will send samples for (empty when no sensor is attached).
+    pub source: Source,
+    /// The streams this bridge will send samples for.
     pub sensors: Vec<Stream>,
+}
+
+/// One HC-SR04 pair sample with its derived values. Values that cannot be computed are `null`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Hcsr04Sample {
+    /// The board's counter; `null` for plain-cm lines, which carry none.
+    pub seq: Option<u32>,
+    /// Host receive time, ns since the Unix epoch.
+    pub t_ns: u64,
+    pub t1_us: Option<f64>,
+    pub t2_us: Option<f64>,
+    pub temp_c: Option<f64>,
+    /// No temperature on the line: 20 °C was used.
+    pub temp_assumed: bool,
+    pub d1_m: Option<f64>,
+    pub d2_m: Option<f64>,
+    pub x_m: Option<f64>,
+    pub y_m: Option<f64>,
+    #[serde(rename = "D_m")]
+    pub distance_m: Option<f64>,
+    #[serde(rename = "dD_m")]
+    pub distance_err_m: Option<f64>,
+    pub valid: bool,
+    pub in_beam: bool,
+    /// Why the sample is not valid, for people.
+    pub problem: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<SonarTruth>,
+}
+
+/// The simulator's ground truth for a sonar sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SonarTruth {
+    #[serde(rename = "D_m")]
+    pub distance_m: f64,
+    pub x_m: f64,
+    pub y_m: f64,
+}
+
+/// One TOF board sample with its pose. Values that cannot be computed are `null`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TofSample {
+    pub seq: u32,
+    pub t_ns: u64,
+    /// The nine raw times of flight as received, µs, line order t11..t33.
+    pub tof_us: [f64; 9],
+    pub temp_c: Option<f64>,
+    pub temp_assumed: bool,
+    /// 4x4 row-major, mm.
+    pub emitter_from_receiver: Option<[f64; 16]>,
+    pub xyz_mm: Option<[f64; 3]>,
+    /// R = Rz(yaw)·Ry(pitch)·Rx(roll), degrees.
+    pub rpy_deg: Option<[f64; 3]>,
+    pub rms_mm: Option<f64>,
+    /// One-sigma position uncertainty from the fit's covariance.
+    pub sigma_xyz_mm: Option<[f64; 3]>,
+    /// Carrier periods the jump correction took off each channel.
+    pub corrected_periods: [i32; 9],
+    pub valid: bool,
+    pub problem: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<TofTruth>,
+}
+
+/// The simulator's ground truth for a TOF sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TofTruth {
+    pub xyz_mm: [f64; 3],
+    pub rpy_deg: [f64; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Level {
+    Info,
+    Warning,
+    Error,
+}
+
+/// Port connected/disconnected, parse errors, drops: anything a user should know about the link.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Status {
+    pub t_ns: u64,
+    pub source: Source,
+    pub level: Level,
+    pub message: String,
+    pub stream: Option<Stream>,
+    /// Serial port name, when the status is about one.
+    pub port: Option<String>,
+    /// Lines parsed into samples / rejected, since the bridge started.
+    pub lines_ok: u64,
+    pub lines_bad: u64,
+    /// Messages this connection lost because it read too slowly.
+    pub dropped: u64,
+}
+
+/// Page -> bridge: change the simulator's scenario (answered with a `status` error outside `--simulate`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Control {
+    pub scenario: crate::sim::Scenario,
 }
 
 /// Every message on `/ws`, tagged by `"type"`.
@@ -37,6 +150,10 @@ pub struct Hello {
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Message {
     Hello(Hello),
+    Hcsr04(Hcsr04Sample),
+    Tof(TofSample),
+    Status(Status),
+    Control(Control),
 }
 
 /// Why a text frame is not a message of this protocol.
@@ -79,6 +196,7 @@ mod tests {
             version: PROTOCOL_VERSION,
             session_id: "3f2a9c1e".into(),
             bridge_version: "0.1.0".into(),
+            source: Source::Simulator,
             sensors: vec![Stream::Hcsr04, Stream::Tof],
         })
     }

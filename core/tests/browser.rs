@@ -2,7 +2,7 @@
 //! Proves the browser build computes what the native build does.
 #![cfg(target_arch = "wasm32")]
 
-use cobotsense_core::protocol::{Hello, Message, PROTOCOL_VERSION, Stream};
+use cobotsense_core::protocol::{Hello, Message, PROTOCOL_VERSION, Source, Stream};
 use wasm_bindgen_test::*;
 
 wasm_bindgen_test_configure!(run_in_browser);
@@ -13,6 +13,7 @@ fn protocol_round_trips_in_the_browser() {
         version: PROTOCOL_VERSION,
         session_id: "abc".into(),
         bridge_version: "0.1.0".into(),
+        source: Source::Replay,
         sensors: vec![Stream::Tof],
     });
     let text = message.to_json();

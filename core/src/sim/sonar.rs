@@ -1,0 +1,106 @@
+//! The simulated HC-SR04 pair: an object moving per scenario, pinged every 60 ms.
+
+use super::scenario::{Scenario, sweep_step, triangle};
+use super::{SimConfig, SimLine, Truth, thermometer_c};
+use crate::protocol::SonarTruth;
+use crate::rng::Rng;
+use crate::ultrasonic::sonar::{Mode, SonarGeometry};
+use crate::ultrasonic::sound::speed_of_sound_m_s;
+
+/// One ping cycle (the HC-SR04 datasheet asks for at least 60 ms between triggers).
+pub const CYCLE_NS: u64 = 60_000_000;
+/// One-sigma range noise (the module's 3 mm resolution).
+const RANGE_NOISE_M: f64 = 0.003;
+
+#[derive(Debug, Clone)]
+pub struct SonarBoard {
+    geometry: SonarGeometry,
+    next_at_ns: u64,
+    seq: u32,
+    /// Samples and time since the scenario started.
+    scenario_samples: u64,
+    scenario_start_ns: u64,
+    walk: (f64, f64),
+}
+
+impl SonarBoard {
+    pub fn new(geometry: SonarGeometry) -> Self {
+        Self {
+            geometry,
+            next_at_ns: 0,
+            seq: 0,
+            scenario_samples: 0,
+            scenario_start_ns: 0,
+            walk: (0.0, 0.5),
+        }
+    }
+
+    pub fn next_at_ns(&self) -> u64 {
+        self.next_at_ns
+    }
+
+    pub fn restart_scenario(&mut self) {
+        self.scenario_samples = 0;
+        self.scenario_start_ns = self.next_at_ns;
+        self.walk = (0.0, 0.5);
+    }
+
+    /// Where the object is now.
+    fn object_m(&mut self, config: &SimConfig, rng: &mut Rng) -> (f64, f64) {
+        let t_s = (self.next_at_ns - self.scenario_start_ns) as f64 * 1e-9;
+        match config.sonar_scenario {
+            Scenario::Static => (0.0, 0.5),
+            Scenario::Step => (0.0, if t_s < 5.0 { 0.5 } else { 1.0 }),
+            Scenario::Sweep => (0.0, sweep_step(self.scenario_samples, config.dwell)),
+            Scenario::Triangle => (0.0, triangle(t_s, 0.3, 1.0, 0.2)),
+            Scenario::RandomWalk => {
+                let (x, y) = self.walk;
+                self.walk = (
+                    (x + rng.normal() * 0.005).clamp(-0.1, 0.1),
+                    (y + rng.normal() * 0.01).clamp(0.2, 1.5),
+                );
+                self.walk
+            }
+        }
+    }
+
+    /// Whether sensor `k` (1 or 2) sees the object (inside its beam and range).
+    fn sees(&self, x_m: f64, y_m: f64, sensor_x_m: f64, tilt_sign: f64) -> bool {
+        let off_axis = (x_m - sensor_x_m).atan2(y_m) - tilt_sign * self.geometry.axis_tilt_deg.to_radians();
+        let range_m = (x_m - sensor_x_m).hypot(y_m);
+        off_axis.abs() <= self.geometry.beam_half_angle_deg.to_radians()
+            && range_m <= self.geometry.max_range_m
+    }
+
+    pub fn step(&mut self, config: &SimConfig, temp_c: f64, rng: &mut Rng) -> SimLine {
+        let (x_m, y_m) = self.object_m(config, rng);
+        let half = self.geometry.baseline_m / 2.0;
+        let speed_m_s = speed_of_sound_m_s(temp_c);
+        let d1 = (x_m + half).hypot(y_m) + rng.normal() * RANGE_NOISE_M;
+        let d2 = (x_m - half).hypot(y_m) + rng.normal() * RANGE_NOISE_M;
+        let heard_1 = self.sees(x_m, y_m, -half, 1.0) && !rng.chance(config.sonar_dropout);
+        let heard_2 = self.sees(x_m, y_m, half, -1.0) && !rng.chance(config.sonar_dropout);
+        let to_us = |path_m: f64| (path_m / speed_m_s * 1e6).round();
+        let t1_us = if heard_1 { to_us(2.0 * d1) } else { 0.0 };
+        let t2_us = match (self.geometry.mode, heard_2) {
+            (_, false) => 0.0,
+            (Mode::Monostatic, true) => to_us(2.0 * d2),
+            // Sensor 2 only hears sensor 1's burst, so it needs sensor 1's beam too.
+            (Mode::Bistatic, true) if heard_1 => to_us(d1 + d2),
+            (Mode::Bistatic, true) => 0.0,
+        };
+        let line = SimLine {
+            at_ns: self.next_at_ns,
+            text: format!("HC,{},{t1_us},{t2_us},{:.1}", self.seq, thermometer_c(temp_c)),
+            truth: Truth::Sonar(SonarTruth {
+                distance_m: x_m.hypot(y_m),
+                x_m,
+                y_m,
+            }),
+        };
+        self.seq = self.seq.wrapping_add(1);
+        self.scenario_samples += 1;
+        self.next_at_ns += CYCLE_NS;
+        line
+    }
+}

@@ -1,0 +1,118 @@
+//! The simulated TOF board: a receiver moving per scenario in front of the emitters, sampled at 60 Hz.
+
+use nalgebra::Isometry3;
+
+use super::scenario::{Scenario, sweep_step, triangle};
+use super::{SimConfig, SimLine, Truth, thermometer_c};
+use crate::protocol::TofTruth;
+use crate::rng::Rng;
+use crate::ultrasonic::sound::speed_of_sound_m_s;
+use crate::ultrasonic::tof::calibrate::distances_at_mm;
+use crate::ultrasonic::tof::pose::{pose_from_xyz_rpy, wrap_deg};
+use crate::ultrasonic::tof::{Layout, PAIRS};
+
+/// 60 Hz, the seed's top sampling rate.
+pub const PERIOD_NS: u64 = 16_666_667;
+/// One-sigma noise of one distance (seed 003 Fig. 3a).
+const DISTANCE_NOISE_MM: f64 = 0.53;
+/// Facing boards: the receiver turned half a turn about x (INTERFACES.md).
+const FACING_RPY_DEG: [f64; 3] = [180.0, 0.0, 0.0];
+
+#[derive(Debug, Clone)]
+pub struct TofBoard {
+    layout: Layout,
+    next_at_ns: u64,
+    seq: u32,
+    scenario_samples: u64,
+    scenario_start_ns: u64,
+    walk: ([f64; 3], [f64; 3]),
+}
+
+impl TofBoard {
+    pub fn new(layout: Layout) -> Self {
+        Self {
+            layout,
+            next_at_ns: PERIOD_NS / 2,
+            seq: 0,
+            scenario_samples: 0,
+            scenario_start_ns: 0,
+            walk: ([0.0, 0.0, 400.0], FACING_RPY_DEG),
+        }
+    }
+
+    pub fn next_at_ns(&self) -> u64 {
+        self.next_at_ns
+    }
+
+    pub fn restart_scenario(&mut self) {
+        self.scenario_samples = 0;
+        self.scenario_start_ns = self.next_at_ns;
+        self.walk = ([0.0, 0.0, 400.0], FACING_RPY_DEG);
+    }
+
+    /// The receiver's true pose now (xyz mm, rpy degrees).
+    fn pose(&mut self, config: &SimConfig, rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
+        let t_s = (self.next_at_ns - self.scenario_start_ns) as f64 * 1e-9;
+        let at_z = |z: f64| ([0.0, 0.0, z], FACING_RPY_DEG);
+        match config.tof_scenario {
+            Scenario::Static => at_z(400.0),
+            Scenario::Step => at_z(if t_s < 5.0 { 400.0 } else { 450.0 }),
+            Scenario::Sweep => at_z(100.0 + 500.0 * sweep_step(self.scenario_samples, config.dwell)),
+            Scenario::Triangle => at_z(triangle(t_s, 300.0, 500.0, config.speed_mm_s)),
+            Scenario::RandomWalk => {
+                let ([x, y, z], [roll, pitch, yaw]) = self.walk;
+                let mut walk = |value: f64, sigma: f64, low: f64, high: f64| {
+                    (value + rng.normal() * sigma).clamp(low, high)
+                };
+                self.walk = (
+                    [
+                        walk(x, 0.5, -50.0, 50.0),
+                        walk(y, 0.5, -50.0, 50.0),
+                        walk(z, 1.0, 300.0, 500.0),
+                    ],
+                    [
+                        walk(roll, 0.1, 170.0, 190.0),
+                        walk(pitch, 0.1, -10.0, 10.0),
+                        walk(yaw, 0.1, -10.0, 10.0),
+                    ],
+                );
+                self.walk
+            }
+        }
+    }
+
+    pub fn step(&mut self, config: &SimConfig, temp_c: f64, rng: &mut Rng) -> SimLine {
+        let (xyz_mm, rpy_deg) = self.pose(config, rng);
+        let pose: Isometry3<f64> = pose_from_xyz_rpy(xyz_mm, rpy_deg);
+        let speed_mm_us = speed_of_sound_m_s(temp_c) / 1000.0;
+        let period_us = 1e6 / self.layout.carrier_hz;
+        let distances = distances_at_mm(&self.layout, &pose);
+        let times_us: [f64; PAIRS] = std::array::from_fn(|k| {
+            let flight_us = (distances[k] + rng.normal() * DISTANCE_NOISE_MM) / speed_mm_us;
+            let jump_us = if rng.chance(config.tof_jump) {
+                period_us
+            } else {
+                0.0
+            };
+            flight_us + jump_us + self.layout.dead_times_us[k]
+        });
+        let fields: Vec<String> = times_us.iter().map(|t| format!("{t:.2}")).collect();
+        let line = SimLine {
+            at_ns: self.next_at_ns,
+            text: format!(
+                "TOF,{},{},{:.1}",
+                self.seq,
+                fields.join(","),
+                thermometer_c(temp_c)
+            ),
+            truth: Truth::Tof(TofTruth {
+                xyz_mm,
+                rpy_deg: rpy_deg.map(wrap_deg),
+            }),
+        };
+        self.seq = self.seq.wrapping_add(1);
+        self.scenario_samples += 1;
+        self.next_at_ns += PERIOD_NS;
+        line
+    }
+}
