@@ -3,7 +3,8 @@
 use std::net::SocketAddr;
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use cobotsense_core::sim::Scenario;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -22,6 +23,29 @@ pub enum Command {
     Bridge(BridgeArgs),
 }
 
+/// How the HC-SR04 pair is wired.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum HcMode {
+    /// Each sensor pings and hears its own echo.
+    Monostatic,
+    /// Sensor 2's TRIG is blocked: it only hears sensor 1's burst.
+    Bistatic,
+}
+
+/// Sensor geometry shared by the bridge and the offline tools.
+#[derive(Debug, Args)]
+pub struct SensorArgs {
+    /// Wiring of the HC-SR04 pair.
+    #[arg(long = "hcsr04-mode", value_enum, default_value = "monostatic")]
+    pub hcsr04_mode: HcMode,
+    /// Distance between the two HC-SR04 sensors, m.
+    #[arg(long, default_value_t = 0.2)]
+    pub baseline_m: f64,
+    /// TOF board geometry, dead times and mounting transforms (JSON; see docs/ultrasonic.md).
+    #[arg(long, value_name = "FILE")]
+    pub geometry: Option<PathBuf>,
+}
+
 #[derive(Debug, Args)]
 pub struct BridgeArgs {
     /// Address to serve the app and `/ws` on.
@@ -36,4 +60,25 @@ pub struct BridgeArgs {
     /// Folder with the built web app (index.html, pkg/, models/); `make web` builds it into dist/.
     #[arg(long = "static", value_name = "DIR", default_value = "dist")]
     pub static_dir: PathBuf,
+    /// Run the built-in sensor simulator (the default: no serial ports are read yet).
+    #[arg(long)]
+    pub simulate: bool,
+    /// Simulator scenario for both boards [default: static 0.5 m sonar, triangle TOF motion].
+    #[arg(long, value_parser = parse_scenario)]
+    pub scenario: Option<Scenario>,
+    /// Simulator random seed (same seed, same samples).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Samples per distance in the `sweep` scenario.
+    #[arg(long, default_value_t = 10)]
+    pub dwell: u32,
+    /// Speed of the TOF `triangle` scenario, mm/s.
+    #[arg(long, default_value_t = 150.0)]
+    pub speed_mm_s: f64,
+    #[command(flatten)]
+    pub sensors: SensorArgs,
+}
+
+fn parse_scenario(text: &str) -> Result<Scenario, String> {
+    text.parse()
 }

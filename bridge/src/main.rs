@@ -1,7 +1,11 @@
 //! `cobotsense`: the sensor bridge and the offline tools, one binary.
 
 mod cli;
+mod config;
+mod hub;
+mod ingest;
 mod serve;
+mod simulate;
 
 use anyhow::Result;
 use clap::Parser;

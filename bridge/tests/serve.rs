@@ -5,7 +5,8 @@ use std::net::TcpStream;
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 
-use futures_util::StreamExt;
+use cobotsense_core::protocol::Message as Protocol;
+use futures_util::{SinkExt, StreamExt};
 use tokio_tungstenite::tungstenite::client::IntoClientRequest;
 use tokio_tungstenite::tungstenite::{Error as WsError, Message};
 
@@ -92,19 +93,89 @@ fn serves_the_app_and_falls_back_to_index() {
     assert!(http_get(&bridge.address, "/some/app/route").contains("cobotsense test page"));
 }
 
+type Socket = tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
+
+async fn next_message(socket: &mut Socket) -> Protocol {
+    loop {
+        match tokio::time::timeout(std::time::Duration::from_secs(10), socket.next()).await {
+            Ok(Some(Ok(Message::Text(text)))) => return Protocol::from_json(&text).unwrap(),
+            Ok(Some(Ok(_))) => continue,
+            other => panic!("no message: {other:?}"),
+        }
+    }
+}
+
 #[tokio::test]
-async fn ws_says_hello_first() {
+async fn ws_says_hello_then_streams_simulated_samples_with_truth() {
     let bridge = start_bridge("hello");
     let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
         .await
         .unwrap();
-    let Some(Ok(Message::Text(text))) = socket.next().await else {
-        panic!("no hello")
+    let Protocol::Hello(hello) = next_message(&mut socket).await else {
+        panic!("hello must come first")
     };
-    let message = cobotsense_core::protocol::Message::from_json(&text).unwrap();
-    let cobotsense_core::protocol::Message::Hello(hello) = message;
     assert_eq!(hello.version, cobotsense_core::protocol::PROTOCOL_VERSION);
     assert_eq!(hello.session_id.len(), 16);
+    assert_eq!(hello.source, cobotsense_core::protocol::Source::Simulator);
+    let (mut sonar, mut tof) = (0, 0);
+    while sonar < 5 || tof < 5 {
+        match next_message(&mut socket).await {
+            Protocol::Hcsr04(sample) => {
+                let truth = sample.truth.expect("simulated samples carry the truth");
+                if let (true, Some(distance)) = (sample.valid, sample.distance_m) {
+                    assert!(
+                        (distance - truth.distance_m).abs() < 0.02,
+                        "{distance} vs {}",
+                        truth.distance_m
+                    );
+                }
+                sonar += 1;
+            }
+            Protocol::Tof(sample) => {
+                let truth = sample.truth.expect("simulated samples carry the truth");
+                let z = sample.xyz_mm.expect("a pose")[2];
+                assert!((z - truth.xyz_mm[2]).abs() < 5.0, "{z} vs {:?}", truth.xyz_mm);
+                tof += 1;
+            }
+            Protocol::Status(_) => {}
+            other => panic!("unexpected {other:?}"),
+        }
+    }
+}
+
+#[tokio::test]
+async fn pages_switch_the_simulator_scenario() {
+    let bridge = start_bridge("control");
+    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
+        .await
+        .unwrap();
+    socket
+        .send(Message::Text(r#"{"type":"control","scenario":"sweep"}"#.into()))
+        .await
+        .unwrap();
+    // The sweep starts at 0.10 m; the default static scenario sits at 0.5 m.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    loop {
+        assert!(std::time::Instant::now() < deadline, "scenario did not switch");
+        if let Protocol::Hcsr04(sample) = next_message(&mut socket).await
+            && (sample.truth.unwrap().distance_m - 0.1).abs() < 1e-9
+        {
+            break;
+        }
+    }
+    socket.send(Message::Text("nonsense".into())).await.unwrap();
+    loop {
+        if let Protocol::Status(status) = next_message(&mut socket).await
+            && status.level == cobotsense_core::protocol::Level::Error
+        {
+            assert!(
+                status.message.contains("not a control message"),
+                "{}",
+                status.message
+            );
+            break;
+        }
+    }
 }
 
 #[tokio::test]

@@ -64,7 +64,7 @@ impl Pipeline {
                 seq,
                 times_us,
                 temp_c,
-            } => Message::Tof(self.tof_sample(seq, t_ns, times_us, temp_c)),
+            } => Message::Tof(Box::new(self.tof_sample(seq, t_ns, times_us, temp_c))),
         }
     }
 

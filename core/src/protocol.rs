@@ -151,7 +151,8 @@ pub struct Control {
 pub enum Message {
     Hello(Hello),
     Hcsr04(Hcsr04Sample),
-    Tof(TofSample),
+    /// Boxed: a TOF sample is several times the size of the other messages.
+    Tof(Box<TofSample>),
     Status(Status),
     Control(Control),
 }

@@ -1,36 +1,67 @@
-//! The page: header with the bridge connection, and the main panels.
+//! The page: header with the bridge connection (and the simulator's scenario), and the main panels.
 
+use cobotsense_core::protocol::Source;
+use cobotsense_core::sim::Scenario;
 use leptos::prelude::*;
 
+use crate::bridge_socket::{BridgeLink, Live};
 use crate::connection::Connection;
-use crate::{bridge_socket, test_hook};
+use crate::panels::sonar::SonarPanel;
+use crate::panels::tof::TofPanel;
+use crate::test_hook;
 
 #[component]
 pub fn App() -> impl IntoView {
-    let connection = RwSignal::new(Connection::Connecting { attempt: 1 });
-    bridge_socket::connect(connection);
-    if let Err(error) = test_hook::install(connection) {
+    let live = Live::new();
+    // Local storage: the link holds browser objects, which never leave the page's thread.
+    let link = StoredValue::new_local(BridgeLink::connect(live));
+    if let Err(error) = test_hook::install(live) {
         leptos::logging::error!("cannot install window.cobotsense: {error:?}");
     }
+    let simulated =
+        move || matches!(live.connection.get(), Connection::Open(hello) if hello.source == Source::Simulator);
     view! {
         <header class="topbar">
             <h1>"cobotsense"</h1>
-            <ConnectionBadge connection=connection />
+            <ConnectionBadge connection=live.connection />
+            <Show when=simulated>
+                <ScenarioPicker link=link />
+            </Show>
+            <span class="status">{move || live.status.with(|s| s.as_ref().map(|s| s.message.clone()))}</span>
         </header>
         <main class="panels">
             <Panel id="camera" title="Camera and tracking">
                 <p class="empty">"No video source yet."</p>
             </Panel>
             <Panel id="sonar" title="HC-SR04 sonar pair">
-                <p class="empty">"No sonar samples from the bridge."</p>
+                <SonarPanel sonar=live.sonar />
             </Panel>
             <Panel id="tof" title="TOF board pose">
-                <p class="empty">"No TOF samples from the bridge."</p>
+                <TofPanel tof=live.tof />
             </Panel>
             <Panel id="cloud" title="Point cloud">
                 <p class="empty">"No depth source yet."</p>
             </Panel>
         </main>
+    }
+}
+
+/// Switches the simulator's scenario (only shown for a simulating bridge).
+#[component]
+fn ScenarioPicker(link: StoredValue<BridgeLink, LocalStorage>) -> impl IntoView {
+    let on_change = move |event: leptos::ev::Event| {
+        if let Ok(scenario) = event_target_value(&event).parse::<Scenario>() {
+            link.with_value(|link| link.send_scenario(scenario));
+        }
+    };
+    view! {
+        <label class="scenario">
+            "scenario "
+            <select on:change=on_change>
+                <option value="" selected>"(as started)"</option>
+                {Scenario::ALL.map(|s| view! { <option value=s.name()>{s.name()}</option> }).to_vec()}
+            </select>
+        </label>
     }
 }
 

@@ -1,6 +1,6 @@
 //! The state of the page's link to the bridge, and the reconnect schedule.
 
-use cobotsense_core::protocol::{DecodeError, Hello, Message};
+use cobotsense_core::protocol::{DecodeError, Hello, Message, Source};
 
 /// What the connection badge shows.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,8 +35,11 @@ impl Connection {
         match self {
             Connection::Connecting { attempt } => format!("connecting to the bridge (try {attempt})"),
             Connection::Open(hello) => format!(
-                "bridge {} · protocol v{} · session {}",
-                hello.bridge_version, hello.version, hello.session_id
+                "{} · bridge {} · protocol v{} · session {}",
+                source_label(hello.source),
+                hello.bridge_version,
+                hello.version,
+                hello.session_id
             ),
             Connection::Retrying { delay_ms, reason, .. } => {
                 format!("{reason}; retrying in {:.1} s", f64::from(*delay_ms) / 1000.0)
@@ -45,13 +48,22 @@ impl Connection {
         }
     }
 
-    /// The state after a text frame arrives; frames other than `hello` leave it unchanged.
-    pub fn on_frame(&self, text: &str) -> Connection {
-        match Message::from_json(text) {
-            Ok(Message::Hello(hello)) => Connection::Open(hello),
+    /// The state after a decoded frame; frames other than `hello` (or a version error) leave it as is.
+    pub fn after(&self, decoded: &Result<Message, DecodeError>) -> Connection {
+        match decoded {
+            Ok(Message::Hello(hello)) => Connection::Open(hello.clone()),
             Err(error @ DecodeError::Version { .. }) => Connection::Incompatible(error.to_string()),
-            Err(DecodeError::Json(_)) => self.clone(),
+            Ok(_) | Err(DecodeError::Json(_)) => self.clone(),
         }
+    }
+}
+
+/// How the page names where samples come from.
+pub fn source_label(source: Source) -> &'static str {
+    match source {
+        Source::Serial => "live sensors",
+        Source::Simulator => "SIMULATED sensors",
+        Source::Replay => "REPLAYED recording",
     }
 }
 
@@ -79,14 +91,15 @@ mod tests {
     #[test]
     fn hello_opens_and_wrong_version_is_incompatible() {
         let connecting = Connection::Connecting { attempt: 1 };
+        let on = |text: &str| connecting.after(&Message::from_json(text));
         let hello = format!(
-            r#"{{"type":"hello","version":{PROTOCOL_VERSION},"session_id":"ab","bridge_version":"0.1.0","sensors":[]}}"#
+            r#"{{"type":"hello","version":{PROTOCOL_VERSION},"session_id":"ab","bridge_version":"0.1.0","source":"simulator","sensors":[]}}"#
         );
-        assert_eq!(connecting.on_frame(&hello).label(), "connected");
+        assert_eq!(on(&hello).label(), "connected");
         let newer = hello.replace(&format!("\"version\":{PROTOCOL_VERSION}"), "\"version\":7");
-        let state = connecting.on_frame(&newer);
+        let state = on(&newer);
         assert_eq!(state.label(), "incompatible");
         assert!(state.describe().contains("version 7"), "{}", state.describe());
-        assert_eq!(connecting.on_frame("garbage"), connecting);
+        assert_eq!(on("garbage"), connecting);
     }
 }

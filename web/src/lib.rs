@@ -1,14 +1,18 @@
 //! cobotsense-web: the page a user opens. Leptos CSR app, compiled to wasm32.
 //!
-//! `connection` holds the bridge link as plain state (native-testable); the UI and browser glue only
-//! exist on wasm32.
+//! `connection`, `live` and `plot` are plain state and maths (native-testable); the UI and browser glue
+//! only exist on wasm32.
 
 pub mod connection;
+pub mod live;
+pub mod plot;
 
 #[cfg(target_arch = "wasm32")]
 mod app;
 #[cfg(target_arch = "wasm32")]
 mod bridge_socket;
+#[cfg(target_arch = "wasm32")]
+mod panels;
 #[cfg(target_arch = "wasm32")]
 mod test_hook;
 

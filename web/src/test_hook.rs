@@ -1,30 +1,50 @@
 //! `window.cobotsense.state()`: the app's live state as a plain JS object, for end-to-end tests.
 
-use leptos::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
+use crate::bridge_socket::Live;
 use crate::connection::Connection;
+use leptos::prelude::*;
 
 /// The state as JSON; the shape is fixed by INTERFACES.md and grows with each feature.
-pub fn snapshot(connection: &Connection) -> serde_json::Value {
+pub fn snapshot(live: &Live) -> serde_json::Value {
+    let connection = live.connection.get_untracked();
+    let sonar = live.sonar.get_untracked();
+    let tof = live.tof.get_untracked();
     serde_json::json!({
         "bridge": {
             "state": connection.label(),
             "detail": connection.describe(),
-            "session_id": match connection {
+            "session_id": match &connection {
                 Connection::Open(hello) => Some(hello.session_id.clone()),
                 _ => None,
             },
+            "source": match &connection {
+                Connection::Open(hello) => serde_json::to_value(hello.source).ok(),
+                _ => None,
+            },
+        },
+        "sonar": {
+            "samples": sonar.samples,
+            "no_echo": sonar.no_echo,
+            "rate_hz": sonar.rate.hz(),
+            "latest": sonar.latest,
+        },
+        "tof": {
+            "samples": tof.samples,
+            "invalid": tof.invalid,
+            "rate_hz": tof.rate.hz(),
+            "latest": tof.latest,
         },
     })
 }
 
 /// Installs `window.cobotsense = { state() }`.
-pub fn install(connection: RwSignal<Connection>) -> Result<(), JsValue> {
+pub fn install(live: Live) -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
     let state = Closure::<dyn Fn() -> JsValue>::new(move || {
-        let json = snapshot(&connection.get_untracked()).to_string();
+        let json = snapshot(&live).to_string();
         js_sys::JSON::parse(&json).unwrap_or(JsValue::NULL)
     });
     let hook = js_sys::Object::new();

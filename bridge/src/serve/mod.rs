@@ -1,4 +1,5 @@
-//! The bridge's server: the built web app as static files and the `/ws` WebSocket, on one port.
+//! The bridge's server: the built web app as static files and the `/ws` WebSocket, on one port, fed by
+//! the sample sources (for now the simulator).
 
 mod origin;
 mod ws;
@@ -8,15 +9,26 @@ use std::sync::Arc;
 use anyhow::{Context, Result, bail};
 use axum::Router;
 use axum::routing::get;
+use cobotsense_core::protocol::{Hello, PROTOCOL_VERSION, Source, Stream};
+use cobotsense_core::sim::{Scenario, SimConfig, Simulator};
+use tokio::sync::mpsc;
 use tower_http::services::{ServeDir, ServeFile};
 
 use crate::cli::BridgeArgs;
+use crate::config::SensorConfig;
+use crate::hub::Hub;
+use crate::ingest::Ingest;
 use origin::OriginPolicy;
 
 /// What every connection handler shares.
 pub struct ServerState {
     pub origins: OriginPolicy,
-    pub session_id: String,
+    pub hello: Hello,
+    pub hub: Arc<Hub>,
+    /// Scenario switches for the simulator; `None` when not simulating.
+    pub simulator_control: Option<mpsc::Sender<Scenario>>,
+    /// Said to each page right after hello.
+    pub greeting: String,
 }
 
 pub fn run(args: BridgeArgs) -> Result<()> {
@@ -34,6 +46,15 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             index.display()
         );
     }
+    let sensors = SensorConfig::from_args(&args.sensors)?;
+    let sim_config = SimConfig {
+        seed: args.seed,
+        dwell: args.dwell,
+        speed_mm_s: args.speed_mm_s,
+        sonar_scenario: args.scenario.unwrap_or(Scenario::Static),
+        tof_scenario: args.scenario.unwrap_or(Scenario::Triangle),
+        ..SimConfig::default()
+    };
     let session_id = session_id()?;
     let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
     runtime.block_on(async move {
@@ -42,9 +63,37 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             .with_context(|| format!("cannot listen on {}", args.listen))?;
         // The bound address, not the requested one: with port 0 the OS picks the port.
         let address = listener.local_addr()?;
+        if !address.ip().is_loopback() {
+            tracing::warn!(%address, "listening beyond loopback: anyone who can reach this address can read the sensors");
+        }
+        let hub = Arc::new(Hub::new(Source::Simulator));
+        let (control_sender, control) = mpsc::channel(8);
+        let greeting = format!(
+            "simulated sensors: HC-SR04 pair {} ({}), TOF board {} (seed {})",
+            sim_config.sonar_scenario.name(),
+            match sensors.sonar.mode {
+                cobotsense_core::ultrasonic::sonar::Mode::Monostatic => "monostatic",
+                cobotsense_core::ultrasonic::sonar::Mode::Bistatic => "bistatic",
+            },
+            sim_config.tof_scenario.name(),
+            sim_config.seed
+        );
+        let simulator = Simulator::new(sim_config, sensors.sonar, sensors.tof.clone());
+        let ingest = Ingest::new("simulator".into(), sensors.pipeline(), hub.clone());
+        tokio::spawn(crate::simulate::run(hub.clone(), simulator, ingest, control));
+
         let state = Arc::new(ServerState {
             origins: OriginPolicy::new(address, &args.allow_origins)?,
-            session_id,
+            hello: Hello {
+                version: PROTOCOL_VERSION,
+                session_id,
+                bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
+                source: Source::Simulator,
+                sensors: vec![Stream::Hcsr04, Stream::Tof],
+            },
+            hub,
+            simulator_control: Some(control_sender),
+            greeting,
         });
         let app = Router::new()
             .route("/ws", get(ws::upgrade))

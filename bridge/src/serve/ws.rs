@@ -1,14 +1,19 @@
-//! One `/ws` connection: origin check, then `hello`, then the sample stream.
+//! One `/ws` connection: origin check, `hello`, a status line, then the sample stream; control
+//! messages from the page; keep-alive pings; a slow page loses its oldest samples and is told.
 
 use std::sync::Arc;
+use std::time::Duration;
 
 use axum::extract::State;
 use axum::extract::ws::{Message as WsMessage, WebSocket, WebSocketUpgrade};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use cobotsense_core::protocol::{Hello, Message, PROTOCOL_VERSION};
+use cobotsense_core::protocol::{Level, Message};
+use tokio::sync::broadcast::error::RecvError;
 
 use super::ServerState;
+
+const PING_EVERY: Duration = Duration::from_secs(15);
 
 pub async fn upgrade(
     State(state): State<Arc<ServerState>>,
@@ -27,24 +32,83 @@ pub async fn upgrade(
     ws.on_upgrade(move |socket| serve(socket, state))
 }
 
-async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
-    let hello = Message::Hello(Hello {
-        version: PROTOCOL_VERSION,
-        session_id: state.session_id.clone(),
-        bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
-        sensors: Vec::new(),
-    });
-    if socket
-        .send(WsMessage::Text(hello.to_json().into()))
+async fn send(socket: &mut WebSocket, message: &Message) -> bool {
+    socket
+        .send(WsMessage::Text(message.to_json().into()))
         .await
-        .is_err()
-    {
+        .is_ok()
+}
+
+async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
+    let mut samples = state.hub.subscribe();
+    let greeting = state
+        .hub
+        .status(Level::Info, state.greeting.clone(), None, None, 0);
+    if !send(&mut socket, &Message::Hello(state.hello.clone())).await || !send(&mut socket, &greeting).await {
         return;
     }
-    // Until sensors stream, the connection only has to notice when the page goes away.
-    while let Some(Ok(frame)) = socket.recv().await {
-        if matches!(frame, WsMessage::Close(_)) {
-            break;
+    let mut dropped = 0u64;
+    let mut ping = tokio::time::interval(PING_EVERY);
+    ping.tick().await;
+    loop {
+        tokio::select! {
+            sample = samples.recv() => match sample {
+                Ok(text) => {
+                    if socket.send(WsMessage::Text(text.as_ref().into())).await.is_err() {
+                        break;
+                    }
+                }
+                Err(RecvError::Lagged(lost)) => {
+                    dropped += lost;
+                    let warning = state.hub.status(
+                        Level::Warning,
+                        format!("this page reads too slowly: {lost} samples dropped ({dropped} in all)"),
+                        None, None, dropped,
+                    );
+                    if !send(&mut socket, &warning).await {
+                        break;
+                    }
+                }
+                Err(RecvError::Closed) => break,
+            },
+            frame = socket.recv() => match frame {
+                Some(Ok(WsMessage::Text(text))) => {
+                    if let Some(reply) = control(&state, &text).await && !send(&mut socket, &reply).await {
+                        break;
+                    }
+                }
+                Some(Ok(WsMessage::Close(_))) | None | Some(Err(_)) => break,
+                Some(Ok(_)) => {}
+            },
+            _ = ping.tick() => {
+                if socket.send(WsMessage::Ping(Vec::new().into())).await.is_err() {
+                    break;
+                }
+            }
         }
+    }
+}
+
+/// Handles a page -> bridge text frame; the reply for the page, if any.
+async fn control(state: &ServerState, text: &str) -> Option<Message> {
+    let error = |message: String| Some(state.hub.status(Level::Error, message, None, None, 0));
+    match Message::from_json(text) {
+        Ok(Message::Control(control)) => match &state.simulator_control {
+            Some(sender) => {
+                if sender.send(control.scenario).await.is_err() {
+                    return error("the simulator has stopped".into());
+                }
+                Some(state.hub.status(
+                    Level::Info,
+                    format!("simulator scenario: {}", control.scenario.name()),
+                    None,
+                    None,
+                    0,
+                ))
+            }
+            None => error("scenario control needs the bridge in --simulate mode".into()),
+        },
+        Ok(_) => error("the bridge only accepts control messages from pages".into()),
+        Err(problem) => error(format!("not a control message: {problem}")),
     }
 }

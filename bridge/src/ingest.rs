@@ -1,0 +1,71 @@
+//! One byte source (serial port, simulator, replay) -> framed lines -> parsed readings -> samples.
+//! Bad lines are counted and reported (at most once a second per source), never forwarded.
+
+use std::sync::Arc;
+
+use cobotsense_core::pipeline::Pipeline;
+use cobotsense_core::protocol::{Level, Message};
+use cobotsense_core::serial::{LineFramer, parse_line};
+
+use crate::hub::Hub;
+
+/// Minimum time between two bad-line reports from one source.
+const REPORT_EVERY_NS: u64 = 1_000_000_000;
+
+pub struct Ingest {
+    name: String,
+    framer: LineFramer,
+    pipeline: Pipeline,
+    hub: Arc<Hub>,
+    last_report_ns: Option<u64>,
+}
+
+impl Ingest {
+    pub fn new(name: String, pipeline: Pipeline, hub: Arc<Hub>) -> Self {
+        Self {
+            name,
+            framer: LineFramer::new(),
+            pipeline,
+            hub,
+            last_report_ns: None,
+        }
+    }
+
+    /// Feeds bytes received at `t_ns`; `emit` gets one sample per complete good line.
+    pub fn feed(&mut self, bytes: &[u8], t_ns: u64, mut emit: impl FnMut(Message)) {
+        let mut problems = Vec::new();
+        let (pipeline, hub) = (&mut self.pipeline, &self.hub);
+        self.framer.push(bytes, |framed| {
+            let parsed = framed
+                .map_err(|error| error.to_string())
+                .and_then(|line| parse_line(line).map_err(|e| e.to_string()));
+            hub.count_line(parsed.is_ok());
+            match parsed {
+                Ok(line) => emit(pipeline.sample(&line, t_ns)),
+                Err(problem) => problems.push(problem),
+            }
+        });
+        if let Some(problem) = problems.last() {
+            self.report(t_ns, problem);
+        }
+    }
+
+    fn report(&mut self, t_ns: u64, problem: &str) {
+        if self
+            .last_report_ns
+            .is_some_and(|last| t_ns.saturating_sub(last) < REPORT_EVERY_NS)
+        {
+            return;
+        }
+        self.last_report_ns = Some(t_ns);
+        tracing::warn!(source = %self.name, problem, "bad serial line");
+        let status = self.hub.status(
+            Level::Warning,
+            format!("{}: bad line: {problem}", self.name),
+            None,
+            Some(self.name.clone()),
+            0,
+        );
+        self.hub.publish(&status);
+    }
+}

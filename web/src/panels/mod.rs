@@ -1,0 +1,4 @@
+//! The live sensor panels.
+
+pub mod sonar;
+pub mod tof;

@@ -1,0 +1,75 @@
+//! HC-SR04 pair panel: d1, d2, D ± ΔD, a top-down view of the pair with its 15° beams and the object,
+//! and distance over time (seed 000 Fig. 4).
+
+use leptos::prelude::*;
+
+use crate::live::SonarView;
+use crate::plot::{PLOT_H, PLOT_W, axis, fixed, polyline};
+
+/// Top-down view: metres to SVG units (2 m deep, ±1 m wide).
+const VIEW_SCALE: f64 = 100.0;
+
+#[component]
+pub fn SonarPanel(sonar: RwSignal<SonarView>) -> impl IntoView {
+    let latest = move || sonar.with(|view| view.latest.clone());
+    let value = move |pick: fn(&cobotsense_core::protocol::Hcsr04Sample) -> Option<f64>, digits| {
+        move || fixed(latest().as_ref().and_then(pick), digits)
+    };
+    let object = move || {
+        latest()
+            .and_then(|s| Some((s.x_m?, s.y_m?)))
+            .map(|(x, y)| (100.0 + x * VIEW_SCALE, 200.0 - y * VIEW_SCALE))
+    };
+    let beam = |sensor_x: f64| {
+        let reach = 2.0 * VIEW_SCALE;
+        let spread = reach * 15f64.to_radians().tan();
+        let x = 100.0 + sensor_x * VIEW_SCALE;
+        format!(
+            "{x},200 {},{} {},{}",
+            x - spread,
+            200.0 - reach,
+            x + spread,
+            200.0 - reach
+        )
+    };
+    view! {
+        <div class="readout">
+            <div class="big" data-field="D">
+                {value(|s| s.distance_m, 3)} " m "
+                <span class="pm">"± " {value(|s| s.distance_err_m.map(|e| e * 1000.0), 1)} " mm"</span>
+            </div>
+            <table class="values">
+                <tr><th>"d1"</th><td>{value(|s| s.d1_m, 3)} " m"</td><th>"d2"</th><td>{value(|s| s.d2_m, 3)} " m"</td></tr>
+                <tr><th>"x"</th><td>{value(|s| s.x_m, 3)} " m"</td><th>"y"</th><td>{value(|s| s.y_m, 3)} " m"</td></tr>
+                <tr>
+                    <th>"rate"</th><td>{move || format!("{:.1} Hz", sonar.with(|v| v.rate.hz()))}</td>
+                    <th>"no echo"</th><td>{move || sonar.with(|v| format!("{} of {}", v.no_echo, v.samples))}</td>
+                </tr>
+            </table>
+            <p class="flag" class:bad=move || latest().is_some_and(|s| !s.valid)>
+                {move || match latest() {
+                    None => "waiting for samples".to_owned(),
+                    Some(s) if s.valid && s.in_beam => "valid".to_owned(),
+                    Some(s) if s.valid => "valid, but outside a beam".to_owned(),
+                    Some(s) => s.problem.unwrap_or_else(|| "invalid".into()),
+                }}
+            </p>
+        </div>
+        <div class="plots">
+            <svg class="topdown" viewBox="0 0 200 210" role="img" aria-label="top-down view of the sonar pair">
+                <polygon class="beam" points=beam(-0.1) />
+                <polygon class="beam" points=beam(0.1) />
+                <circle class="sensor" cx="90" cy="200" r="3" />
+                <circle class="sensor" cx="110" cy="200" r="3" />
+                {move || object().map(|(x, y)| view! { <circle class="object" cx=x cy=y r="4" /> })}
+            </svg>
+            <svg class="timeplot" viewBox=format!("0 0 {PLOT_W} {PLOT_H}") preserveAspectRatio="none"
+                role="img" aria-label="distance over the last 10 s">
+                <polyline class="trace" points=move || sonar.with(|v| {
+                    let (lo, hi) = axis(&v.distance_m, 0.05);
+                    polyline(&v.distance_m, lo, hi)
+                }) />
+            </svg>
+        </div>
+    }
+}
