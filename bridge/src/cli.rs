@@ -21,6 +21,12 @@ pub struct Cli {
 pub enum Command {
     /// Serve the web app and stream sensor samples to browsers over WebSocket (`/ws`).
     Bridge(BridgeArgs),
+    /// HC-SR04 pair samples from a serial log -> CSV (positions, D, ΔD).
+    Sonar(crate::offline::sonar::SonarArgs),
+    /// TOF board samples from a serial log -> CSV (poses).
+    Pose(crate::offline::pose::PoseArgs),
+    /// Run one of the seeds' experiments on the simulator -> CSV + SVG plot.
+    Experiment(crate::offline::experiment::ExperimentArgs),
 }
 
 /// How the HC-SR04 pair is wired.

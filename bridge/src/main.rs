@@ -4,6 +4,7 @@ mod cli;
 mod config;
 mod hub;
 mod ingest;
+mod offline;
 mod serve;
 mod simulate;
 
@@ -21,5 +22,8 @@ fn main() -> Result<()> {
         .init();
     match cli.command {
         cli::Command::Bridge(args) => serve::run(args),
+        cli::Command::Sonar(args) => offline::sonar::run(&args),
+        cli::Command::Pose(args) => offline::pose::run(&args),
+        cli::Command::Experiment(args) => offline::experiment::run(&args),
     }
 }

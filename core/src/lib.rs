@@ -3,6 +3,7 @@
 //! No I/O, no threads, no platform APIs: the same code runs natively (bridge, offline CLI) and in the
 //! browser (wasm32). `ARCHITECTURE.md` maps each feature to its module.
 
+pub mod chart;
 pub mod pipeline;
 pub mod protocol;
 pub mod rng;

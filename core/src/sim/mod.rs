@@ -3,7 +3,7 @@
 //!
 //! Physics: echo times from the true geometry at the speed of sound of a simulated (slowly drifting)
 //! air temperature, which the lines report as a thermometer would; HC-SR04 3 mm range noise, times in
-//! whole µs, no echo outside the 15° beams and on random dropouts, one ping every 60 ms; TOF board at
+//! whole µs, no echo outside the beams (soft edge) and on random dropouts, one ping every 60 ms; TOF board at
 //! 60 Hz with σ = 0.53 mm per distance (seed 003 Fig. 3a) and occasional one-period (25 µs) jumps.
 
 mod scenario;

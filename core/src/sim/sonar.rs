@@ -1,4 +1,5 @@
-//! The simulated HC-SR04 pair: an object moving per scenario, pinged every 60 ms.
+//! The simulated HC-SR04 pair: a point-like object (a pole, an arm) moving per scenario, pinged
+//! every 60 ms.
 
 use super::scenario::{Scenario, sweep_step, triangle};
 use super::{SimConfig, SimLine, Truth, thermometer_c};
@@ -64,12 +65,15 @@ impl SonarBoard {
         }
     }
 
-    /// Whether sensor `k` (1 or 2) sees the object (inside its beam and range).
-    fn sees(&self, x_m: f64, y_m: f64, sensor_x_m: f64, tilt_sign: f64) -> bool {
+    /// Whether a sensor at `sensor_x_m` hears the object: always inside its nominal beam, with a
+    /// chance falling linearly to 0 over the next 10° (the HC-SR04's beam edge is soft), never beyond
+    /// 4 m.
+    fn hears(&self, x_m: f64, y_m: f64, sensor_x_m: f64, tilt_sign: f64, rng: &mut Rng) -> bool {
+        const EDGE_DEG: f64 = 10.0;
         let off_axis = (x_m - sensor_x_m).atan2(y_m) - tilt_sign * self.geometry.axis_tilt_deg.to_radians();
+        let beyond_deg = off_axis.to_degrees().abs() - self.geometry.beam_half_angle_deg;
         let range_m = (x_m - sensor_x_m).hypot(y_m);
-        off_axis.abs() <= self.geometry.beam_half_angle_deg.to_radians()
-            && range_m <= self.geometry.max_range_m
+        range_m <= self.geometry.max_range_m && (beyond_deg <= 0.0 || rng.chance(1.0 - beyond_deg / EDGE_DEG))
     }
 
     pub fn step(&mut self, config: &SimConfig, temp_c: f64, rng: &mut Rng) -> SimLine {
@@ -78,8 +82,8 @@ impl SonarBoard {
         let speed_m_s = speed_of_sound_m_s(temp_c);
         let d1 = (x_m + half).hypot(y_m) + rng.normal() * RANGE_NOISE_M;
         let d2 = (x_m - half).hypot(y_m) + rng.normal() * RANGE_NOISE_M;
-        let heard_1 = self.sees(x_m, y_m, -half, 1.0) && !rng.chance(config.sonar_dropout);
-        let heard_2 = self.sees(x_m, y_m, half, -1.0) && !rng.chance(config.sonar_dropout);
+        let heard_1 = self.hears(x_m, y_m, -half, 1.0, rng) && !rng.chance(config.sonar_dropout);
+        let heard_2 = self.hears(x_m, y_m, half, -1.0, rng) && !rng.chance(config.sonar_dropout);
         let to_us = |path_m: f64| (path_m / speed_m_s * 1e6).round();
         let t1_us = if heard_1 { to_us(2.0 * d1) } else { 0.0 };
         let t2_us = match (self.geometry.mode, heard_2) {

@@ -36,7 +36,8 @@ pub struct SonarGeometry {
     pub mode: Mode,
     /// Distance between the two sensors, L.
     pub baseline_m: f64,
-    /// Each axis tilted from +y toward the midline by this angle (0 = parallel axes).
+    /// Each axis tilted from +y toward the midline by this angle (0 = parallel axes). Default 7.5°:
+    /// the 15° between the two axes (INTERFACES.md's parallel default is `0`).
     pub axis_tilt_deg: f64,
     /// Half-angle of each sensor's beam (HC-SR04 datasheet: 15°).
     pub beam_half_angle_deg: f64,
@@ -50,7 +51,7 @@ impl Default for SonarGeometry {
         Self {
             mode: Mode::Monostatic,
             baseline_m: 0.2,
-            axis_tilt_deg: 0.0,
+            axis_tilt_deg: 7.5,
             beam_half_angle_deg: 15.0,
             min_range_m: 0.02,
             max_range_m: 4.0,

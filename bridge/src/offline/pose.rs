@@ -1,0 +1,69 @@
+//! `cobotsense pose`: TOF board samples from a serial log -> CSV of poses.
+
+use std::path::PathBuf;
+
+use anyhow::{Result, bail};
+use clap::Args;
+use cobotsense_core::serial::Line;
+use cobotsense_core::ultrasonic::tof::{TofSolver, pose};
+
+use super::csv::{CsvWriter, opt};
+use crate::cli::SensorArgs;
+use crate::config::SensorConfig;
+
+#[derive(Debug, Args)]
+pub struct PoseArgs {
+    /// Serial log: one line per line as received (`TOF,seq,t11..t33[,temp_c]`; other lines skipped).
+    #[arg(long)]
+    pub input: PathBuf,
+    /// Output CSV: seq,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,rms_mm,valid.
+    #[arg(long)]
+    pub csv: PathBuf,
+    /// Turn off the one-period (wavelength) jump correction.
+    #[arg(long)]
+    pub no_unwrap: bool,
+    /// Sample rate of the board, Hz: the log has no timestamps, so sample n is at n / rate.
+    #[arg(long, default_value_t = 60.0)]
+    pub rate_hz: f64,
+    #[command(flatten)]
+    pub sensors: SensorArgs,
+}
+
+pub const HEADER: &str = "seq,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,rms_mm,valid";
+
+pub fn run(args: &PoseArgs) -> Result<()> {
+    if !(args.rate_hz.is_finite() && args.rate_hz > 0.0) {
+        bail!("--rate-hz must be positive");
+    }
+    let config = SensorConfig::from_args(&args.sensors)?;
+    let mut solver = TofSolver::new(config.tof, !args.no_unwrap);
+    let mut out = CsvWriter::create(&args.csv, HEADER)?;
+    let mut sample = 0u64;
+    super::log::for_each_line(&args.input, "TOF,", |line| {
+        let Line::Tof {
+            seq,
+            times_us,
+            temp_c,
+        } = line
+        else {
+            return Ok(());
+        };
+        let fix = solver.solve(&times_us, temp_c, sample as f64 / args.rate_hz);
+        sample += 1;
+        let board = fix.emitter_from_receiver;
+        let xyz = board.map(|p| p.translation.vector);
+        let rpy = board.map(|p| pose::roll_pitch_yaw_deg(&p.rotation.to_rotation_matrix()));
+        out.row(&[
+            seq.to_string(),
+            opt(xyz.map(|v| v.x)),
+            opt(xyz.map(|v| v.y)),
+            opt(xyz.map(|v| v.z)),
+            opt(rpy.map(|r| r[0])),
+            opt(rpy.map(|r| r[1])),
+            opt(rpy.map(|r| r[2])),
+            opt(fix.rms_mm),
+            fix.valid().to_string(),
+        ])
+    })?;
+    out.finish()
+}

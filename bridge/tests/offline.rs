@@ -1,0 +1,170 @@
+//! The offline subcommands on real files: `sonar` and `pose` on serial logs, `experiment` outputs.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use cobotsense_core::ultrasonic::sound::speed_of_sound_m_s;
+use cobotsense_core::ultrasonic::tof::TofGeometry;
+use cobotsense_core::ultrasonic::tof::calibrate::distances_at_mm;
+use cobotsense_core::ultrasonic::tof::pose::pose_from_xyz_rpy;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cobotsense-offline-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn cobotsense(args: &[&str]) -> std::process::Output {
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
+
+fn rows(path: &Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+#[test]
+fn sonar_log_to_csv() {
+    let dir = temp_dir("sonar");
+    let log = dir.join("serial.log");
+    // (0, 0.5) at 20 °C: d = 0.509902 m, t = 2·d / 343.2146 m/s = 2971.3 µs; then no echo, junk, plain cm.
+    std::fs::write(
+        &log,
+        "HC,1,2971.3,2971.3\r\nHC,2,0,2971\nhello world\nTOF,1,2,3\n50.9,51.0\nHC,3,-4,1\n",
+    )
+    .unwrap();
+    let csv = dir.join("out.csv");
+    let output = cobotsense(&[
+        "sonar",
+        "--input",
+        log.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("3 other lines skipped, 1 malformed"), "{stderr}");
+    let rows = rows(&csv);
+    assert_eq!(rows[0].join(","), "seq,d1_m,d2_m,x_m,y_m,D_m,dD_m,valid");
+    assert_eq!(rows.len(), 3);
+    let distance: f64 = rows[1][5].parse().unwrap();
+    assert!((distance - 0.5).abs() < 1e-4, "{distance}");
+    assert_eq!(rows[1][7], "true");
+    assert_eq!(&rows[2][3..], ["", "", "", "", "false"]);
+}
+
+#[test]
+fn pose_log_to_csv_with_and_without_jump_correction() {
+    let dir = temp_dir("pose");
+    // Facing boards 400 mm apart at 20 °C: t_ij from the geometry, to 0.01 µs as boards send them;
+    // a one-period jump (25 µs) on pair 22 of sample 30.
+    let layout = TofGeometry::default().layout().unwrap();
+    let truth = pose_from_xyz_rpy([10.0, -5.0, 400.0], [180.0, 0.0, 0.0]);
+    let speed_mm_us = speed_of_sound_m_s(20.0) / 1000.0;
+    let times = distances_at_mm(&layout, &truth).map(|l| l / speed_mm_us);
+    let mut lines = Vec::new();
+    for seq in 0..60 {
+        let mut t = times;
+        if seq == 30 {
+            t[4] += 25.0;
+        }
+        let fields: Vec<String> = t.iter().map(|v| format!("{v:.2}")).collect();
+        lines.push(format!("TOF,{seq},{},20.0", fields.join(",")));
+        lines.push(format!("HC,{seq},2971,2971"));
+    }
+    let log = dir.join("serial.log");
+    std::fs::write(&log, lines.join("\n")).unwrap();
+    let csv = dir.join("pose.csv");
+    cobotsense(&[
+        "pose",
+        "--input",
+        log.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let corrected = rows(&csv);
+    assert_eq!(
+        corrected[0].join(","),
+        "seq,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,rms_mm,valid"
+    );
+    assert_eq!(corrected.len(), 61);
+    let error_mm = |row: &Vec<String>| {
+        let xyz: Vec<f64> = row[1..4].iter().map(|v| v.parse().unwrap()).collect();
+        ((xyz[0] - 10.0).powi(2) + (xyz[1] + 5.0).powi(2) + (xyz[2] - 400.0).powi(2)).sqrt()
+    };
+    assert!(
+        corrected[1..]
+            .iter()
+            .all(|r| r[8] == "true" && error_mm(r) < 0.05),
+        "jump not corrected"
+    );
+
+    let raw = dir.join("raw.csv");
+    cobotsense(&[
+        "pose",
+        "--input",
+        log.to_str().unwrap(),
+        "--csv",
+        raw.to_str().unwrap(),
+        "--no-unwrap",
+    ]);
+    let raw = rows(&raw);
+    let disturbed = raw[31][8] == "false" || error_mm(&raw[31]) > 2.0;
+    assert!(disturbed, "without correction the jump must show: {:?}", raw[31]);
+}
+
+#[test]
+fn experiments_write_csv_svg_and_summary() {
+    let dir = temp_dir("experiments");
+    for name in ["sonar-accuracy", "sonar-step", "tof-static-noise", "tof-sawtooth"] {
+        let output = cobotsense(&["experiment", name, "--out", dir.to_str().unwrap()]);
+        let stdout = String::from_utf8_lossy(&output.stdout);
+        assert!(stdout.starts_with(name), "{stdout}");
+        let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.starts_with("<svg") && !svg.contains("NaN"));
+        assert!(rows(&dir.join(format!("{name}.csv"))).len() > 5);
+    }
+    let accuracy = rows(&dir.join("sonar-accuracy.csv"));
+    for row in accuracy.iter().skip(1).filter(|r| !r[2].is_empty()) {
+        let (truth, mean, error): (f64, f64, f64) = (
+            row[0].parse().unwrap(),
+            row[2].parse().unwrap(),
+            row[4].parse().unwrap(),
+        );
+        assert!((mean - truth).abs() < 3.0 * error, "{row:?}");
+    }
+}
+
+#[test]
+fn bad_arguments_are_clear_errors() {
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args(["sonar", "--input", "/nonexistent.log", "--csv", "/tmp/x.csv"])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("cannot open /nonexistent.log"));
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args([
+            "pose",
+            "--input",
+            "/dev/null",
+            "--csv",
+            "/tmp/x.csv",
+            "--baseline-m=-1",
+        ])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--baseline-m must be a positive"));
+}
