@@ -109,13 +109,56 @@ fn mean_std(values: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
+/// Seed 000 exp. 1's table and plot series, built step by step.
+struct Accuracy {
+    out: CsvWriter,
+    measured: Vec<(f64, f64, f64)>,
+    seed_eq3: Vec<(f64, f64, f64)>,
+    ideal: Vec<(f64, f64, f64)>,
+    unseen: Vec<String>,
+    worst_error_m: f64,
+}
+
+impl Accuracy {
+    /// Closes the step at `true_m` with its valid samples (D, ΔD, seed eq. 3 D).
+    fn step(&mut self, true_m: f64, samples: &[(f64, f64, f64)]) -> Result<()> {
+        let n = samples.len().max(1) as f64;
+        let (mean, std) = mean_std(&samples.iter().map(|s| s.0).collect::<Vec<_>>());
+        let error = samples.iter().map(|s| s.1).sum::<f64>() / n;
+        let eq3 = samples.iter().map(|s| s.2).sum::<f64>() / n;
+        let has = !samples.is_empty();
+        self.out.row(&[
+            true_m.to_string(),
+            samples.len().to_string(),
+            opt(has.then_some(mean)),
+            opt((samples.len() > 1).then_some(std)),
+            opt(has.then_some(error)),
+            opt(has.then_some(eq3)),
+        ])?;
+        if has {
+            self.measured.push((true_m, mean, error));
+            self.seed_eq3.push((true_m, eq3, 0.0));
+            self.worst_error_m = self.worst_error_m.max((mean - true_m).abs());
+        } else {
+            self.unseen.push(format!("{true_m:.1}"));
+        }
+        self.ideal.push((true_m, true_m, 0.0));
+        Ok(())
+    }
+}
+
 fn sonar_accuracy(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
-    let mut out = CsvWriter::create(csv, "true_m,n,mean_m,std_m,dD_m,seed_eq3_mean_m")?;
-    let (mut measured, mut seed_eq3, mut ideal) = (Vec::new(), Vec::new(), Vec::new());
-    let mut worst_error_m = 0.0f64;
-    let mut step: Vec<(f64, f64, f64)> = Vec::new();
-    let mut current_true = None;
+    let mut table = Accuracy {
+        out: CsvWriter::create(csv, "true_m,n,mean_m,std_m,dD_m,seed_eq3_mean_m")?,
+        measured: Vec::new(),
+        seed_eq3: Vec::new(),
+        ideal: Vec::new(),
+        unseen: Vec::new(),
+        worst_error_m: 0.0,
+    };
     let theta = 15f64.to_radians();
+    let mut step = Vec::new();
+    let mut current_true: Option<f64> = None;
     // 10 steps x 10 pings; interleaved TOF lines are skipped.
     let mut pings = 0;
     while pings < 100 {
@@ -124,16 +167,8 @@ fn sonar_accuracy(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
             continue;
         };
         pings += 1;
-        if current_true.is_some_and(|t: f64| (t - truth.distance_m).abs() > 1e-9) {
-            flush_step(
-                &mut out,
-                current_true,
-                &step,
-                &mut measured,
-                &mut seed_eq3,
-                &mut ideal,
-                &mut worst_error_m,
-            )?;
+        if let Some(previous) = current_true.filter(|t| (t - truth.distance_m).abs() > 1e-9) {
+            table.step(previous, &step)?;
             step.clear();
         }
         current_true = Some(truth.distance_m);
@@ -147,16 +182,26 @@ fn sonar_accuracy(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
             step.push((d, e, seed_000::distance_eq3_m(d1, d2, theta)));
         }
     }
-    flush_step(
-        &mut out,
-        current_true,
-        &step,
-        &mut measured,
-        &mut seed_eq3,
-        &mut ideal,
-        &mut worst_error_m,
-    )?;
+    if let Some(last) = current_true {
+        table.step(last, &step)?;
+    }
+    let Accuracy {
+        out,
+        measured,
+        seed_eq3,
+        ideal,
+        unseen,
+        worst_error_m,
+    } = table;
     out.finish()?;
+    let unseen = if unseen.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; no valid pair at {} m (the point-like object is outside the beams there)",
+            unseen.join(", ")
+        )
+    };
     let chart = Chart {
         title: "Seed 000 exp. 1: HC-SR04 pair, 10 measurements per distance (simulated)".into(),
         x_label: "true distance D (m)".into(),
@@ -179,66 +224,11 @@ fn sonar_accuracy(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
             },
         ],
     };
-    let unseen: Vec<String> = chart_unseen(&chart);
-    let unseen = if unseen.is_empty() {
-        String::new()
-    } else {
-        format!(
-            "; no valid pair at {} m (the point-like object is outside the beams there)",
-            unseen.join(", ")
-        )
-    };
-    Ok((
-        chart,
-        format!(
-            "sonar-accuracy: worst |mean - true| = {:.1} mm over the seen distances{unseen}",
-            worst_error_m * 1000.0
-        ),
-    ))
-}
-
-/// True distances (the ideal series) with no measured point.
-fn chart_unseen(chart: &Chart) -> Vec<String> {
-    let measured: Vec<f64> = chart.series[0].points.iter().map(|p| p.0).collect();
-    chart.series[1]
-        .points
-        .iter()
-        .filter(|p| !measured.iter().any(|m| (m - p.0).abs() < 1e-9))
-        .map(|p| format!("{:.1}", p.0))
-        .collect()
-}
-
-#[allow(clippy::too_many_arguments)]
-fn flush_step(
-    out: &mut CsvWriter,
-    true_m: Option<f64>,
-    step: &[(f64, f64, f64)],
-    measured: &mut Vec<(f64, f64, f64)>,
-    seed_eq3: &mut Vec<(f64, f64, f64)>,
-    ideal: &mut Vec<(f64, f64, f64)>,
-    worst_error_m: &mut f64,
-) -> Result<()> {
-    let Some(true_m) = true_m else { return Ok(()) };
-    let distances: Vec<f64> = step.iter().map(|s| s.0).collect();
-    let (mean, std) = mean_std(&distances);
-    let error = step.iter().map(|s| s.1).sum::<f64>() / step.len().max(1) as f64;
-    let eq3 = step.iter().map(|s| s.2).sum::<f64>() / step.len().max(1) as f64;
-    let has = !step.is_empty();
-    out.row(&[
-        true_m.to_string(),
-        step.len().to_string(),
-        opt(has.then_some(mean)),
-        opt((step.len() > 1).then_some(std)),
-        opt(has.then_some(error)),
-        opt(has.then_some(eq3)),
-    ])?;
-    if has {
-        measured.push((true_m, mean, error));
-        seed_eq3.push((true_m, eq3, 0.0));
-        *worst_error_m = worst_error_m.max((mean - true_m).abs());
-    }
-    ideal.push((true_m, true_m, 0.0));
-    Ok(())
+    let summary = format!(
+        "sonar-accuracy: worst |mean - true| = {:.1} mm over the seen distances{unseen}",
+        worst_error_m * 1000.0
+    );
+    Ok((chart, summary))
 }
 
 fn sonar_step(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
@@ -302,7 +292,10 @@ fn sonar_step(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
     ))
 }
 
-fn tof_samples(run: &mut Run, duration_s: f64) -> Result<Vec<(f64, [f64; 3], [f64; 3])>> {
+/// One valid TOF sample: time, measured and true position (mm).
+struct TofPoint(f64, [f64; 3], [f64; 3]);
+
+fn tof_samples(run: &mut Run, duration_s: f64) -> Result<Vec<TofPoint>> {
     let mut samples = Vec::new();
     loop {
         let (at_ns, truth, message) = run.next()?;
@@ -313,7 +306,7 @@ fn tof_samples(run: &mut Run, duration_s: f64) -> Result<Vec<(f64, [f64; 3], [f6
         if let (Truth::Tof(truth), Message::Tof(sample)) = (truth, message)
             && let (true, Some(xyz)) = (sample.valid, sample.xyz_mm)
         {
-            samples.push((t_s, xyz, truth.xyz_mm));
+            samples.push(TofPoint(t_s, xyz, truth.xyz_mm));
         }
     }
 }
@@ -321,7 +314,7 @@ fn tof_samples(run: &mut Run, duration_s: f64) -> Result<Vec<(f64, [f64; 3], [f6
 fn tof_static_noise(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
     let samples = tof_samples(run, 10.0)?;
     let mut out = CsvWriter::create(csv, "t_s,x_mm,y_mm,z_mm")?;
-    for (t_s, xyz, _) in &samples {
+    for TofPoint(t_s, xyz, _) in &samples {
         out.row(&[
             t_s.to_string(),
             xyz[0].to_string(),
@@ -368,7 +361,7 @@ fn tof_static_noise(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
 fn tof_sawtooth(run: &mut Run, csv: &Path) -> Result<(Chart, String)> {
     let samples = tof_samples(run, 12.0)?;
     let mut out = CsvWriter::create(csv, "t_s,z_mm,true_z_mm")?;
-    for (t_s, xyz, truth) in &samples {
+    for TofPoint(t_s, xyz, truth) in &samples {
         out.row(&[t_s.to_string(), xyz[2].to_string(), truth[2].to_string()])?;
     }
     out.finish()?;
