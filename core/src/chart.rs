@@ -47,6 +47,17 @@ fn tick_step(span: f64) -> f64 {
         .unwrap_or(10.0 * power)
 }
 
+/// A tick value with as many decimals as the step needs ("0.6", not "0.6000000000000001" or "-0").
+fn tick_label(value: f64, step: f64) -> String {
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let text = format!("{value:.decimals$}");
+    if text.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        text.trim_start_matches('-').to_owned()
+    } else {
+        text
+    }
+}
+
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -108,12 +119,7 @@ impl Chart {
             let step = tick_step(hi - lo);
             let mut tick = (lo / step).ceil() * step;
             while tick <= hi {
-                let label = format!("{}", (tick / step).round() * step);
-                let label = if label.len() > 8 {
-                    format!("{tick:.3}")
-                } else {
-                    label
-                };
+                let label = tick_label(tick, step);
                 if axis == 0 {
                     let x = px(tick);
                     let _ = write!(
@@ -159,6 +165,13 @@ impl Chart {
             r#"<text transform="translate(16 {:.1}) rotate(-90)" text-anchor="middle">{}</text>"#,
             TOP + plot_h / 2.0,
             escape(&self.y_label)
+        );
+        let legend_h = 16.0 * self.series.len() as f64 + 6.0;
+        let _ = write!(
+            svg,
+            r#"<rect x="{:.1}" y="{:.1}" width="260" height="{legend_h:.1}" fill="white" fill-opacity="0.85"/>"#,
+            LEFT + 4.0,
+            TOP + 3.0
         );
         for (index, series) in self.series.iter().enumerate() {
             let colour = COLOURS[index % COLOURS.len()];
@@ -225,6 +238,10 @@ mod tests {
         assert_eq!(tick_step(1.0), 0.2);
         assert_eq!(tick_step(90.0), 20.0);
         assert_eq!(tick_step(0.03), 0.005);
+        assert_eq!(tick_label(0.6000000000000001, 0.2), "0.6");
+        assert_eq!(tick_label(-1e-17, 0.2), "0.0");
+        assert_eq!(tick_label(40.0, 20.0), "40");
+        assert_eq!(tick_label(0.015, 0.005), "0.015");
     }
 
     #[test]

@@ -138,6 +138,25 @@ mod tests {
     use crate::serial::parse_line;
     use crate::ultrasonic::tof::TofGeometry;
 
+    /// The JSON with every number rounded to 1e-6: the snapshot pins the wire format and values to a
+    /// micrometre, not the last bits of the solver's floating point.
+    fn rounded(json: &str) -> String {
+        fn round(value: &mut serde_json::Value) {
+            match value {
+                serde_json::Value::Number(n) if n.is_f64() => {
+                    let x = n.as_f64().unwrap_or_default();
+                    *value = serde_json::json!((x * 1e6).round() / 1e6 + 0.0);
+                }
+                serde_json::Value::Array(items) => items.iter_mut().for_each(round),
+                serde_json::Value::Object(fields) => fields.values_mut().for_each(round),
+                _ => {}
+            }
+        }
+        let mut value: serde_json::Value = serde_json::from_str(json).unwrap();
+        round(&mut value);
+        value.to_string()
+    }
+
     fn json_for(line: &str) -> String {
         let mut pipeline = Pipeline::new(
             SonarGeometry::default(),
@@ -152,7 +171,7 @@ mod tests {
 
     #[test]
     fn hcsr04_wire_format_is_pinned() {
-        insta::assert_snapshot!(json_for("HC,42,2972,2972,21.5"));
+        insta::assert_snapshot!(rounded(&json_for("HC,42,2972,2972,21.5")));
     }
 
     #[test]
@@ -187,7 +206,7 @@ mod tests {
             .map(|l| format!("{:.2}", l / speed_mm_us));
         let json = json_for(&format!("TOF,7,{},20.0", times.join(",")));
         assert!(json.contains(r#""valid":true"#), "{json}");
-        insta::assert_snapshot!(json);
+        insta::assert_snapshot!(rounded(&json));
     }
 
     #[test]

@@ -46,13 +46,6 @@ pub enum LineError {
     },
 }
 
-impl Line {
-    /// The stream this reading belongs to.
-    pub fn is_tof(&self) -> bool {
-        matches!(self, Line::Tof { .. })
-    }
-}
-
 fn field_error(index: usize, text: &str, reason: &'static str) -> LineError {
     LineError::Field {
         index,

@@ -1,8 +1,13 @@
-//! Least-squares refinement of `emitter_from_receiver` over all nine distances: Levenberg-Marquardt on
-//! SE(3) (left perturbation R <- exp(ω)·R, t <- t + δ), analytic Jacobian, and the pose covariance.
+//! Least-squares refinement of `emitter_from_receiver` over all nine distances: damped Newton on SE(3)
+//! (left perturbation R <- exp(ω)·R, t <- t + δ), analytic Jacobian and Hessian, and the pose covariance.
 //! Works for any layout, equilateral or not.
+//!
+//! Why Newton and not Gauss-Newton: a 48 mm board seen from 400 mm leaves the sideways shift and the
+//! tilt nearly interchangeable, so JᵀJ is ill-conditioned and Gauss-Newton's neglected Σ r·∇²r term
+//! (residuals of ~0.5 mm) makes it converge only linearly (ratio ~0.2 per iteration, 7-19 iterations).
+//! With the exact Hessian it converges quadratically in 3-4.
 
-use nalgebra::{Isometry3, Matrix6, Rotation3, SMatrix, SVector, Translation3, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3, Matrix6, Rotation3, SMatrix, SVector, Translation3, Vector3, Vector6};
 
 use super::geometry::{Layout, PAIRS};
 
@@ -27,6 +32,17 @@ fn residuals(
     pose: &Isometry3<f64>,
     jacobian: Option<&mut Jacobian>,
 ) -> SVector<f64, PAIRS> {
+    residuals_and_curvature(layout, distances_mm, pose, jacobian, None)
+}
+
+/// Residuals, and optionally the Jacobian and Σ r_k·∇²r_k (the second-order part of the Hessian).
+fn residuals_and_curvature(
+    layout: &Layout,
+    distances_mm: &[f64; PAIRS],
+    pose: &Isometry3<f64>,
+    jacobian: Option<&mut Jacobian>,
+    mut curvature: Option<&mut Matrix6<f64>>,
+) -> SVector<f64, PAIRS> {
     let mut r = SVector::<f64, PAIRS>::zeros();
     let mut rows = jacobian;
     for i in 0..3 {
@@ -47,9 +63,30 @@ fn residuals(
                     .copy_from(&by_rotation.transpose());
                 jac.fixed_view_mut::<1, 3>(k, 3).copy_from(&unit.transpose());
             }
+            if let Some(sum) = curvature.as_deref_mut()
+                && length > 1e-12
+            {
+                *sum += distance_hessian(&rotated, &(between / length), length) * r[k];
+            }
         }
     }
     r
+}
+
+/// ∇² of |exp(ω)·a + t - e| at (ω, δ) = 0, with `unit` the direction of the difference and `length`
+/// its norm: the projector (I - ûûᵀ)/|q| seen through ∂p/∂(ω, δ) = [-[a]×, I], plus the rotation's own
+/// curvature û·(ω×(ω×a)).
+fn distance_hessian(a: &Vector3<f64>, unit: &Vector3<f64>, length: f64) -> Matrix6<f64> {
+    let projector = (Matrix3::identity() - unit * unit.transpose()) / length;
+    let mut by_p = SMatrix::<f64, 3, 6>::zeros();
+    by_p.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-a.cross_matrix()));
+    by_p.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+    let mut hessian = by_p.transpose() * projector * by_p;
+    let rotation_curvature =
+        (unit * a.transpose() + a * unit.transpose()) * 0.5 - Matrix3::identity() * unit.dot(a);
+    let mut block = hessian.fixed_view_mut::<3, 3>(0, 0);
+    block += rotation_curvature;
+    hessian
 }
 
 fn apply(pose: &Isometry3<f64>, step: &Vector6<f64>) -> Isometry3<f64> {
@@ -66,7 +103,14 @@ pub fn refine(layout: &Layout, distances_mm: &[f64; PAIRS], initial: Isometry3<f
     const STEP_DONE: f64 = 1e-8;
     let mut pose = initial;
     let mut jacobian = Jacobian::zeros();
-    let mut r = residuals(layout, distances_mm, &pose, Some(&mut jacobian));
+    let mut curvature = Matrix6::zeros();
+    let mut r = residuals_and_curvature(
+        layout,
+        distances_mm,
+        &pose,
+        Some(&mut jacobian),
+        Some(&mut curvature),
+    );
     let mut cost = r.norm_squared();
     let mut damping = 1e-6;
     let mut iterations = 0;
@@ -75,34 +119,48 @@ pub fn refine(layout: &Layout, distances_mm: &[f64; PAIRS], initial: Isometry3<f
         iterations += 1;
         let normal = jacobian.transpose() * jacobian;
         let gradient = jacobian.transpose() * r;
-        let mut damped = normal;
-        for d in 0..6 {
-            damped[(d, d)] += damping * normal[(d, d)].max(1e-9);
-        }
-        let Some(step) = damped.cholesky().map(|c| -c.solve(&gradient)) else {
+        let damp = |mut hessian: Matrix6<f64>| {
+            for d in 0..6 {
+                hessian[(d, d)] += damping * normal[(d, d)].max(1e-9);
+            }
+            hessian.cholesky().map(|c| -c.solve(&gradient))
+        };
+        // Newton where the full Hessian is positive definite, Gauss-Newton where it is not.
+        let Some(step) = damp(normal + curvature).or_else(|| damp(normal)) else {
             damping *= 10.0;
             continue;
         };
+        if step.norm() < STEP_DONE {
+            converged = true;
+            break;
+        }
         let candidate = apply(&pose, &step);
         let mut candidate_jacobian = Jacobian::zeros();
-        let candidate_r = residuals(layout, distances_mm, &candidate, Some(&mut candidate_jacobian));
+        let mut candidate_curvature = Matrix6::zeros();
+        let candidate_r = residuals_and_curvature(
+            layout,
+            distances_mm,
+            &candidate,
+            Some(&mut candidate_jacobian),
+            Some(&mut candidate_curvature),
+        );
         let candidate_cost = candidate_r.norm_squared();
         if candidate_cost <= cost {
             let improvement = cost - candidate_cost;
             pose = candidate;
             r = candidate_r;
             jacobian = candidate_jacobian;
+            curvature = candidate_curvature;
             cost = candidate_cost;
             damping = (damping * 0.1).max(1e-12);
-            if step.norm() < STEP_DONE || improvement <= 1e-12 * cost {
+            if improvement <= 1e-12 * cost {
                 converged = true;
                 break;
             }
         } else {
             damping *= 10.0;
-            // Round-off decides at this size: the minimum is found.
-            if step.norm() < STEP_DONE || damping > 1e8 {
-                // No step lowers the cost any more: a (local) minimum.
+            // The cost only moves at round-off level, or no step lowers it any more: a minimum.
+            if candidate_cost - cost <= 1e-12 * cost || damping > 1e8 {
                 converged = true;
                 break;
             }

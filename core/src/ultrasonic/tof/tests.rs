@@ -322,3 +322,32 @@ proptest! {
         assert_no_nan(&TofSolver::new(layout(), true).solve(&times, None, 0.0))?;
     }
 }
+
+#[test]
+fn refinement_converges_in_a_few_iterations() {
+    let layout = layout();
+    let mut rng = Rng::new(9);
+    let mut iterations = Vec::new();
+    for _ in 0..200 {
+        let truth = pose_from_xyz_rpy(
+            [
+                rng.normal() * 40.0,
+                rng.normal() * 40.0,
+                300.0 + rng.uniform() * 300.0,
+            ],
+            [180.0, 5.0, 20.0],
+        );
+        let noisy = distances_at_mm(&layout, &truth).map(|l| l + rng.normal() * 0.53);
+        let initial = analytic::solve(&layout, &noisy, f64::INFINITY).unwrap();
+        let refined = refine::refine(&layout, &noisy, initial);
+        assert!(refined.converged);
+        iterations.push(refined.iterations);
+    }
+    iterations.sort();
+    let median = iterations[iterations.len() / 2];
+    assert!(
+        median <= 4,
+        "median {median} iterations, max {:?}",
+        iterations.last()
+    );
+}
