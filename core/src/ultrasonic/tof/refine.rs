@@ -66,22 +66,36 @@ fn residuals_and_curvature(
             if let Some(sum) = curvature.as_deref_mut()
                 && length > 1e-12
             {
-                *sum += distance_hessian(&rotated, &(between / length), length) * r[k];
+                let unit = between / length;
+                let by_rotation = rotated.cross(&unit);
+                let row = Vector6::new(
+                    by_rotation.x,
+                    by_rotation.y,
+                    by_rotation.z,
+                    unit.x,
+                    unit.y,
+                    unit.z,
+                );
+                *sum += distance_hessian(&rotated, &unit, length, &row) * r[k];
             }
         }
     }
     r
 }
 
-/// ∇² of |exp(ω)·a + t - e| at (ω, δ) = 0, with `unit` the direction of the difference and `length`
-/// its norm: the projector (I - ûûᵀ)/|q| seen through ∂p/∂(ω, δ) = [-[a]×, I], plus the rotation's own
-/// curvature û·(ω×(ω×a)).
-fn distance_hessian(a: &Vector3<f64>, unit: &Vector3<f64>, length: f64) -> Matrix6<f64> {
-    let projector = (Matrix3::identity() - unit * unit.transpose()) / length;
-    let mut by_p = SMatrix::<f64, 3, 6>::zeros();
-    by_p.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-a.cross_matrix()));
-    by_p.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
-    let mut hessian = by_p.transpose() * projector * by_p;
+/// ∇² of |exp(ω)·a + t - e| at (ω, δ) = 0, with `unit` the direction of the difference, `length` its
+/// norm and `row` its gradient (a × û, û): with G = ∂p/∂(ω, δ) = [-[a]×, I], the projector part is
+/// Gᵀ(I - ûûᵀ)G/|q| = (GᵀG - row·rowᵀ)/|q|, plus the rotation's own curvature û·(ω×(ω×a)).
+fn distance_hessian(a: &Vector3<f64>, unit: &Vector3<f64>, length: f64, row: &Vector6<f64>) -> Matrix6<f64> {
+    let cross = a.cross_matrix();
+    let mut hessian = Matrix6::identity();
+    hessian
+        .fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * a.norm_squared() - a * a.transpose()));
+    hessian.fixed_view_mut::<3, 3>(0, 3).copy_from(&cross);
+    hessian.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-cross));
+    hessian -= row * row.transpose();
+    hessian /= length;
     let rotation_curvature =
         (unit * a.transpose() + a * unit.transpose()) * 0.5 - Matrix3::identity() * unit.dot(a);
     let mut block = hessian.fixed_view_mut::<3, 3>(0, 0);
