@@ -66,8 +66,23 @@ pub struct BridgeArgs {
     /// Folder with the built web app (index.html, pkg/, models/); `make web` builds it into dist/.
     #[arg(long = "static", value_name = "DIR", default_value = "dist")]
     pub static_dir: PathBuf,
-    /// Run the built-in sensor simulator (the default: no serial ports are read yet).
+    /// Serial port of the HC-SR04 pair's board (e.g. /dev/ttyUSB0 or /dev/serial/by-id/...).
+    #[arg(long, value_name = "PORT")]
+    pub hcsr04: Option<String>,
+    /// Serial port of the TOF board.
+    #[arg(long, value_name = "PORT")]
+    pub tof: Option<String>,
+    /// Baud rate of the serial ports.
+    #[arg(long, default_value_t = 115_200)]
+    pub baud: u32,
+    /// Report a port that sends nothing for this many seconds.
+    #[arg(long, default_value_t = 5.0)]
+    pub silent_after_s: f64,
+    /// List the serial ports (with USB vendor:product ids) and exit.
     #[arg(long)]
+    pub list_ports: bool,
+    /// Run the built-in sensor simulator (the default when no port is given).
+    #[arg(long, conflicts_with_all = ["hcsr04", "tof"])]
     pub simulate: bool,
     /// Simulator scenario for both boards [default: static 0.5 m sonar, triangle TOF motion].
     #[arg(long, value_parser = parse_scenario)]

@@ -50,6 +50,11 @@ impl Ingest {
         }
     }
 
+    /// Forgets a half-received line (after a disconnect it would never complete).
+    pub fn reset(&mut self) {
+        self.framer.reset();
+    }
+
     fn report(&mut self, t_ns: u64, problem: &str) {
         if self
             .last_report_ns

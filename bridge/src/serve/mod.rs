@@ -14,10 +14,15 @@ use cobotsense_core::sim::{Scenario, SimConfig, Simulator};
 use tokio::sync::mpsc;
 use tower_http::services::{ServeDir, ServeFile};
 
+use std::time::Duration;
+
+use cobotsense_core::ultrasonic::sonar::Mode;
+
 use crate::cli::BridgeArgs;
 use crate::config::SensorConfig;
 use crate::hub::Hub;
 use crate::ingest::Ingest;
+use crate::serial::{PortReader, ReaderSettings};
 use origin::OriginPolicy;
 
 /// What every connection handler shares.
@@ -32,6 +37,9 @@ pub struct ServerState {
 }
 
 pub fn run(args: BridgeArgs) -> Result<()> {
+    if args.list_ports {
+        return crate::serial::list_ports();
+    }
     if !args.listen.ip().is_loopback() && !args.allow_remote {
         bail!(
             "refusing to listen on {} (not loopback): anyone on that network could read the sensors; \
@@ -47,14 +55,6 @@ pub fn run(args: BridgeArgs) -> Result<()> {
         );
     }
     let sensors = SensorConfig::from_args(&args.sensors)?;
-    let sim_config = SimConfig {
-        seed: args.seed,
-        dwell: args.dwell,
-        speed_mm_s: args.speed_mm_s,
-        sonar_scenario: args.scenario.unwrap_or(Scenario::Static),
-        tof_scenario: args.scenario.unwrap_or(Scenario::Triangle),
-        ..SimConfig::default()
-    };
     let session_id = session_id()?;
     let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
     runtime.block_on(async move {
@@ -66,34 +66,19 @@ pub fn run(args: BridgeArgs) -> Result<()> {
         if !address.ip().is_loopback() {
             tracing::warn!(%address, "listening beyond loopback: anyone who can reach this address can read the sensors");
         }
-        let hub = Arc::new(Hub::new(Source::Simulator));
-        let (control_sender, control) = mpsc::channel(8);
-        let greeting = format!(
-            "simulated sensors: HC-SR04 pair {} ({}), TOF board {} (seed {})",
-            sim_config.sonar_scenario.name(),
-            match sensors.sonar.mode {
-                cobotsense_core::ultrasonic::sonar::Mode::Monostatic => "monostatic",
-                cobotsense_core::ultrasonic::sonar::Mode::Bistatic => "bistatic",
-            },
-            sim_config.tof_scenario.name(),
-            sim_config.seed
-        );
-        let simulator = Simulator::new(sim_config, sensors.sonar, sensors.tof.clone());
-        let ingest = Ingest::new("simulator".into(), sensors.pipeline(), hub.clone());
-        tokio::spawn(crate::simulate::run(hub.clone(), simulator, ingest, control));
-
+        let sources = start_sources(&args, &sensors)?;
         let state = Arc::new(ServerState {
             origins: OriginPolicy::new(address, &args.allow_origins)?,
             hello: Hello {
                 version: PROTOCOL_VERSION,
                 session_id,
                 bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
-                source: Source::Simulator,
-                sensors: vec![Stream::Hcsr04, Stream::Tof],
+                source: sources.hub.source,
+                sensors: sources.streams,
             },
-            hub,
-            simulator_control: Some(control_sender),
-            greeting,
+            hub: sources.hub,
+            simulator_control: sources.simulator_control,
+            greeting: sources.greeting,
         });
         let app = Router::new()
             .route("/ws", get(ws::upgrade))
@@ -109,6 +94,95 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             .await
             .context("server stopped")
     })
+}
+
+/// The running sample sources and what the pages are told about them.
+struct Sources {
+    hub: Arc<Hub>,
+    streams: Vec<Stream>,
+    simulator_control: Option<mpsc::Sender<Scenario>>,
+    greeting: String,
+}
+
+/// Starts the serial port readers, or the simulator when no port is given (inside the runtime).
+fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
+    let ports: Vec<(Stream, &String)> = [
+        (Stream::Hcsr04, args.hcsr04.as_ref()),
+        (Stream::Tof, args.tof.as_ref()),
+    ]
+    .into_iter()
+    .filter_map(|(stream, port)| port.map(|port| (stream, port)))
+    .collect();
+    if ports.is_empty() {
+        return Ok(start_simulator(args, sensors));
+    }
+    if !(args.silent_after_s.is_finite() && args.silent_after_s > 0.0) {
+        bail!("--silent-after-s must be a positive number of seconds");
+    }
+    let hub = Arc::new(Hub::new(Source::Serial));
+    let settings = ReaderSettings {
+        baud: args.baud,
+        silent_after: Duration::from_secs_f64(args.silent_after_s),
+    };
+    let mut described = Vec::new();
+    for (stream, port) in &ports {
+        let reader = PortReader {
+            path: (*port).clone(),
+            stream: *stream,
+            settings: settings.clone(),
+            hub: hub.clone(),
+            ingest: Ingest::new((*port).clone(), sensors.pipeline(), hub.clone()),
+        };
+        reader
+            .spawn()
+            .with_context(|| format!("starting the reader for {port}"))?;
+        described.push(format!("{} on {port}", stream_name(*stream)));
+    }
+    Ok(Sources {
+        hub,
+        streams: ports.iter().map(|(stream, _)| *stream).collect(),
+        simulator_control: None,
+        greeting: format!("serial: {} at {} baud", described.join(", "), args.baud),
+    })
+}
+
+fn stream_name(stream: Stream) -> &'static str {
+    match stream {
+        Stream::Hcsr04 => "HC-SR04 pair",
+        Stream::Tof => "TOF board",
+    }
+}
+
+fn start_simulator(args: &BridgeArgs, sensors: &SensorConfig) -> Sources {
+    let sim_config = SimConfig {
+        seed: args.seed,
+        dwell: args.dwell,
+        speed_mm_s: args.speed_mm_s,
+        sonar_scenario: args.scenario.unwrap_or(Scenario::Static),
+        tof_scenario: args.scenario.unwrap_or(Scenario::Triangle),
+        ..SimConfig::default()
+    };
+    let hub = Arc::new(Hub::new(Source::Simulator));
+    let (control_sender, control) = mpsc::channel(8);
+    let mode = match sensors.sonar.mode {
+        Mode::Monostatic => "monostatic",
+        Mode::Bistatic => "bistatic",
+    };
+    let greeting = format!(
+        "simulated sensors: HC-SR04 pair {} ({mode}), TOF board {} (seed {})",
+        sim_config.sonar_scenario.name(),
+        sim_config.tof_scenario.name(),
+        sim_config.seed
+    );
+    let simulator = Simulator::new(sim_config, sensors.sonar, sensors.tof.clone());
+    let ingest = Ingest::new("simulator".into(), sensors.pipeline(), hub.clone());
+    tokio::spawn(crate::simulate::run(hub.clone(), simulator, ingest, control));
+    Sources {
+        hub,
+        streams: vec![Stream::Hcsr04, Stream::Tof],
+        simulator_control: Some(control_sender),
+        greeting,
+    }
 }
 
 /// A random hex id per bridge run.
