@@ -81,9 +81,18 @@ pub struct BridgeArgs {
     /// List the serial ports (with USB vendor:product ids) and exit.
     #[arg(long)]
     pub list_ports: bool,
-    /// Run the built-in sensor simulator (the default when no port is given).
-    #[arg(long, conflicts_with_all = ["hcsr04", "tof"])]
+    /// Run the built-in sensor simulator (the default when no port or recording is given).
+    #[arg(long, conflicts_with_all = ["hcsr04", "tof", "replay"])]
     pub simulate: bool,
+    /// Record every raw line and every sample to this MCAP file (opens in Foxglove).
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
+    /// Play a recording back through the live pipeline instead of reading sensors.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["hcsr04", "tof"])]
+    pub replay: Option<PathBuf>,
+    /// Replay speed (1 = as recorded).
+    #[arg(long, default_value_t = 1.0, requires = "replay")]
+    pub speed: f64,
     /// Simulator scenario for both boards [default: static 0.5 m sonar, triangle TOF motion].
     #[arg(long, value_parser = parse_scenario)]
     pub scenario: Option<Scenario>,

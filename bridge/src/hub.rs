@@ -1,12 +1,14 @@
 //! Fan-out of `/ws` messages to every connected page. A bounded ring (tokio broadcast): a page that
 //! reads too slowly loses its oldest messages and is told so; it never stalls the others or grows memory.
 
-use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use cobotsense_core::protocol::{Level, Message, Source, Status, Stream};
 use tokio::sync::broadcast;
+
+use crate::record::Recorder;
 
 /// Messages buffered per client: ~3 s of both boards at full rate.
 pub const CLIENT_QUEUE: usize = 256;
@@ -16,6 +18,10 @@ pub struct Hub {
     pub source: Source,
     lines_ok: AtomicU64,
     lines_bad: AtomicU64,
+    /// `--record`: every raw line and every published message also go to the MCAP file.
+    recorder: Mutex<Option<Recorder>>,
+    /// Signalled when a page connects (a replay waits for its first viewer).
+    client_connected: tokio::sync::Notify,
 }
 
 /// Host time now, ns since the Unix epoch.
@@ -26,23 +32,60 @@ pub fn now_ns() -> u64 {
 }
 
 impl Hub {
-    pub fn new(source: Source) -> Self {
+    pub fn new(source: Source, recorder: Option<Recorder>) -> Self {
         let (sender, _) = broadcast::channel(CLIENT_QUEUE);
         Self {
             sender,
             source,
             lines_ok: AtomicU64::new(0),
             lines_bad: AtomicU64::new(0),
+            recorder: Mutex::new(recorder),
+            client_connected: tokio::sync::Notify::new(),
         }
+    }
+
+    /// Called by each new `/ws` connection once it is subscribed.
+    pub fn client_connected(&self) {
+        self.client_connected.notify_one();
+    }
+
+    /// Resolves once a page is connected (immediately if one connected before).
+    pub async fn first_client(&self) {
+        self.client_connected.notified().await;
+    }
+
+    /// Runs `write` on the recorder, if recording; a failing recording is stopped (and said so once).
+    fn record(&self, write: impl FnOnce(&mut Recorder) -> anyhow::Result<()>) {
+        let Ok(mut slot) = self.recorder.lock() else {
+            return;
+        };
+        if let Some(recorder) = slot.as_mut()
+            && let Err(error) = write(recorder)
+        {
+            tracing::error!("recording stopped: {error:#}");
+            *slot = None;
+        }
+    }
+
+    /// Keeps a raw line from `source` in the recording.
+    pub fn record_raw(&self, source: &str, line: &[u8], t_ns: u64) {
+        self.record(|recorder| recorder.raw_line(source, line, t_ns));
+    }
+
+    /// Completes the recording file (at shutdown).
+    pub fn finish_recording(&self) {
+        self.record(Recorder::finish);
     }
 
     pub fn subscribe(&self) -> broadcast::Receiver<Arc<str>> {
         self.sender.subscribe()
     }
 
-    /// Sends to every page (no page connected is fine).
+    /// Sends to every page (no page connected is fine) and to the recording.
     pub fn publish(&self, message: &Message) {
-        let _ = self.sender.send(Arc::from(message.to_json()));
+        let json = message.to_json();
+        self.record(|recorder| recorder.message(message, &json));
+        let _ = self.sender.send(Arc::from(json));
     }
 
     pub fn count_line(&self, ok: bool) {

@@ -35,7 +35,11 @@ impl Ingest {
     pub fn feed(&mut self, bytes: &[u8], t_ns: u64, mut emit: impl FnMut(Message)) {
         let mut problems = Vec::new();
         let (pipeline, hub) = (&mut self.pipeline, &self.hub);
+        let name = &self.name;
         self.framer.push(bytes, |framed| {
+            if let Ok(line) = framed {
+                hub.record_raw(name, line, t_ns);
+            }
             let parsed = framed
                 .map_err(|error| error.to_string())
                 .and_then(|line| parse_line(line).map_err(|e| e.to_string()));

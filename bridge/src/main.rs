@@ -5,6 +5,7 @@ mod config;
 mod hub;
 mod ingest;
 mod offline;
+mod record;
 mod serial;
 mod serve;
 mod simulate;

@@ -67,6 +67,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             tracing::warn!(%address, "listening beyond loopback: anyone who can reach this address can read the sensors");
         }
         let sources = start_sources(&args, &sensors)?;
+        let hub = sources.hub.clone();
         let state = Arc::new(ServerState {
             origins: OriginPolicy::new(address, &args.allow_origins)?,
             hello: Hello {
@@ -76,7 +77,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
                 source: sources.hub.source,
                 sensors: sources.streams,
             },
-            hub: sources.hub,
+            hub: hub.clone(),
             simulator_control: sources.simulator_control,
             greeting: sources.greeting,
         });
@@ -87,12 +88,9 @@ pub fn run(args: BridgeArgs) -> Result<()> {
         tracing::info!(static_dir = %args.static_dir.display(), "serving the web app");
         // The one line a user looks for: stdout, so scripts can read the URL.
         println!("cobotsense: open http://{address}/");
-        axum::serve(listener, app)
-            .with_graceful_shutdown(async {
-                let _ = tokio::signal::ctrl_c().await;
-            })
-            .await
-            .context("server stopped")
+        let served = axum::serve(listener, app).with_graceful_shutdown(shutdown_signal()).await;
+        hub.finish_recording();
+        served.context("server stopped")
     })
 }
 
@@ -113,13 +111,21 @@ fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
     .into_iter()
     .filter_map(|(stream, port)| port.map(|port| (stream, port)))
     .collect();
+    let recorder = args
+        .record
+        .as_deref()
+        .map(crate::record::Recorder::create)
+        .transpose()?;
+    if let Some(path) = &args.replay {
+        return start_replay(args, sensors, path, recorder);
+    }
     if ports.is_empty() {
-        return Ok(start_simulator(args, sensors));
+        return Ok(start_simulator(args, sensors, recorder));
     }
     if !(args.silent_after_s.is_finite() && args.silent_after_s > 0.0) {
         bail!("--silent-after-s must be a positive number of seconds");
     }
-    let hub = Arc::new(Hub::new(Source::Serial));
+    let hub = Arc::new(Hub::new(Source::Serial, recorder));
     let settings = ReaderSettings {
         baud: args.baud,
         silent_after: Duration::from_secs_f64(args.silent_after_s),
@@ -153,7 +159,44 @@ fn stream_name(stream: Stream) -> &'static str {
     }
 }
 
-fn start_simulator(args: &BridgeArgs, sensors: &SensorConfig) -> Sources {
+fn start_replay(
+    args: &BridgeArgs,
+    sensors: &SensorConfig,
+    path: &std::path::Path,
+    recorder: Option<crate::record::Recorder>,
+) -> Result<Sources> {
+    if !(args.speed.is_finite() && args.speed > 0.0) {
+        bail!("--speed must be a positive number (1 = as recorded)");
+    }
+    let lines = crate::record::read_raw_lines(path)?;
+    let topics: std::collections::BTreeSet<&str> = lines.iter().map(|line| line.topic.as_str()).collect();
+    let greeting = format!(
+        "replaying {} ({} lines from {}) at {}x from the first page's connection",
+        path.display(),
+        lines.len(),
+        topics.into_iter().collect::<Vec<_>>().join(", "),
+        args.speed
+    );
+    let hub = Arc::new(Hub::new(Source::Replay, recorder));
+    tokio::spawn(crate::record::replay(
+        hub.clone(),
+        lines,
+        sensors.pipeline(),
+        args.speed,
+    ));
+    Ok(Sources {
+        hub,
+        streams: vec![Stream::Hcsr04, Stream::Tof],
+        simulator_control: None,
+        greeting,
+    })
+}
+
+fn start_simulator(
+    args: &BridgeArgs,
+    sensors: &SensorConfig,
+    recorder: Option<crate::record::Recorder>,
+) -> Sources {
     let sim_config = SimConfig {
         seed: args.seed,
         dwell: args.dwell,
@@ -162,7 +205,7 @@ fn start_simulator(args: &BridgeArgs, sensors: &SensorConfig) -> Sources {
         tof_scenario: args.scenario.unwrap_or(Scenario::Triangle),
         ..SimConfig::default()
     };
-    let hub = Arc::new(Hub::new(Source::Simulator));
+    let hub = Arc::new(Hub::new(Source::Simulator, recorder));
     let (control_sender, control) = mpsc::channel(8);
     let mode = match sensors.sonar.mode {
         Mode::Monostatic => "monostatic",
@@ -182,6 +225,22 @@ fn start_simulator(args: &BridgeArgs, sensors: &SensorConfig) -> Sources {
         streams: vec![Stream::Hcsr04, Stream::Tof],
         simulator_control: Some(control_sender),
         greeting,
+    }
+}
+
+/// Ctrl-C or SIGTERM: stop serving, then finish the recording.
+async fn shutdown_signal() {
+    let terminate = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut signal) => {
+                signal.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    tokio::select! {
+        _ = tokio::signal::ctrl_c() => {}
+        () = terminate => {}
     }
 }
 

@@ -41,6 +41,7 @@ async fn send(socket: &mut WebSocket, message: &Message) -> bool {
 
 async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     let mut samples = state.hub.subscribe();
+    state.hub.client_connected();
     let greeting = state
         .hub
         .status(Level::Info, state.greeting.clone(), None, None, 0);
