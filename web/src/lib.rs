@@ -15,6 +15,8 @@ mod bridge_socket;
 mod panels;
 #[cfg(target_arch = "wasm32")]
 mod test_hook;
+#[cfg(target_arch = "wasm32")]
+mod video_source;
 
 #[cfg(target_arch = "wasm32")]
 pub use app::{App, ConnectionBadge};

@@ -78,6 +78,8 @@ fn seconds(t_ns: u64) -> f64 {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct SonarView {
     pub latest: Option<Hcsr04Sample>,
+    /// The last sample with a position, so one missed echo does not blank the readout.
+    pub last_valid: Option<Hcsr04Sample>,
     pub distance_m: History,
     pub rate: Rate,
     pub samples: u64,
@@ -94,6 +96,7 @@ impl SonarView {
         }
         if let (true, Some(distance)) = (sample.valid, sample.distance_m) {
             self.distance_m.push(t_s, distance);
+            self.last_valid = Some(sample.clone());
         }
         self.latest = Some(sample);
     }

@@ -5,14 +5,17 @@ use wasm_bindgen::prelude::*;
 
 use crate::bridge_socket::Live;
 use crate::connection::Connection;
+use crate::video_source::VideoSource;
 use leptos::prelude::*;
 
 /// The state as JSON; the shape is fixed by INTERFACES.md and grows with each feature.
-pub fn snapshot(live: &Live) -> serde_json::Value {
+pub fn snapshot(live: &Live, video: &VideoSource) -> serde_json::Value {
     let connection = live.connection.get_untracked();
     let sonar = live.sonar.get_untracked();
     let tof = live.tof.get_untracked();
     serde_json::json!({
+        "source": video.kind(),
+        "video": video.describe(),
         "bridge": {
             "state": connection.label(),
             "detail": connection.describe(),
@@ -41,10 +44,10 @@ pub fn snapshot(live: &Live) -> serde_json::Value {
 }
 
 /// Installs `window.cobotsense = { state() }`.
-pub fn install(live: Live) -> Result<(), JsValue> {
+pub fn install(live: Live, video: RwSignal<VideoSource>) -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
     let state = Closure::<dyn Fn() -> JsValue>::new(move || {
-        let json = snapshot(&live).to_string();
+        let json = snapshot(&live, &video.get_untracked()).to_string();
         js_sys::JSON::parse(&json).unwrap_or(JsValue::NULL)
     });
     let hook = js_sys::Object::new();
