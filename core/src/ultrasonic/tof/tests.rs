@@ -318,6 +318,21 @@ proptest! {
     }
 
     #[test]
+    fn arbitrary_geometry_is_refused_or_solved_without_nan(
+        points in proptest::array::uniform6(proptest::array::uniform3(proptest::num::f64::ANY)),
+        distances in proptest::array::uniform9(0.0f64..1000.0),
+    ) {
+        let geometry = TofGeometry {
+            emitters_mm: Some([points[0], points[1], points[2]]),
+            receivers_mm: Some([points[3], points[4], points[5]]),
+            ..TofGeometry::default()
+        };
+        if let Ok(layout) = geometry.layout() {
+            assert_no_nan(&solve_distances(&layout, &distances))?;
+        }
+    }
+
+    #[test]
     fn plausible_random_times_never_give_nan(times in proptest::array::uniform9(1.0f64..3000.0)) {
         assert_no_nan(&TofSolver::new(layout(), true).solve(&times, None, 0.0))?;
     }
