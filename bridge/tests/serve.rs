@@ -93,9 +93,10 @@ fn serves_the_app_and_falls_back_to_index() {
     assert!(http_get(&bridge.address, "/some/app/route").contains("cobotsense test page"));
 }
 
-type Socket = tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
-
-async fn next_message(socket: &mut Socket) -> Protocol {
+async fn next_message<S>(socket: &mut tokio_tungstenite::WebSocketStream<S>) -> Protocol
+where
+    S: tokio::io::AsyncRead + tokio::io::AsyncWrite + Unpin,
+{
     loop {
         match tokio::time::timeout(std::time::Duration::from_secs(10), socket.next()).await {
             Ok(Some(Ok(Message::Text(text)))) => return Protocol::from_json(&text).unwrap(),
@@ -219,4 +220,42 @@ fn refuses_non_loopback_without_allow_remote_and_missing_app() {
         .unwrap();
     assert!(!output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("make web"));
+}
+
+#[tokio::test]
+async fn a_slow_page_loses_old_samples_and_is_told_while_a_fast_page_keeps_up() {
+    let bridge = start_bridge("slow");
+    let url = format!("ws://{}/ws", bridge.address);
+    // The slow page: a tiny receive buffer, and it reads nothing for a while.
+    let socket = tokio::net::TcpSocket::new_v4().unwrap();
+    socket.set_recv_buffer_size(2048).unwrap();
+    let stream = socket.connect(bridge.address.parse().unwrap()).await.unwrap();
+    let (mut slow, _) = tokio_tungstenite::client_async(url.as_str(), stream)
+        .await
+        .unwrap();
+    let (mut fast, _) = tokio_tungstenite::connect_async(url.as_str()).await.unwrap();
+
+    let started = std::time::Instant::now();
+    let mut fast_samples = 0;
+    while started.elapsed() < std::time::Duration::from_secs(8) {
+        if let Protocol::Hcsr04(_) | Protocol::Tof(_) = next_message(&mut fast).await {
+            fast_samples += 1;
+        }
+    }
+    // Both boards together send ~77 samples/s: the fast page got them all while the slow one stalled.
+    assert!(fast_samples > 550, "fast page got {fast_samples} samples in 8 s");
+
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+    loop {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the slow page was never told about dropped samples"
+        );
+        if let Protocol::Status(status) = next_message(&mut slow).await
+            && status.dropped > 0
+        {
+            assert!(status.message.contains("reads too slowly"), "{}", status.message);
+            break;
+        }
+    }
 }

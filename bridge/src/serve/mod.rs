@@ -9,6 +9,7 @@ use std::sync::Arc;
 use anyhow::{Context, Result, bail};
 use axum::Router;
 use axum::routing::get;
+use axum::serve::ListenerExt;
 use cobotsense_core::protocol::{Hello, PROTOCOL_VERSION, Source, Stream};
 use cobotsense_core::sim::{Scenario, SimConfig, Simulator};
 use tokio::sync::mpsc;
@@ -24,6 +25,9 @@ use crate::hub::Hub;
 use crate::ingest::Ingest;
 use crate::serial::{PortReader, ReaderSettings};
 use origin::OriginPolicy;
+
+/// Kernel send buffer per connection (Linux doubles it): about a second of both boards' samples.
+const SEND_BUFFER_BYTES: usize = 32 * 1024;
 
 /// What every connection handler shares.
 pub struct ServerState {
@@ -88,6 +92,13 @@ pub fn run(args: BridgeArgs) -> Result<()> {
         tracing::info!(static_dir = %args.static_dir.display(), "serving the web app");
         // The one line a user looks for: stdout, so scripts can read the URL.
         println!("cobotsense: open http://{address}/");
+        let listener = listener.tap_io(|tcp| {
+            // Samples are small and latency matters: no Nagle delay. A small kernel send buffer keeps
+            // a stalled page's backlog in our bounded queue (where it is dropped and reported) instead of
+            // megabytes of kernel memory per page.
+            let _ = tcp.set_nodelay(true);
+            let _ = socket2::SockRef::from(&*tcp).set_send_buffer_size(SEND_BUFFER_BYTES);
+        });
         let served = axum::serve(listener, app).with_graceful_shutdown(shutdown_signal()).await;
         hub.finish_recording();
         served.context("server stopped")
