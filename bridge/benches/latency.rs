@@ -115,6 +115,8 @@ fn main() {
     for clients in [1, 10, 100] {
         runtime.block_on(run(clients, &dir, &address));
     }
-    let _ = bridge.kill();
-    let _ = socat.kill();
+    for child in [&mut bridge, &mut socat] {
+        let _ = child.kill();
+        let _ = child.wait();
+    }
 }
