@@ -27,6 +27,8 @@ pub enum Command {
     Pose(crate::offline::pose::PoseArgs),
     /// Run one of the seeds' experiments on the simulator -> CSV + SVG plot.
     Experiment(crate::offline::experiment::ExperimentArgs),
+    /// CAMShift person tracking on a Y4M clip -> CSV of boxes (the columns of the cv2 reference track).
+    Track(crate::offline::track::TrackArgs),
 }
 
 /// How the HC-SR04 pair is wired.

@@ -34,7 +34,15 @@ mod wasm {
         let geometry = SonarGeometry::default();
         let budget = ErrorBudget::default();
         c.bench_function("sonar: triangulation + error", |b| {
-            b.iter(|| black_box(sonar::solve_times(&geometry, &budget, black_box(2971.0), 2975.0, Some(21.0))))
+            b.iter(|| {
+                black_box(sonar::solve_times(
+                    &geometry,
+                    &budget,
+                    black_box(2971.0),
+                    2975.0,
+                    Some(21.0),
+                ))
+            })
         });
     }
 }

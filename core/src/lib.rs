@@ -10,3 +10,4 @@ pub mod rng;
 pub mod serial;
 pub mod sim;
 pub mod ultrasonic;
+pub mod vision;

@@ -5,3 +5,4 @@ pub mod experiment;
 pub mod log;
 pub mod pose;
 pub mod sonar;
+pub mod track;

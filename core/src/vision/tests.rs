@@ -1,0 +1,152 @@
+//! Tests across the vision stages: the reference clip (histogram and track against cv2's), and the
+//! tracker's quality figure on synthetic drift and loss.
+
+use super::y4m::Y4m;
+use super::*;
+
+const CLIP: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/testdata/video/vtest_f030-129_640x480.y4m"
+);
+const PARAMS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/testdata/camshift/vtest_f030_camshift_cv4.params.json"
+);
+const TRACK: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../shared/testdata/camshift/vtest_f030_camshift_cv4.csv"
+);
+const START: Rect = Rect::new(512, 199, 55, 111);
+
+/// The shared test data, or `None` (with a note) where this checkout has none.
+fn shared(path: &str) -> Option<Vec<u8>> {
+    let bytes = std::fs::read(path).ok();
+    if bytes.is_none() {
+        eprintln!("skipped: {path} is absent");
+    }
+    bytes
+}
+
+#[test]
+fn reference_histogram_of_frame_0() {
+    let (Some(clip), Some(params)) = (shared(CLIP), shared(PARAMS)) else {
+        return;
+    };
+    let params: serde_json::Value = serde_json::from_slice(&params).unwrap();
+    let want: Vec<f64> = params["hist_values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let y4m = Y4m::parse(&clip).unwrap();
+    let (mut hsv, mut mask) = (HsvImage::default(), Plane::default());
+    to_hsv(&y4m.frames()[0], &mut hsv);
+    HsvMask::default().apply(&hsv, &mut mask);
+    let histogram = HueHistogram::of_window(&hsv, &mask, START, 16).unwrap();
+    let got = histogram.normalized();
+    assert_eq!(got.len(), want.len());
+    for (bin, (g, w)) in got.iter().zip(&want).enumerate() {
+        assert!((f64::from(*g) - w).abs() < 1e-3, "bin {bin}: {g} vs {w}");
+    }
+    // In fact bit for bit: cv2's float32 values, printed as doubles in the JSON.
+    assert!(got.iter().zip(&want).all(|(g, w)| *g == *w as f32), "{got:?}");
+}
+
+#[test]
+fn tracker_follows_the_reference_track_exactly() {
+    let (Some(clip), Some(track)) = (shared(CLIP), shared(TRACK)) else {
+        return;
+    };
+    let y4m = Y4m::parse(&clip).unwrap();
+    let frames = y4m.frames();
+    let mut tracker = Tracker::start(&frames[0], START, TrackerConfig::default()).unwrap();
+    let track = String::from_utf8(track).unwrap();
+    let mut scores = Vec::new();
+    for (frame, row) in frames.iter().zip(track.lines().skip(1)) {
+        let step = tracker.step(frame).unwrap();
+        let rect = step.shift.rect().unwrap();
+        let w = step.shift.window();
+        let ours = format!(
+            "{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{}",
+            rect.center_x,
+            rect.center_y,
+            rect.width,
+            rect.height,
+            rect.angle_deg,
+            w.x,
+            w.y,
+            w.width,
+            w.height,
+            step.mass
+        );
+        let (_, theirs) = row.split_once(',').unwrap();
+        assert_eq!(ours, theirs);
+        assert!(!step.lost, "{step:?}");
+        scores.push(step.quality.score);
+    }
+    assert_eq!(scores.len(), 100);
+    // The person walks away from the camera (mass halves) but stays as densely coloured: no false alarm.
+    let min = scores.iter().copied().fold(f32::INFINITY, f32::min);
+    eprintln!(
+        "quality on the reference clip: min {min:.3}, last {:.3}",
+        scores[99]
+    );
+    assert!(min > 0.6, "{min}");
+}
+
+/// A grey scene with a red "person" and, from x = 120, a red "wall" of the same hue.
+fn scene(person_x: Option<usize>, wall: bool) -> Vec<u8> {
+    let (width, height) = (240, 120);
+    let mut rgb = vec![110u8; width * height * 3];
+    for y in 0..height {
+        for x in 0..width {
+            let in_person = person_x.is_some_and(|px| (px..px + 16).contains(&x) && (40..80).contains(&y));
+            if in_person || (wall && x >= 120) {
+                rgb[(y * width + x) * 3..][..3].copy_from_slice(&[200, 30, 40]);
+            }
+        }
+    }
+    rgb
+}
+
+fn track_scene(frames: impl Iterator<Item = Vec<u8>>) -> Vec<TrackStep> {
+    let first = scene(Some(20), false);
+    let frame = PackedFrame::new(240, 120, PixelFormat::Rgb, &first).unwrap();
+    let mut tracker = Tracker::start(&frame, Rect::new(16, 36, 24, 48), TrackerConfig::default()).unwrap();
+    std::iter::once(first)
+        .chain(frames)
+        .map(|rgb| {
+            tracker
+                .step(&PackedFrame::new(240, 120, PixelFormat::Rgb, &rgb).unwrap())
+                .unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn quality_reveals_drift_onto_a_background_of_the_same_hue() {
+    // The person walks right into the wall's colour; the window swells over the wall.
+    let steps = track_scene((1..40).map(|i| scene(Some(20 + 3 * i), true)));
+    assert!(
+        steps[..3].iter().all(|s| !s.lost && s.quality.score > 0.9),
+        "{:?}",
+        &steps[..3]
+    );
+    let last = steps.last().unwrap();
+    assert!(last.quality.mass_ratio > 4.0, "{last:?}");
+    assert!(last.lost && last.quality.score < 0.25, "{last:?}");
+}
+
+#[test]
+fn quality_reveals_loss() {
+    // The person steps out of the scene: nothing of its colour is left.
+    let steps = track_scene([scene(Some(22), false), scene(None, false)].into_iter());
+    assert!(!steps[1].lost, "{:?}", steps[1]);
+    assert!(
+        matches!(steps[2].shift, CamShift::Lost { .. }) && steps[2].lost,
+        "{:?}",
+        steps[2]
+    );
+    assert_eq!(steps[2].quality.score, 0.0);
+}
