@@ -1,43 +1,15 @@
 //! `--record` writes an MCAP file with raw lines and samples; `--replay` plays it through the same
 //! pipeline and reproduces the recorded samples exactly.
 
-use std::io::{BufRead, BufReader};
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+mod common;
+
+use std::path::Path;
+use std::process::Command;
 use std::time::{Duration, Instant};
 
+use common::{start_bridge, temp_dir};
 use futures_util::StreamExt;
 use tokio_tungstenite::tungstenite::Message;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cobotsense-record-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(dir.join("static")).unwrap();
-    std::fs::write(dir.join("static/index.html"), "<!doctype html>").unwrap();
-    dir
-}
-
-fn bridge(dir: &Path, args: &[&str]) -> (Child, String) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["bridge", "--listen", "127.0.0.1:0", "--static"])
-        .arg(dir.join("static"))
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let address = line
-        .trim()
-        .trim_start_matches("cobotsense: open http://")
-        .trim_end_matches('/')
-        .to_owned();
-    assert!(!address.is_empty(), "bridge did not start");
-    (child, address)
-}
 
 /// Sample messages (hcsr04, tof) as JSON values without the simulator's `truth`, which the raw lines
 /// do not carry.
@@ -76,11 +48,11 @@ fn recorded_samples(path: &Path) -> (Vec<serde_json::Value>, usize) {
 
 #[tokio::test]
 async fn a_replayed_recording_reproduces_the_recorded_samples() {
-    let dir = temp_dir("replay");
+    let dir = temp_dir("record-replay");
     let recording = dir.join("run.mcap");
-    let (mut recorder, _) = bridge(
+    let mut recorder = start_bridge(
         &dir,
-        &[
+        [
             "--simulate",
             "--seed",
             "3",
@@ -91,10 +63,10 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
     tokio::time::sleep(Duration::from_millis(1500)).await;
     // SIGTERM: the bridge finishes the file (summary and footer) before it exits.
     Command::new("kill")
-        .args(["-TERM", &recorder.id().to_string()])
+        .args(["-TERM", &recorder.child.id().to_string()])
         .status()
         .unwrap();
-    assert!(recorder.wait().unwrap().success());
+    assert!(recorder.child.wait().unwrap().success());
     let (expected, raw_lines) = recorded_samples(&recording);
     assert!(
         expected.len() > 60 && raw_lines >= expected.len(),
@@ -102,7 +74,8 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
         expected.len()
     );
 
-    let (mut replayer, address) = bridge(&dir, &["--replay", recording.to_str().unwrap(), "--speed", "20"]);
+    let replayer = start_bridge(&dir, ["--replay", recording.to_str().unwrap(), "--speed", "20"]);
+    let address = &replayer.address;
     let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
         .await
         .unwrap();
@@ -123,7 +96,6 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
         }
         replayed.extend(sample(&text));
     }
-    let _ = replayer.kill();
     assert_eq!(replayed.len(), expected.len());
     for (n, (got, want)) in replayed.iter().zip(&expected).enumerate() {
         assert_eq!(got, want, "sample {n} differs");
@@ -132,7 +104,7 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
 
 #[test]
 fn a_file_that_is_not_a_recording_is_a_clear_error() {
-    let dir = temp_dir("bogus");
+    let dir = temp_dir("record-bogus");
     let bogus = dir.join("bogus.mcap");
     std::fs::write(&bogus, "not an mcap file").unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))

@@ -2,20 +2,22 @@
 //! pty arrive at a WebSocket client with their derived values; garbage and over-long lines are counted
 //! and do not disturb the next good line; killing and restarting the device side reconnects.
 
-use std::io::{BufRead, BufReader, Write};
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::io::Write;
+use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use cobotsense_core::protocol::{Level, Message as Protocol, Source, Stream};
-use futures_util::StreamExt;
-use tokio_tungstenite::tungstenite::Message;
+use common::{next_message, start_bridge, temp_dir};
 
 type Socket = tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
 
-struct Killed(Child);
+/// The device side of a pty pair (socat), killed on drop: dropping it is unplugging the board.
+struct Device(Child);
 
-impl Drop for Killed {
+impl Drop for Device {
     fn drop(&mut self) {
         let _ = self.0.kill();
         let _ = self.0.wait();
@@ -23,7 +25,7 @@ impl Drop for Killed {
 }
 
 /// A pty pair: the bridge opens `board`, the test writes to `host`.
-fn pty_pair(dir: &Path) -> Killed {
+fn pty_pair(dir: &Path) -> Device {
     let (board, host) = (dir.join("board"), dir.join("host"));
     let _ = std::fs::remove_file(&board);
     let _ = std::fs::remove_file(&host);
@@ -38,7 +40,7 @@ fn pty_pair(dir: &Path) -> Killed {
         assert!(Instant::now() < deadline, "socat made no ptys");
         std::thread::sleep(Duration::from_millis(20));
     }
-    Killed(child)
+    Device(child)
 }
 
 fn write_host(dir: &Path, bytes: &[u8]) {
@@ -50,48 +52,6 @@ fn write_host(dir: &Path, bytes: &[u8]) {
     host.flush().unwrap();
 }
 
-fn start_bridge(dir: &Path) -> (Killed, String) {
-    let static_dir = dir.join("static");
-    std::fs::create_dir_all(&static_dir).unwrap();
-    std::fs::write(static_dir.join("index.html"), "<!doctype html>").unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args([
-            "bridge",
-            "--listen",
-            "127.0.0.1:0",
-            "--silent-after-s",
-            "1",
-            "--hcsr04",
-        ])
-        .arg(dir.join("board"))
-        .arg("--static")
-        .arg(&static_dir)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let address = line
-        .trim()
-        .trim_start_matches("cobotsense: open http://")
-        .trim_end_matches('/')
-        .to_owned();
-    (Killed(child), address)
-}
-
-async fn next_message(socket: &mut Socket) -> Protocol {
-    loop {
-        match tokio::time::timeout(Duration::from_secs(10), socket.next()).await {
-            Ok(Some(Ok(Message::Text(text)))) => return Protocol::from_json(&text).unwrap(),
-            Ok(Some(Ok(_))) => continue,
-            other => panic!("no message: {other:?}"),
-        }
-    }
-}
-
 /// Waits for the first message `pick` accepts.
 async fn wait_for<T>(socket: &mut Socket, mut pick: impl FnMut(Protocol) -> Option<T>) -> T {
     loop {
@@ -101,19 +61,21 @@ async fn wait_for<T>(socket: &mut Socket, mut pick: impl FnMut(Protocol) -> Opti
     }
 }
 
-fn temp_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cobotsense-serial-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 #[tokio::test]
 async fn pty_lines_reach_the_websocket_and_unplug_reconnects() {
-    let dir = temp_dir();
+    let dir = temp_dir("serial");
     let mut device = pty_pair(&dir);
-    let (_bridge, address) = start_bridge(&dir);
-    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
+    let board = dir.join("board");
+    let bridge = start_bridge(
+        &dir,
+        [
+            "--silent-after-s".as_ref(),
+            "1".as_ref(),
+            "--hcsr04".as_ref(),
+            board.as_os_str(),
+        ],
+    );
+    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
         .await
         .unwrap();
     let Protocol::Hello(hello) = next_message(&mut socket).await else {

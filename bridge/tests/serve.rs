@@ -1,73 +1,19 @@
 //! The real `cobotsense bridge` binary: serves the app, says hello on `/ws`, checks origins.
 
-use std::io::{BufRead, BufReader, Read, Write};
+mod common;
+
+use std::io::{Read, Write};
 use std::net::TcpStream;
-use std::path::PathBuf;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 
 use cobotsense_core::protocol::Message as Protocol;
-use futures_util::{SinkExt, StreamExt};
+use common::{Bridge, next_message, temp_dir};
+use futures_util::SinkExt;
 use tokio_tungstenite::tungstenite::client::IntoClientRequest;
 use tokio_tungstenite::tungstenite::{Error as WsError, Message};
 
-/// A bridge process on a free port, killed on drop.
-struct Bridge {
-    child: Child,
-    address: String,
-    _static_dir: TempDir,
-}
-
-impl Drop for Bridge {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-struct TempDir(PathBuf);
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn static_dir(name: &str) -> TempDir {
-    let dir = std::env::temp_dir().join(format!("cobotsense-serve-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(
-        dir.join("index.html"),
-        "<!doctype html><title>cobotsense test page</title>",
-    )
-    .unwrap();
-    std::fs::write(dir.join("style.css"), "body{}").unwrap();
-    TempDir(dir)
-}
-
 fn start_bridge(name: &str) -> Bridge {
-    let static_dir = static_dir(name);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["bridge", "--listen", "127.0.0.1:0", "--static"])
-        .arg(&static_dir.0)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut line = String::new();
-    BufReader::new(child.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let address = line
-        .trim()
-        .strip_prefix("cobotsense: open http://")
-        .and_then(|rest| rest.strip_suffix('/'))
-        .unwrap_or_else(|| panic!("unexpected first line: {line:?}"))
-        .to_owned();
-    Bridge {
-        child,
-        address,
-        _static_dir: static_dir,
-    }
+    common::start_bridge(&temp_dir(name), std::iter::empty::<&str>())
 }
 
 fn http_get(address: &str, path: &str) -> String {
@@ -91,19 +37,6 @@ fn serves_the_app_and_falls_back_to_index() {
     let css = http_get(&bridge.address, "/style.css");
     assert!(css.contains("text/css"), "{css}");
     assert!(http_get(&bridge.address, "/some/app/route").contains("cobotsense test page"));
-}
-
-async fn next_message<S>(socket: &mut tokio_tungstenite::WebSocketStream<S>) -> Protocol
-where
-    S: tokio::io::AsyncRead + tokio::io::AsyncWrite + Unpin,
-{
-    loop {
-        match tokio::time::timeout(std::time::Duration::from_secs(10), socket.next()).await {
-            Ok(Some(Ok(Message::Text(text)))) => return Protocol::from_json(&text).unwrap(),
-            Ok(Some(Ok(_))) => continue,
-            other => panic!("no message: {other:?}"),
-        }
-    }
 }
 
 #[tokio::test]
