@@ -28,28 +28,10 @@ VTEST_SHA256=45cddc9490be69345cbdab64ca583be65987e864ca408038e648db99e10516cf
 # Expected result (checked with ffprobe after encoding).
 WIDTH=640 HEIGHT=480 FPS=10/1 FRAMES=795
 
-say() { printf 'media: %s\n' "$*" >&2; }
-die() { say "error: $*"; exit 1; }
-
-as_root() {
-  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else
-    say "need root for: $*"; exit 1
-  fi
-}
-
-usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}" >&2; }
-
-from_registries=0 force=0 out=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --from-registries) from_registries=1 ;;
-    --force) force=1 ;;
-    -h | --help) usage; exit 0 ;;
-    -*) die "unknown option $1 (see --help)" ;;
-    *) [ -z "$out" ] || die "only one OUT_DIR, got '$out' and '$1'"; out="$1" ;;
-  esac
-  shift
-done
+SCRIPT_PREFIX=media
+# shellcheck source=scripts/lib.sh
+source "$ROOT/scripts/lib.sh"
+parse_asset_args "$@"
 OUT="${out:-$ROOT/public/media}"
 mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"

@@ -24,28 +24,10 @@ VENV="$CACHE/models-venv"
 SHARED="${COBOTSENSE_SHARED_MODELS:-$ROOT/../shared/models}"
 FILES=(person_ssdlite_mbv2.onnx efficientnet_lite0.onnx ssd_mbv2_oidv4.onnx imagenet_labels.txt oidv4_labelmap.txt)
 
-say() { printf 'models: %s\n' "$*" >&2; }
-die() { say "error: $*"; exit 1; }
-
-as_root() {
-  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else
-    say "need root for: $*"; exit 1
-  fi
-}
-
-usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}" >&2; }
-
-from_registries=0 force=0 out=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --from-registries) from_registries=1 ;;
-    --force) force=1 ;;
-    -h | --help) usage; exit 0 ;;
-    -*) die "unknown option $1 (see --help)" ;;
-    *) [ -z "$out" ] || die "only one OUT_DIR, got '$out' and '$1'"; out="$1" ;;
-  esac
-  shift
-done
+SCRIPT_PREFIX=models
+# shellcheck source=scripts/lib.sh
+source "$ROOT/scripts/lib.sh"
+parse_asset_args "$@"
 OUT="${out:-$ROOT/public/models}"
 mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"

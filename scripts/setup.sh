@@ -12,13 +12,9 @@ WASM_PACK_VERSION=0.15.1
 APT_PACKAGES=(pkg-config libudev-dev ffmpeg)
 [ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat)
 
-say() { printf 'setup: %s\n' "$*" >&2; }
-
-as_root() {
-  if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null; then sudo "$@"; else
-    say "need root for: $*"; exit 1
-  fi
-}
+SCRIPT_PREFIX=setup
+# shellcheck source=scripts/lib.sh
+source scripts/lib.sh
 
 missing_apt=()
 for pkg in "${APT_PACKAGES[@]}"; do
