@@ -6,6 +6,7 @@
 #
 # Usage: scripts/bench_camshift.sh [CLIP.y4m]    (default: the reference clip vtest_f030-129_640x480.y4m)
 set -euo pipefail
+# shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 

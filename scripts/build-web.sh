@@ -2,6 +2,7 @@
 # Builds the browser app into dist/: wasm32 release build, wasm-bindgen --target web, npm's wasm-opt
 # (never Debian's), then index.html and public/ beside it. Usage: scripts/build-web.sh [--no-opt]
 set -euo pipefail
+# shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 

@@ -3,6 +3,7 @@
 # the app at a printed http://127.0.0.1 URL. Extra arguments go to `cobotsense bridge`
 # (e.g. `scripts/demo.sh --listen 127.0.0.1:9000`).
 set -euo pipefail
+# shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 

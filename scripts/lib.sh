@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the asset and setup scripts: messages with the script's prefix, root commands, and the
 # shared command line (`[--from-registries] [--force] [OUT_DIR]`). Set SCRIPT_PREFIX before sourcing.
 
@@ -14,6 +15,7 @@ as_root() {
 usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0" >&2; }
 
 # Parses `[--from-registries] [--force] [OUT_DIR]` into from_registries, force, out.
+# shellcheck disable=SC2034 # the variables are the result, read by the sourcing script
 parse_asset_args() {
   from_registries=0 force=0 out=""
   while [ $# -gt 0 ]; do

@@ -3,6 +3,7 @@
 # native tests, wasm tests in headless Chromium, and the end-to-end tests against the real bridge serving
 # the real built app. Ends with every runner's own summary lines.
 set -euo pipefail
+# shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 
