@@ -25,6 +25,8 @@ pub enum Command {
     Sonar(crate::offline::sonar::SonarArgs),
     /// TOF board samples from a serial log -> CSV (poses).
     Pose(crate::offline::pose::PoseArgs),
+    /// Write the serial lines of an MCAP recording as a plain serial log.
+    Export(crate::offline::export::ExportArgs),
     /// Run one of the seeds' experiments on the simulator -> CSV + SVG plot.
     Experiment(crate::offline::experiment::ExperimentArgs),
     /// CAMShift person tracking on a Y4M clip -> CSV of boxes (the columns of the cv2 reference track).
@@ -89,6 +91,9 @@ pub struct BridgeArgs {
     /// Record every raw line and every sample to this MCAP file (opens in Foxglove).
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
+    /// Also write every serial line as received, one per line (the input of `sonar` and `pose`).
+    #[arg(long, value_name = "FILE")]
+    pub raw_log: Option<PathBuf>,
     /// Play a recording back through the live pipeline instead of reading sensors.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["hcsr04", "tof"])]
     pub replay: Option<PathBuf>,

@@ -27,6 +27,7 @@ fn main() -> Result<()> {
         cli::Command::Sonar(args) => offline::sonar::run(&args),
         cli::Command::Pose(args) => offline::pose::run(&args),
         cli::Command::Experiment(args) => offline::experiment::run(&args),
+        cli::Command::Export(args) => offline::export::run(&args),
         cli::Command::Track(args) => offline::track::run(&args),
     }
 }

@@ -50,6 +50,7 @@ fn recorded_samples(path: &Path) -> (Vec<serde_json::Value>, usize) {
 async fn a_replayed_recording_reproduces_the_recorded_samples() {
     let dir = temp_dir("record-replay");
     let recording = dir.join("run.mcap");
+    let raw_log = dir.join("run.log");
     let mut recorder = start_bridge(
         &dir,
         [
@@ -58,6 +59,8 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
             "3",
             "--record",
             recording.to_str().unwrap(),
+            "--raw-log",
+            raw_log.to_str().unwrap(),
         ],
     );
     tokio::time::sleep(Duration::from_millis(1500)).await;
@@ -68,6 +71,26 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
         .unwrap();
     assert!(recorder.child.wait().unwrap().success());
     let (expected, raw_lines) = recorded_samples(&recording);
+    // The plain log holds the same lines as the MCAP's raw channel, and `export` gives it back.
+    let exported = dir.join("exported.log");
+    let status = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args([
+            "export",
+            "--raw-log",
+            exported.to_str().unwrap(),
+            recording.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let logged = std::fs::read_to_string(&raw_log).unwrap();
+    assert_eq!(logged.lines().count(), raw_lines);
+    assert_eq!(std::fs::read_to_string(&exported).unwrap(), logged);
+    assert!(
+        logged
+            .lines()
+            .all(|line| line.starts_with("HC,") || line.starts_with("TOF,"))
+    );
     assert!(
         expected.len() > 60 && raw_lines >= expected.len(),
         "{} samples, {raw_lines} raw lines",

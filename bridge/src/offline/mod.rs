@@ -2,6 +2,7 @@
 
 pub mod csv;
 pub mod experiment;
+pub mod export;
 pub mod log;
 pub mod pose;
 pub mod sonar;

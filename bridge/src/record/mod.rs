@@ -1,20 +1,20 @@
-//! Recording to MCAP (Foxglove opens it) and replaying a recording through the live pipeline.
+//! Recording to MCAP (Foxglove opens it) and to a plain serial log, and replaying a recording through the
+//! live pipeline.
 //!
 //! Channels (INTERFACES.md): `/serial/<port>` carries every raw line as received (`{"line","t_ns"}`);
 //! `/hcsr04`, `/tof`, `/status` carry the `/ws` JSON. Each has a JSON Schema. Replay re-parses the raw
 //! channels, so a replay is computed exactly as the live run was.
 
+mod mcap_file;
+mod raw_log;
 mod replay;
 mod schemas;
 
 pub use replay::{read_raw_lines, run as replay};
 
-use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use cobotsense_core::protocol::Message;
 
 /// The topic of a source's raw lines: `/serial/` and the port's file name (`ttyUSB0`, `simulator`).
@@ -25,84 +25,51 @@ pub fn raw_topic(source: &str) -> String {
     format!("/serial/{name}")
 }
 
+/// Everything `--record` and `--raw-log` write; each sink is optional.
 pub struct Recorder {
-    writer: mcap::Writer<BufWriter<File>>,
-    raw_schema: u16,
-    channels: HashMap<String, u16>,
-    sequence: u32,
+    mcap: Option<mcap_file::McapRecording>,
+    raw_log: Option<raw_log::RawLog>,
 }
 
 impl Recorder {
-    pub fn create(path: &Path) -> Result<Self> {
-        let file =
-            File::create(path).with_context(|| format!("cannot create the recording {}", path.display()))?;
-        let mut writer = mcap::Writer::new(BufWriter::new(file)).context("starting the MCAP recording")?;
-        let raw_schema = writer.add_schema(
-            "cobotsense.SerialLine",
-            "jsonschema",
-            schemas::SERIAL_LINE.as_bytes(),
-        )?;
-        let mut channels = HashMap::new();
-        for (topic, name, schema) in schemas::DERIVED {
-            let schema_id = writer.add_schema(name, "jsonschema", schema.as_bytes())?;
-            channels.insert(
-                topic.to_owned(),
-                writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?,
-            );
+    /// `None` when neither file is asked for.
+    pub fn create(mcap: Option<&Path>, raw_log: Option<&Path>) -> Result<Option<Self>> {
+        if mcap.is_none() && raw_log.is_none() {
+            return Ok(None);
         }
-        Ok(Self {
-            writer,
-            raw_schema,
-            channels,
-            sequence: 0,
-        })
-    }
-
-    fn write(&mut self, channel_id: u16, t_ns: u64, data: &[u8]) -> Result<()> {
-        self.sequence = self.sequence.wrapping_add(1);
-        let header = mcap::records::MessageHeader {
-            channel_id,
-            sequence: self.sequence,
-            log_time: t_ns,
-            publish_time: t_ns,
-        };
-        Ok(self.writer.write_to_known_channel(&header, data)?)
+        Ok(Some(Self {
+            mcap: mcap.map(mcap_file::McapRecording::create).transpose()?,
+            raw_log: raw_log.map(raw_log::RawLog::create).transpose()?,
+        }))
     }
 
     /// One raw line from `source` as received at `t_ns`.
     pub fn raw_line(&mut self, source: &str, line: &[u8], t_ns: u64) -> Result<()> {
-        let topic = raw_topic(source);
-        let channel_id = match self.channels.get(&topic) {
-            Some(id) => *id,
-            None => {
-                let id = self
-                    .writer
-                    .add_channel(self.raw_schema, &topic, "json", &BTreeMap::new())?;
-                self.channels.insert(topic, id);
-                id
-            }
-        };
-        let json = serde_json::json!({ "line": String::from_utf8_lossy(line), "t_ns": t_ns }).to_string();
-        self.write(channel_id, t_ns, json.as_bytes())
+        if let Some(log) = &mut self.raw_log {
+            log.line(line)?;
+        }
+        match &mut self.mcap {
+            Some(mcap) => mcap.raw_line(source, line, t_ns),
+            None => Ok(()),
+        }
     }
 
     /// A derived message (sample or status) as sent on `/ws`.
     pub fn message(&mut self, message: &Message, json: &str) -> Result<()> {
-        let (topic, t_ns) = match message {
-            Message::Hcsr04(sample) => ("/hcsr04", sample.t_ns),
-            Message::Tof(sample) => ("/tof", sample.t_ns),
-            Message::Status(status) => ("/status", status.t_ns),
-            Message::Hello(_) | Message::Control(_) => return Ok(()),
-        };
-        let Some(&channel_id) = self.channels.get(topic) else {
-            return Ok(());
-        };
-        self.write(channel_id, t_ns, json.as_bytes())
+        match &mut self.mcap {
+            Some(mcap) => mcap.message(message, json),
+            None => Ok(()),
+        }
     }
 
-    /// Writes the summary and footer; the file is complete after this.
+    /// Completes the files (MCAP summary and footer).
     pub fn finish(&mut self) -> Result<()> {
-        self.writer.finish().context("finishing the MCAP recording")?;
-        Ok(())
+        if let Some(log) = &mut self.raw_log {
+            log.flush()?;
+        }
+        match &mut self.mcap {
+            Some(mcap) => mcap.finish(),
+            None => Ok(()),
+        }
     }
 }

@@ -122,11 +122,7 @@ fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
     .into_iter()
     .filter_map(|(stream, port)| port.map(|port| (stream, port)))
     .collect();
-    let recorder = args
-        .record
-        .as_deref()
-        .map(crate::record::Recorder::create)
-        .transpose()?;
+    let recorder = crate::record::Recorder::create(args.record.as_deref(), args.raw_log.as_deref())?;
     if let Some(path) = &args.replay {
         return start_replay(args, sensors, path, recorder);
     }
