@@ -17,7 +17,16 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * p).round() as usize]
 }
 
-async fn run(clients: usize, dir: &std::path::Path, address: &str) {
+/// User + system CPU seconds the process `pid` has used (Linux /proc).
+fn cpu_seconds(pid: u32) -> Option<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // Fields after the command name (which is in parentheses and may hold spaces); utime, stime are 14, 15.
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
+}
+
+async fn run(clients: usize, dir: &std::path::Path, address: &str, bridge_pid: u32) {
     let mut sockets = Vec::new();
     for _ in 0..clients {
         let (socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
@@ -64,15 +73,24 @@ async fn run(clients: usize, dir: &std::path::Path, address: &str) {
         }
         latencies
     };
+    let (cpu_before, started) = (cpu_seconds(bridge_pid), Instant::now());
     let (mut latencies, counts) = tokio::join!(measure, counting);
+    let cpu_share = match (cpu_before, cpu_seconds(bridge_pid)) {
+        (Some(before), Some(after)) => (after - before) / started.elapsed().as_secs_f64(),
+        _ => f64::NAN,
+    };
+    let samples_per_s = f64::from(LINES) / started.elapsed().as_secs_f64();
     latencies.sort_by(f64::total_cmp);
     let lost: u32 = counts.iter().map(|got| LINES - got).sum();
     println!(
-        "{clients:>3} pages: line -> sample p50 {:>6.0} µs, p99 {:>6.0} µs, max {:>6.0} µs; lost by the other {} pages: {lost}",
+        "{clients:>3} pages: line -> sample p50 {:>6.0} µs, p99 {:>6.0} µs, max {:>6.0} µs; lost by the other {} pages: {lost}; \
+         bridge CPU {:.1} % of a core at {samples_per_s:.0} samples/s ({:.1} % per 1000 samples/s)",
         percentile(&latencies, 0.5),
         percentile(&latencies, 0.99),
         latencies.last().copied().unwrap_or_default(),
-        clients - 1
+        clients - 1,
+        cpu_share * 100.0,
+        cpu_share * 100.0 * 1000.0 / samples_per_s,
     );
 }
 
@@ -113,7 +131,7 @@ fn main() {
         .to_owned();
     let runtime = tokio::runtime::Runtime::new().expect("runtime");
     for clients in [1, 10, 100] {
-        runtime.block_on(run(clients, &dir, &address));
+        runtime.block_on(run(clients, &dir, &address, bridge.id()));
     }
     for child in [&mut bridge, &mut socat] {
         let _ = child.kill();
