@@ -20,6 +20,8 @@ pub struct Hub {
     lines_bad: AtomicU64,
     /// `--record`: every raw line and every published message also go to the MCAP file.
     recorder: Mutex<Option<Recorder>>,
+    /// The last status of each serial port, told to every page that connects later.
+    port_states: Mutex<std::collections::BTreeMap<String, Arc<str>>>,
     /// Signalled when a page connects (a replay waits for its first viewer).
     client_connected: tokio::sync::Notify,
 }
@@ -41,6 +43,7 @@ impl Hub {
             lines_bad: AtomicU64::new(0),
             recorder: Mutex::new(recorder),
             client_connected: tokio::sync::Notify::new(),
+            port_states: Mutex::default(),
         }
     }
 
@@ -83,9 +86,23 @@ impl Hub {
 
     /// Sends to every page (no page connected is fine) and to the recording.
     pub fn publish(&self, message: &Message) {
-        let json = message.to_json();
+        let json: Arc<str> = Arc::from(message.to_json());
         self.record(|recorder| recorder.message(message, &json));
-        let _ = self.sender.send(Arc::from(json));
+        if let Message::Status(status) = message
+            && let Some(port) = &status.port
+            && let Ok(mut states) = self.port_states.lock()
+        {
+            states.insert(port.clone(), json.clone());
+        }
+        let _ = self.sender.send(json);
+    }
+
+    /// The last status of every port (connected, disconnected, silent), for a page that just connected.
+    pub fn port_states(&self) -> Vec<Arc<str>> {
+        self.port_states
+            .lock()
+            .map(|states| states.values().cloned().collect())
+            .unwrap_or_default()
     }
 
     pub fn count_line(&self, ok: bool) {

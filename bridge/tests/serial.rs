@@ -75,6 +75,8 @@ async fn pty_lines_reach_the_websocket_and_unplug_reconnects() {
             board.as_os_str(),
         ],
     );
+    // Connect after the bridge has opened the port: a late page must still learn the port's state.
+    tokio::time::sleep(Duration::from_millis(500)).await;
     let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
         .await
         .unwrap();

@@ -48,6 +48,16 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     if !send(&mut socket, &Message::Hello(state.hello.clone())).await || !send(&mut socket, &greeting).await {
         return;
     }
+    // Subscribed first, then the snapshot: a port change in between is told twice, never missed.
+    for port_state in state.hub.port_states() {
+        if socket
+            .send(WsMessage::Text(port_state.as_ref().into()))
+            .await
+            .is_err()
+        {
+            return;
+        }
+    }
     let mut dropped = 0u64;
     let mut ping = tokio::time::interval(PING_EVERY);
     ping.tick().await;
