@@ -168,15 +168,27 @@ async fn a_slow_page_loses_old_samples_and_is_told_while_a_fast_page_keeps_up() 
         .unwrap();
     let (mut fast, _) = tokio_tungstenite::connect_async(url.as_str()).await.unwrap();
 
+    // The fast page misses nothing while the slow one stalls: its TOF sequence numbers have no gap.
     let started = std::time::Instant::now();
-    let mut fast_samples = 0;
+    let (mut fast_samples, mut last_seq) = (0, None);
     while started.elapsed() < std::time::Duration::from_secs(8) {
-        if let Protocol::Hcsr04(_) | Protocol::Tof(_) = next_message(&mut fast).await {
-            fast_samples += 1;
+        match next_message(&mut fast).await {
+            Protocol::Tof(sample) => {
+                if let Some(last) = last_seq {
+                    assert_eq!(sample.seq, last + 1, "the fast page lost TOF samples");
+                }
+                last_seq = Some(sample.seq);
+                fast_samples += 1;
+            }
+            Protocol::Status(status) => assert_eq!(status.dropped, 0, "the fast page was told it dropped"),
+            _ => {}
         }
     }
-    // Both boards together send ~77 samples/s: the fast page got them all while the slow one stalled.
-    assert!(fast_samples > 550, "fast page got {fast_samples} samples in 8 s");
+    // 60 Hz for 8 s, with room for a loaded machine.
+    assert!(
+        fast_samples > 300,
+        "fast page got {fast_samples} TOF samples in 8 s"
+    );
 
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
     loop {
