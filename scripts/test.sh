@@ -34,6 +34,8 @@ step() {
   printf '==== %s: ok (%d s)\n' "$name" "$((SECONDS - started))"
 }
 
+# Chromium flags for the wasm browser tests (WebGPU/WebGL2 under SwiftShader, as root).
+export WASM_BINDGEN_TEST_WEBDRIVER_JSON="$ROOT/webdriver.json"
 WASM_TEST=(wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install)
 
 step setup scripts/setup.sh test
