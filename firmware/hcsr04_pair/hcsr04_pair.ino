@@ -43,21 +43,14 @@ void setup() {
 void loop() {
   unsigned long started = millis();
   unsigned long t1, t2;
-#if BISTATIC
-  // Both receivers hear sensor 1's burst; time them one after the other from the same trigger is not
-  // possible with pulseIn, so time sensor 1 on this cycle's burst and sensor 2 on the next one.
+  // Bistatic: sensor 2's TRIG is not driven; it times its ECHO from sensor 1's burst. pulseIn times one
+  // pin at a time, so sensor 1's echo is timed on one burst and sensor 2's on the next.
+  const uint8_t second_trigger = BISTATIC ? TRIG1 : TRIG2;
   trigger(TRIG1);
   t1 = echo_us(ECHO1);
   delay(CYCLE_MS / 2);
-  trigger(TRIG1);
+  trigger(second_trigger);
   t2 = echo_us(ECHO2);
-#else
-  trigger(TRIG1);
-  t1 = echo_us(ECHO1);
-  delay(CYCLE_MS / 2);
-  trigger(TRIG2);
-  t2 = echo_us(ECHO2);
-#endif
   Serial.print(F("HC,"));
   Serial.print(seq++);
   Serial.print(',');
