@@ -41,14 +41,7 @@ impl HueLut {
 
 /// Stage by stage: `lut[h] & mask` for each pixel of `hsv`, into `out` (resized).
 pub fn back_project(hsv: &HsvImage, lut: &HueLut, mask: &Plane, out: &mut Plane) -> Result<(), VisionError> {
-    if (mask.width(), mask.height()) != (hsv.width(), hsv.height()) {
-        return Err(VisionError::SizeMismatch {
-            width: hsv.width(),
-            height: hsv.height(),
-            got_width: mask.width(),
-            got_height: mask.height(),
-        });
-    }
+    VisionError::check_size((hsv.width(), hsv.height()), (mask.width(), mask.height()))?;
     out.resize(hsv.width(), hsv.height());
     for ((o, p), &m) in out.data_mut().iter_mut().zip(hsv.pixels()).zip(mask.data()) {
         *o = lut.get(p.h) & m;

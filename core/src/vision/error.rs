@@ -42,3 +42,19 @@ pub enum VisionError {
     #[error("maximum iteration count must be >= 1")]
     MaxIterations,
 }
+
+impl VisionError {
+    /// `Ok` when an image of size `got` (width, height) matches the `expected` size, else `SizeMismatch`.
+    pub fn check_size(expected: (usize, usize), got: (usize, usize)) -> Result<(), VisionError> {
+        if got == expected {
+            return Ok(());
+        }
+        let ((width, height), (got_width, got_height)) = (expected, got);
+        Err(VisionError::SizeMismatch {
+            width,
+            height,
+            got_width,
+            got_height,
+        })
+    }
+}

@@ -28,14 +28,7 @@ impl HueHistogram {
         if !(1..=256).contains(&bins) {
             return Err(VisionError::Bins(bins));
         }
-        if (mask.width(), mask.height()) != (hsv.width(), hsv.height()) {
-            return Err(VisionError::SizeMismatch {
-                width: hsv.width(),
-                height: hsv.height(),
-                got_width: mask.width(),
-                got_height: mask.height(),
-            });
-        }
+        VisionError::check_size((hsv.width(), hsv.height()), (mask.width(), mask.height()))?;
         let frame = Rect::frame(hsv.width(), hsv.height());
         let roi = window.intersect(frame);
         if roi.is_empty() {

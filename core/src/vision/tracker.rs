@@ -128,15 +128,7 @@ impl Tracker {
 
     /// Tracks into `frame`, which must have the start frame's size.
     pub fn step(&mut self, frame: &impl ColorFrame) -> Result<TrackStep, VisionError> {
-        let (width, height) = self.size;
-        if (frame.width(), frame.height()) != self.size {
-            return Err(VisionError::SizeMismatch {
-                width,
-                height,
-                got_width: frame.width(),
-                got_height: frame.height(),
-            });
-        }
+        VisionError::check_size(self.size, (frame.width(), frame.height()))?;
         back_project_frame(frame, &self.lut, self.config.mask, &mut self.prob);
         let shift = cam_shift(&self.prob, self.window, self.config.criteria)?;
         self.window = shift.window();
