@@ -105,6 +105,8 @@ impl SonarView {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TofView {
     pub latest: Option<TofSample>,
+    /// The last sample with a valid pose, so one bad frame does not blank the readout.
+    pub last_valid: Option<TofSample>,
     /// x, y, z in mm.
     pub position_mm: [History; 3],
     pub rate: Rate,
@@ -124,6 +126,7 @@ impl TofView {
                 for (history, value) in self.position_mm.iter_mut().zip(xyz) {
                     history.push(t_s, value);
                 }
+                self.last_valid = Some(sample.clone());
             }
             _ => self.invalid += 1,
         }
@@ -148,6 +151,34 @@ mod tests {
         assert!((history.last_t().unwrap() - first - HISTORY_S).abs() < 0.011);
         assert_eq!(history.range(), Some((1.0, 3.0)));
         assert!((history.std().unwrap() - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn a_missed_echo_keeps_the_last_valid_reading() {
+        use cobotsense_core::pipeline::Pipeline;
+        use cobotsense_core::protocol::Message;
+        use cobotsense_core::serial::parse_line;
+        let layout = cobotsense_core::ultrasonic::tof::TofGeometry::default()
+            .layout()
+            .unwrap();
+        let mut pipeline = Pipeline::new(Default::default(), Default::default(), layout, true);
+        let mut view = SonarView::default();
+        for (n, line) in ["HC,1,2915,2915,20", "HC,2,0,2915,20"].iter().enumerate() {
+            let Message::Hcsr04(sample) = pipeline.sample(&parse_line(line.as_bytes()).unwrap(), n as u64)
+            else {
+                panic!("not a sonar sample");
+            };
+            view.push(sample);
+        }
+        assert_eq!((view.samples, view.no_echo), (2, 1));
+        assert!(!view.latest.as_ref().unwrap().valid);
+        let held = view.last_valid.as_ref().unwrap();
+        assert_eq!(held.seq, Some(1));
+        assert!(
+            (held.distance_m.unwrap() - 0.5).abs() < 0.01,
+            "{:?}",
+            held.distance_m
+        );
     }
 
     #[test]

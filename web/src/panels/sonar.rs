@@ -12,11 +12,14 @@ const VIEW_SCALE: f64 = 100.0;
 #[component]
 pub fn SonarPanel(sonar: RwSignal<SonarView>) -> impl IntoView {
     let latest = move || sonar.with(|view| view.latest.clone());
+    // Readouts hold the last sample with a position: a single missed echo (common with HC-SR04s) must not
+    // blank the numbers; the flag line below says when the newest sample had no echo.
+    let shown = move || sonar.with(|view| view.last_valid.clone());
     let value = move |pick: fn(&cobotsense_core::protocol::Hcsr04Sample) -> Option<f64>, digits| {
-        move || fixed(latest().as_ref().and_then(pick), digits)
+        move || fixed(shown().as_ref().and_then(pick), digits)
     };
     let object = move || {
-        latest()
+        shown()
             .and_then(|s| Some((s.x_m?, s.y_m?)))
             .map(|(x, y)| (100.0 + x * VIEW_SCALE, 200.0 - y * VIEW_SCALE))
     };
@@ -51,7 +54,10 @@ pub fn SonarPanel(sonar: RwSignal<SonarView>) -> impl IntoView {
                     None => "waiting for samples".to_owned(),
                     Some(s) if s.valid && s.in_beam => "valid".to_owned(),
                     Some(s) if s.valid => "valid, but outside a beam".to_owned(),
-                    Some(s) => s.problem.unwrap_or_else(|| "invalid".into()),
+                    Some(s) => format!(
+                        "{} (showing the last valid reading)",
+                        s.problem.unwrap_or_else(|| "invalid".into())
+                    ),
                 }}
             </p>
         </div>

@@ -9,8 +9,10 @@ use crate::plot::{PLOT_H, PLOT_W, axis, fixed, polyline};
 #[component]
 pub fn TofPanel(tof: RwSignal<TofView>) -> impl IntoView {
     let latest = move || tof.with(|view| view.latest.clone());
-    let xyz = move |axis: usize| move || fixed(latest().and_then(|s| s.xyz_mm).map(|v| v[axis]), 1);
-    let rpy = move |axis: usize| move || fixed(latest().and_then(|s| s.rpy_deg).map(|v| v[axis]), 1);
+    // Numbers hold the last valid pose; the flag line says when the newest frame was rejected.
+    let shown = move || tof.with(|view| view.last_valid.clone());
+    let xyz = move |axis: usize| move || fixed(shown().and_then(|s| s.xyz_mm).map(|v| v[axis]), 1);
+    let rpy = move |axis: usize| move || fixed(shown().and_then(|s| s.rpy_deg).map(|v| v[axis]), 1);
     let spread = move |axis: usize| move || fixed(tof.with(|v| v.position_mm[axis].std()), 2);
     view! {
         <div class="readout">
@@ -22,7 +24,7 @@ pub fn TofPanel(tof: RwSignal<TofView>) -> impl IntoView {
                 <tr><th>"deg"</th><td>{rpy(0)}</td><td>{rpy(1)}</td><td>{rpy(2)}</td></tr>
             </table>
             <p>
-                "residual " {move || fixed(latest().and_then(|s| s.rms_mm), 2)} " mm RMS · "
+                "residual " {move || fixed(shown().and_then(|s| s.rms_mm), 2)} " mm RMS · "
                 {move || format!("{:.0} Hz", tof.with(|v| v.rate.hz()))} " · "
                 {move || tof.with(|v| format!("{} jumps corrected, {} invalid", v.jumps_corrected, v.invalid))}
             </p>
@@ -30,7 +32,10 @@ pub fn TofPanel(tof: RwSignal<TofView>) -> impl IntoView {
                 {move || match latest() {
                     None => "waiting for samples".to_owned(),
                     Some(s) if s.valid => "valid".to_owned(),
-                    Some(s) => s.problem.unwrap_or_else(|| "invalid".into()),
+                    Some(s) => format!(
+                        "{} (showing the last valid pose)",
+                        s.problem.unwrap_or_else(|| "invalid".into())
+                    ),
                 }}
             </p>
         </div>
