@@ -1,0 +1,248 @@
+//! SSD detection (seed 002's person detector, and the 24-class OIDv4 object detector): frame -> resize ->
+//! normalise -> tract -> boxes (decoded here against the SSD anchors when the graph leaves them raw) and
+//! sigmoid scores -> threshold -> greedy NMS -> boxes in frame pixels.
+
+use serde::Serialize;
+
+use super::card::{BoxEncoding, DetectorOutput, ModelCard, Output, Scores, Task};
+use super::labels::Labels;
+use super::network::Network;
+use super::resize::Resizer;
+use super::ssd::{Anchor, Candidate, Corners, decode_box, non_max_suppression, ssd300_anchors};
+use super::tensor::fill_input;
+use super::{ModelError, check_classes};
+use crate::vision::ColorFrame;
+
+/// Seed 002: a person is a detection of class person with score > 0.5.
+pub const DEFAULT_THRESHOLD: f32 = 0.5;
+
+/// One detected object, box in frame pixels `x1, y1, x2, y2` (clamped to the frame).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Detection {
+    pub label: String,
+    pub class_id: usize,
+    pub score: f32,
+    pub box_xyxy_px: [f32; 4],
+}
+
+/// Which score an anchor gets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pick {
+    /// Its best class other than the background (NMS then runs across classes).
+    BestClass,
+    /// That class's score (a single-class detector built on a multi-class model).
+    Class(usize),
+}
+
+fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+/// Any SSD with a card: boxes `[1, anchors, 4]`, scores `[1, anchors, classes]`.
+#[derive(Debug)]
+pub struct Detector {
+    card: ModelCard,
+    output: DetectorOutput,
+    network: Network,
+    labels: Labels,
+    /// Present when the boxes are raw offsets.
+    anchors: Option<Vec<Anchor>>,
+    resizer: Resizer,
+    rgb: Vec<u8>,
+    tensor: Vec<f32>,
+}
+
+impl Detector {
+    pub fn new(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
+        card.expect_task(Task::Detect)?;
+        let Output::Detector(output) = &card.output else {
+            unreachable!("task checked above")
+        };
+        let network = Network::load(onnx, &card.input, &[&output.boxes, &output.scores])?;
+        let (boxes, scores) = (&network.output_shapes()[0], &network.output_shapes()[1]);
+        check_classes(&output.scores, scores, 3, &labels)?;
+        let count = scores[1];
+        if boxes.as_slice() != [1, count, 4] {
+            return Err(ModelError::OutputShape {
+                name: output.boxes.clone(),
+                expected: format!("[1, {count}, 4]"),
+                found: format!("{boxes:?}"),
+            });
+        }
+        let anchors = match output.box_encoding {
+            BoxEncoding::Corners => None,
+            BoxEncoding::SsdAnchors { .. } => {
+                let anchors = ssd300_anchors();
+                if anchors.len() != count {
+                    return Err(ModelError::OutputShape {
+                        name: output.boxes.clone(),
+                        expected: format!("[1, {}, 4] (the SSD 300x300 anchors)", anchors.len()),
+                        found: format!("{boxes:?}"),
+                    });
+                }
+                Some(anchors)
+            }
+        };
+        Ok(Self {
+            card: card.clone(),
+            output: output.clone(),
+            network,
+            labels,
+            anchors,
+            resizer: Resizer::new(),
+            rgb: Vec::new(),
+            tensor: Vec::new(),
+        })
+    }
+
+    pub fn card(&self) -> &ModelCard {
+        &self.card
+    }
+
+    pub fn labels(&self) -> &Labels {
+        &self.labels
+    }
+
+    /// Detections in `frame` scoring above `threshold`, best first.
+    pub fn detect(
+        &mut self,
+        frame: &impl ColorFrame,
+        pick: Pick,
+        threshold: f32,
+    ) -> Result<Vec<Detection>, ModelError> {
+        let input = &self.card.input;
+        self.resizer
+            .resize(frame, input.width, input.height, &mut self.rgb);
+        let mut tensor = std::mem::take(&mut self.tensor);
+        fill_input(&self.rgb, input, &mut tensor);
+        let result = self.detect_tensor(&tensor, (frame.width(), frame.height()), pick, threshold);
+        self.tensor = tensor;
+        result
+    }
+
+    /// Detections for a prepared input tensor, boxes mapped to a frame of `size` (width, height) px.
+    pub fn detect_tensor(
+        &self,
+        tensor: &[f32],
+        size: (usize, usize),
+        pick: Pick,
+        threshold: f32,
+    ) -> Result<Vec<Detection>, ModelError> {
+        let outputs = self.network.run(tensor)?;
+        let classes = self.labels.len();
+        let candidates = outputs[0]
+            .chunks_exact(4)
+            .zip(outputs[1].chunks_exact(classes))
+            .enumerate()
+            .filter_map(|(i, (encoded, scores))| {
+                let (class_id, score) = self.score(scores, pick)?;
+                let corners = match (&self.anchors, &self.output.box_encoding) {
+                    (Some(anchors), BoxEncoding::SsdAnchors { scales }) => {
+                        decode_box(encoded, &anchors[i], *scales)
+                    }
+                    _ => Corners::from_slice(encoded),
+                };
+                Some(Candidate {
+                    class_id,
+                    score,
+                    corners,
+                })
+            })
+            .collect();
+        let (width, height) = (size.0 as f32, size.1 as f32);
+        Ok(non_max_suppression(candidates, threshold, self.output.nms_iou)
+            .into_iter()
+            .map(|c| Detection {
+                label: self.labels.name(c.class_id).to_lowercase(),
+                class_id: c.class_id,
+                score: c.score,
+                box_xyxy_px: [
+                    (c.corners.xmin * width).clamp(0.0, width),
+                    (c.corners.ymin * height).clamp(0.0, height),
+                    (c.corners.xmax * width).clamp(0.0, width),
+                    (c.corners.ymax * height).clamp(0.0, height),
+                ],
+            })
+            .collect())
+    }
+
+    fn score(&self, scores: &[f32], pick: Pick) -> Option<(usize, f32)> {
+        let activate = |s: f32| match self.output.score_kind {
+            Scores::Logits => sigmoid(s),
+            Scores::Probabilities => s,
+        };
+        match pick {
+            Pick::Class(id) => Some((id, activate(*scores.get(id)?))),
+            Pick::BestClass => scores
+                .iter()
+                .enumerate()
+                .filter(|(id, _)| Some(*id) != self.output.background_class)
+                .map(|(id, &s)| (id, activate(s)))
+                .fold(None, |best: Option<(usize, f32)>, (id, s)| match best {
+                    Some((_, b)) if b >= s => best,
+                    _ => Some((id, s)),
+                }),
+        }
+    }
+
+    /// The output column of the class named `name` (case-insensitive).
+    pub fn class_named(&self, name: &str) -> Option<usize> {
+        (0..self.labels.len()).find(|&id| self.labels.name(id).eq_ignore_ascii_case(name))
+    }
+}
+
+/// Seed 002's person detector: people only, score > `threshold` (0.5 by default).
+#[derive(Debug)]
+pub struct PersonDetector {
+    detector: Detector,
+    person: usize,
+    pub threshold: f32,
+}
+
+impl PersonDetector {
+    /// Any detector model with a class labelled "person" (SSDLite person model by default, OIDv4 works).
+    pub fn new(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
+        let detector = Detector::new(card, onnx, labels)?;
+        let person = detector
+            .class_named("person")
+            .ok_or_else(|| ModelError::Card("the labels have no class named \"person\"".into()))?;
+        Ok(Self {
+            detector,
+            person,
+            threshold: DEFAULT_THRESHOLD,
+        })
+    }
+
+    pub fn detect(&mut self, frame: &impl ColorFrame) -> Result<Vec<Detection>, ModelError> {
+        self.detector
+            .detect(frame, Pick::Class(self.person), self.threshold)
+    }
+
+    pub fn detector(&self) -> &Detector {
+        &self.detector
+    }
+}
+
+/// The 24-class OIDv4 SSD-MobileNetV2 (person, cat, coffee cup, ...): every class but the background.
+#[derive(Debug)]
+pub struct ObjectDetector {
+    detector: Detector,
+    pub threshold: f32,
+}
+
+impl ObjectDetector {
+    pub fn new(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
+        Ok(Self {
+            detector: Detector::new(card, onnx, labels)?,
+            threshold: DEFAULT_THRESHOLD,
+        })
+    }
+
+    pub fn detect(&mut self, frame: &impl ColorFrame) -> Result<Vec<Detection>, ModelError> {
+        self.detector.detect(frame, Pick::BestClass, self.threshold)
+    }
+
+    pub fn detector(&self) -> &Detector {
+        &self.detector
+    }
+}

@@ -1,0 +1,49 @@
+//! Image models run with tract: the classifier (seed 004's top-3 labels), the SSD person detector that
+//! starts and restarts the CAMShift track (seed 002), and the 24-class OIDv4 object detector. Each
+//! model comes with a card (`card.rs`) saying how to feed and read it; core takes the bytes and texts,
+//! the caller (bridge CLI, browser worker) reads the files.
+
+pub mod card;
+pub mod classify;
+pub mod detect;
+mod error;
+pub mod labels;
+pub mod network;
+pub mod resize;
+pub mod ssd;
+pub mod tensor;
+
+pub use card::{ModelCard, Task};
+pub use classify::{ImageClassifier, Prediction};
+pub use detect::{Detection, Detector, ObjectDetector, PersonDetector, Pick};
+pub use error::ModelError;
+pub use labels::Labels;
+
+/// Checks an output of `rank` dims whose last one counts classes against `labels`; returns the count.
+pub(crate) fn check_classes(
+    name: &str,
+    shape: &[usize],
+    rank: usize,
+    labels: &Labels,
+) -> Result<usize, ModelError> {
+    let classes = *shape.last().unwrap_or(&0);
+    if shape.len() != rank || shape[0] != 1 {
+        let dims = if rank == 2 {
+            "[1, classes]"
+        } else {
+            "[1, anchors, classes]"
+        };
+        return Err(ModelError::OutputShape {
+            name: name.to_owned(),
+            expected: dims.to_owned(),
+            found: format!("{shape:?}"),
+        });
+    }
+    if classes != labels.len() {
+        return Err(ModelError::LabelCount {
+            labels: labels.len(),
+            outputs: classes,
+        });
+    }
+    Ok(classes)
+}

@@ -1,0 +1,125 @@
+//! An ONNX model in tract, checked against its card and optimised once: named image input at the card's
+//! size, named outputs in the order asked for. Runs a filled input tensor and hands back the outputs.
+
+use tract_onnx::prelude::*;
+use tract_onnx::tract_hir::infer::Factoid;
+
+use super::ModelError;
+use super::card::Input;
+
+/// A loaded, optimised model.
+#[derive(Debug)]
+pub struct Network {
+    plan: Arc<TypedRunnableModel>,
+    input_shape: [usize; 4],
+    /// Shapes of the outputs, in the order asked for.
+    output_shapes: Vec<Vec<usize>>,
+}
+
+fn names(model: &InferenceModel, outlets: &[OutletId], of_node: bool) -> Vec<String> {
+    outlets
+        .iter()
+        .map(|&outlet| {
+            let node = model.node(outlet.node).name.clone();
+            match model.outlet_label(outlet) {
+                Some(label) if !of_node => label.to_owned(),
+                _ => node,
+            }
+        })
+        .collect()
+}
+
+impl Network {
+    /// Parses `onnx` and checks it has `input` (name, and shape where the file fixes one) and the named
+    /// `outputs`; the plan then returns exactly those outputs in that order.
+    pub fn load(onnx: &[u8], input: &Input, outputs: &[&str]) -> Result<Self, ModelError> {
+        let mut model = tract_onnx::onnx()
+            .model_for_read(&mut std::io::Cursor::new(onnx))
+            .map_err(ModelError::onnx)?;
+        let input_names = names(&model, model.input_outlets().map_err(ModelError::onnx)?, true);
+        let Some(index) = input_names.iter().position(|n| *n == input.name) else {
+            return Err(ModelError::NoSuchInput {
+                name: input.name.clone(),
+                found: input_names.join(", "),
+            });
+        };
+        let shape = input.shape();
+        let declared = &model.input_fact(index).map_err(ModelError::onnx)?.shape;
+        let fixed: Vec<Option<usize>> = declared
+            .dims()
+            .map(|dim| {
+                dim.concretize()
+                    .and_then(|d| d.as_i64())
+                    .and_then(|d| usize::try_from(d).ok())
+            })
+            .collect();
+        let mismatch = fixed.len() != shape.len()
+            || fixed
+                .iter()
+                .zip(shape)
+                .any(|(d, s)| d.is_some_and(|d| d != s && d != 0));
+        if mismatch && !declared.is_open() {
+            let show = |d: &Option<usize>| d.map_or("?".to_owned(), |d| d.to_string());
+            return Err(ModelError::InputShape {
+                name: input.name.clone(),
+                expected: format!("{shape:?}"),
+                found: format!("[{}]", fixed.iter().map(show).collect::<Vec<_>>().join(", ")),
+            });
+        }
+        model = model
+            .with_input_fact(index, f32::fact(shape).into())
+            .map_err(ModelError::onnx)?;
+        let output_names = names(&model, model.output_outlets().map_err(ModelError::onnx)?, false);
+        let mut chosen = Vec::with_capacity(outputs.len());
+        for &wanted in outputs {
+            let Some(position) = output_names.iter().position(|n| n == wanted) else {
+                return Err(ModelError::NoSuchOutput {
+                    name: wanted.to_owned(),
+                    found: output_names.join(", "),
+                });
+            };
+            chosen.push(model.output_outlets().map_err(ModelError::onnx)?[position]);
+        }
+        model.select_output_outlets(&chosen).map_err(ModelError::onnx)?;
+        let typed = model.into_optimized().map_err(ModelError::onnx)?;
+        let output_shapes = (0..outputs.len())
+            .map(|i| {
+                let fact = typed.output_fact(i).map_err(ModelError::onnx)?;
+                fact.shape
+                    .as_concrete()
+                    .map(|dims| dims.to_vec())
+                    .ok_or_else(|| ModelError::Onnx(format!("output {:?} has no fixed shape", outputs[i])))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let plan = typed.into_runnable().map_err(ModelError::onnx)?;
+        Ok(Self {
+            plan,
+            input_shape: shape,
+            output_shapes,
+        })
+    }
+
+    /// Output shapes, in the order given to [`Network::load`].
+    pub fn output_shapes(&self) -> &[Vec<usize>] {
+        &self.output_shapes
+    }
+
+    /// Runs the model on `input` (the card's shape, filled by `fill_input`); one float vector per output.
+    pub fn run(&self, input: &[f32]) -> Result<Vec<Vec<f32>>, ModelError> {
+        let tensor = Tensor::from_shape(&self.input_shape, input).map_err(ModelError::run)?;
+        let outputs = self
+            .plan
+            .run(tvec!(tensor.into_tvalue()))
+            .map_err(ModelError::run)?;
+        outputs
+            .iter()
+            .map(|value| {
+                let plain = value.try_as_plain_ram().map_err(ModelError::run)?;
+                plain
+                    .as_slice::<f32>()
+                    .map(<[f32]>::to_vec)
+                    .map_err(ModelError::run)
+            })
+            .collect()
+    }
+}
