@@ -31,6 +31,10 @@ pub enum Command {
     Experiment(crate::offline::experiment::ExperimentArgs),
     /// CAMShift person tracking on a Y4M clip -> CSV of boxes (the columns of the cv2 reference track).
     Track(crate::offline::track::TrackArgs),
+    /// Top ImageNet classes of images (EfficientNet-Lite0 by default; any ImageNet ONNX model with a card).
+    Classify(crate::offline::classify::ClassifyArgs),
+    /// People (SSDLite-MobileNetV2 by default) or objects (OIDv4 SSD) in images, boxes in pixels.
+    Detect(crate::offline::detect::DetectArgs),
 }
 
 /// How the HC-SR04 pair is wired.

@@ -29,5 +29,7 @@ fn main() -> Result<()> {
         cli::Command::Experiment(args) => offline::experiment::run(&args),
         cli::Command::Export(args) => offline::export::run(&args),
         cli::Command::Track(args) => offline::track::run(&args),
+        cli::Command::Classify(args) => offline::classify::run(&args),
+        cli::Command::Detect(args) => offline::detect::run(&args),
     }
 }

@@ -1,9 +1,12 @@
-//! The offline subcommands: run `core` on files (serial logs) and write CSV and plots.
+//! The offline subcommands: run `core` on files (serial logs, clips, images) and write CSV and plots.
 
+pub mod classify;
 pub mod csv;
+pub mod detect;
 pub mod experiment;
 pub mod export;
 pub mod log;
+pub mod model_files;
 pub mod pose;
 pub mod sonar;
 pub mod track;
