@@ -12,11 +12,17 @@ fn root() -> PathBuf {
 }
 
 fn image(name: &str) -> String {
-    root().join("../shared/testdata/images").join(name).display().to_string()
+    root()
+        .join("../shared/testdata/images")
+        .join(name)
+        .display()
+        .to_string()
 }
 
 fn reference(stem: &str, suffix: &str) -> Value {
-    let path = root().join("../shared/testdata/refs/models").join(format!("{stem}{suffix}"));
+    let path = root()
+        .join("../shared/testdata/refs/models")
+        .join(format!("{stem}{suffix}"));
     serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
 }
 
@@ -32,7 +38,11 @@ fn cobotsense(args: &[&str]) -> Output {
 }
 
 fn json_lines(output: &Output) -> Vec<Value> {
-    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     String::from_utf8_lossy(&output.stdout)
         .lines()
         .map(|line| serde_json::from_str(line).unwrap())
@@ -40,7 +50,13 @@ fn json_lines(output: &Output) -> Vec<Value> {
 }
 
 fn iou(a: &Value, b: &Value) -> f64 {
-    let v = |x: &Value| -> Vec<f64> { x.as_array().unwrap().iter().map(|n| n.as_f64().unwrap()).collect() };
+    let v = |x: &Value| -> Vec<f64> {
+        x.as_array()
+            .unwrap()
+            .iter()
+            .map(|n| n.as_f64().unwrap())
+            .collect()
+    };
     let (a, b) = (v(a), v(b));
     let w = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
     let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
@@ -52,7 +68,9 @@ fn iou(a: &Value, b: &Value) -> f64 {
 fn classify_prints_one_json_line_per_image_with_the_reference_top1() {
     let stems = ["skimage_chelsea", "opencv_fruits"];
     let files = [image("skimage_chelsea.png"), image("opencv_fruits.jpg")];
-    let lines = json_lines(&cobotsense(&["classify", "--json", "--top", "3", &files[0], &files[1]]));
+    let lines = json_lines(&cobotsense(&[
+        "classify", "--json", "--top", "3", &files[0], &files[1],
+    ]));
     assert_eq!(lines.len(), 2);
     for ((line, file), stem) in lines.iter().zip(&files).zip(stems) {
         assert_eq!(line["image"], file.as_str());
@@ -62,7 +80,10 @@ fn classify_prints_one_json_line_per_image_with_the_reference_top1() {
         assert_eq!(top[0]["id"], expected["id"], "{stem}: {line}");
         assert_eq!(top[0]["label"], expected["label"]);
         let prob = top[0]["prob"].as_f64().unwrap();
-        assert!((prob - expected["prob"].as_f64().unwrap()).abs() < 0.02, "{stem}: {prob}");
+        assert!(
+            (prob - expected["prob"].as_f64().unwrap()).abs() < 0.02,
+            "{stem}: {prob}"
+        );
     }
 }
 
@@ -75,14 +96,24 @@ fn detect_finds_the_reference_people_and_oidv4_objects() {
     assert_eq!(found.len(), 1, "{}", lines[0]);
     assert_eq!(found[0]["label"], "person");
     assert!(iou(&found[0]["box_xyxy_px"], &people[0]["box_xyxy_px"]) >= 0.9);
-    assert_eq!(lines[1]["detections"], Value::Array(vec![]), "no person in the cat photo");
+    assert_eq!(
+        lines[1]["detections"],
+        Value::Array(vec![]),
+        "no person in the cat photo"
+    );
 
-    let oid = root().join("public/models/ssd_mbv2_oidv4.json").display().to_string();
+    let oid = root()
+        .join("public/models/ssd_mbv2_oidv4.json")
+        .display()
+        .to_string();
     let lines = json_lines(&cobotsense(&["detect", "--json", "--model", &oid, &files[1]]));
     let expected = &reference("skimage_chelsea", ".oid.json")["detections"][0];
     let found = &lines[0]["detections"][0];
     assert_eq!(found["label"], "cat");
-    assert!(iou(&found["box_xyxy_px"], &expected["box_xyxy_px"]) >= 0.9, "{found}");
+    assert!(
+        iou(&found["box_xyxy_px"], &expected["box_xyxy_px"]) >= 0.9,
+        "{found}"
+    );
 }
 
 #[test]
@@ -91,18 +122,35 @@ fn a_missing_card_or_a_model_of_the_wrong_kind_is_a_clear_error() {
     std::fs::create_dir_all(&dir).unwrap();
     let onnx = dir.join("mobilenetv2.onnx");
     std::fs::write(&onnx, b"not really").unwrap();
-    let output = cobotsense(&["classify", "--model", onnx.to_str().unwrap(), &image("skimage_coffee.png")]);
+    let output = cobotsense(&[
+        "classify",
+        "--model",
+        onnx.to_str().unwrap(),
+        &image("skimage_coffee.png"),
+    ]);
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("mobilenetv2.json") && stderr.contains("model card"), "{stderr}");
+    assert!(
+        stderr.contains("mobilenetv2.json") && stderr.contains("model card"),
+        "{stderr}"
+    );
 
-    let person = root().join("public/models/person_ssdlite_mbv2.json").display().to_string();
+    let person = root()
+        .join("public/models/person_ssdlite_mbv2.json")
+        .display()
+        .to_string();
     let output = cobotsense(&["classify", "--model", &person, &image("skimage_coffee.png")]);
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(!output.status.success() && stderr.contains("is a detect model"), "{stderr}");
+    assert!(
+        !output.status.success() && stderr.contains("is a detect model"),
+        "{stderr}"
+    );
 
     let output = cobotsense(&["classify", "no-such-image.png"]);
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(!output.status.success() && stderr.contains("no-such-image.png"), "{stderr}");
+    assert!(
+        !output.status.success() && stderr.contains("no-such-image.png"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -12,3 +12,4 @@ pub mod serial;
 pub mod sim;
 pub mod ultrasonic;
 pub mod vision;
+pub mod worker_protocol;

@@ -2,7 +2,7 @@
 //! the exact reference input tensors, our Pillow-exact resize against those tensors, top-1 and person
 //! boxes end to end from the image files, the OIDv4 detector's detections, the SSD anchors against the
 //! shipped ones, and clear errors for mismatched models, cards and labels.
-#![cfg(not(target_arch = "wasm32"))]
+#![cfg(all(not(target_arch = "wasm32"), feature = "models"))]
 
 mod common;
 

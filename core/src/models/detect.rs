@@ -2,28 +2,15 @@
 //! normalise -> tract -> boxes (decoded here against the SSD anchors when the graph leaves them raw) and
 //! sigmoid scores -> threshold -> greedy NMS -> boxes in frame pixels.
 
-use serde::Serialize;
-
 use super::card::{BoxEncoding, DetectorOutput, ModelCard, Output, Scores, Task};
 use super::labels::Labels;
 use super::network::Network;
+use super::output::{DEFAULT_THRESHOLD, Detection};
 use super::resize::Resizer;
 use super::ssd::{Anchor, Candidate, Corners, decode_box, non_max_suppression, ssd300_anchors};
 use super::tensor::fill_input;
 use super::{ModelError, check_classes};
 use crate::vision::ColorFrame;
-
-/// Seed 002: a person is a detection of class person with score > 0.5.
-pub const DEFAULT_THRESHOLD: f32 = 0.5;
-
-/// One detected object, box in frame pixels `x1, y1, x2, y2` (clamped to the frame).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Detection {
-    pub label: String,
-    pub class_id: usize,
-    pub score: f32,
-    pub box_xyxy_px: [f32; 4],
-}
 
 /// Which score an anchor gets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -38,6 +38,7 @@ pub enum ModelError {
     Frame(#[from] VisionError),
 }
 
+#[cfg(feature = "models")]
 impl ModelError {
     pub(crate) fn onnx(error: impl std::fmt::Display) -> Self {
         Self::Onnx(format!("{error:#}"))

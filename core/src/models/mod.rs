@@ -1,25 +1,36 @@
 //! Image models run with tract: the classifier (seed 004's top-3 labels), the SSD person detector that
 //! starts and restarts the CAMShift track (seed 002), and the 24-class OIDv4 object detector. Each
 //! model comes with a card (`card.rs`) saying how to feed and read it; core takes the bytes and texts,
-//! the caller (bridge CLI, browser worker) reads the files.
+//! the caller (bridge CLI, browser worker) reads the files. Running them needs the `models` feature
+//! (tract); cards, labels, resizing, SSD decoding and the result types are always there. Running them needs the `models` feature
+//! (tract); cards, labels, resizing, SSD decoding and the result types are always there.
 
 pub mod card;
+#[cfg(feature = "models")]
 pub mod classify;
+#[cfg(feature = "models")]
 pub mod detect;
 mod error;
 pub mod labels;
+#[cfg(feature = "models")]
 pub mod network;
+pub mod output;
 pub mod resize;
 pub mod ssd;
 pub mod tensor;
 
 pub use card::{ModelCard, Task};
-pub use classify::{ImageClassifier, Prediction};
-pub use detect::{Detection, Detector, ObjectDetector, PersonDetector, Pick};
+#[cfg(feature = "models")]
+pub use classify::ImageClassifier;
+#[cfg(feature = "models")]
+pub use detect::{Detector, ObjectDetector, PersonDetector, Pick};
 pub use error::ModelError;
 pub use labels::Labels;
+pub use output::{Detection, Prediction};
 
 /// Checks an output of `rank` dims whose last one counts classes against `labels`; returns the count.
+#[cfg(feature = "models")]
+#[cfg(feature = "models")]
 pub(crate) fn check_classes(
     name: &str,
     shape: &[usize],

@@ -1,0 +1,128 @@
+//! Messages between the page and its inference worker (a Web Worker running the models off the UI
+//! thread). Each message is a JS object `{ json, pixels? }`: `json` is one of these types as JSON text,
+//! `pixels` a transferred `ArrayBuffer` holding a frame's RGBA bytes. One definition for both sides.
+
+use serde::{Deserialize, Serialize};
+
+use crate::models::{Detection, Prediction};
+
+/// What a model is used for in the app.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// Starts and restarts the CAMShift track (seed 002).
+    Person,
+    /// Top-3 labels of the frame (seed 004).
+    Classify,
+    /// The 24-class OIDv4 detector.
+    Objects,
+}
+
+impl Role {
+    pub const ALL: [Role; 3] = [Role::Person, Role::Classify, Role::Objects];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Person => "person",
+            Role::Classify => "classify",
+            Role::Objects => "objects",
+        }
+    }
+}
+
+/// Page -> worker.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ToWorker {
+    /// Fetch and compile the model whose card is at `card_url` (relative to the page) for `role`.
+    Load { role: Role, card_url: String },
+    /// Run `roles` on the frame in `pixels` (RGBA, `width` x `height`).
+    Frame {
+        id: u64,
+        width: usize,
+        height: usize,
+        roles: Vec<Role>,
+        /// Score threshold for the detectors.
+        threshold: f32,
+    },
+}
+
+/// Where a model is in its loading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "state", rename_all = "snake_case")]
+pub enum ModelState {
+    Downloading {
+        received: u64,
+        total: Option<u64>,
+    },
+    Compiling,
+    Ready {
+        name: String,
+        download_ms: f64,
+        compile_ms: f64,
+    },
+    Failed {
+        message: String,
+    },
+}
+
+/// One role's output for a frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "output", rename_all = "snake_case")]
+pub enum Outcome {
+    Detections { detections: Vec<Detection> },
+    Labels { labels: Vec<Prediction> },
+    Failed { message: String },
+}
+
+/// Worker -> page.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FromWorker {
+    /// The worker's wasm is running and takes messages.
+    Ready,
+    Model {
+        role: Role,
+        state: ModelState,
+    },
+    /// Results for frame `id`: per role, its outcome and inference time.
+    Result {
+        id: u64,
+        outcomes: Vec<(Role, Outcome, f64)>,
+    },
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_round_trip_as_tagged_json() {
+        let load = ToWorker::Load {
+            role: Role::Person,
+            card_url: "models/person_ssdlite_mbv2.json".into(),
+        };
+        let text = serde_json::to_string(&load).unwrap();
+        assert_eq!(
+            text,
+            r#"{"kind":"load","role":"person","card_url":"models/person_ssdlite_mbv2.json"}"#
+        );
+        assert_eq!(serde_json::from_str::<ToWorker>(&text).unwrap(), load);
+        let result = FromWorker::Result {
+            id: 7,
+            outcomes: vec![(
+                Role::Classify,
+                Outcome::Labels {
+                    labels: vec![Prediction {
+                        id: 967,
+                        label: "espresso".into(),
+                        prob: 0.5,
+                    }],
+                },
+                41.0,
+            )],
+        };
+        let text = serde_json::to_string(&result).unwrap();
+        assert_eq!(serde_json::from_str::<FromWorker>(&text).unwrap(), result);
+    }
+}
