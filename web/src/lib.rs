@@ -6,6 +6,7 @@
 pub mod connection;
 pub mod live;
 pub mod plot;
+pub mod tracking;
 
 #[cfg(target_arch = "wasm32")]
 mod app;

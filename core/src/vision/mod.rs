@@ -34,7 +34,7 @@ pub use mean_shift::{MeanShift, TermCriteria, mean_shift};
 pub use moments::{CentralMoments, Moments};
 pub use rect::Rect;
 pub use rotated_rect::RotatedRect;
-pub use tracker::{TrackQuality, TrackStep, Tracker, TrackerConfig};
+pub use tracker::{StageTimes, TrackQuality, TrackStep, Tracker, TrackerConfig};
 pub use yuv::rgb_from_yuv;
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

@@ -68,6 +68,13 @@ pub struct TrackStep {
     pub lost: bool,
 }
 
+/// How long a step's stages took, ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    pub backproject_ms: f64,
+    pub camshift_ms: f64,
+}
+
 /// What the first step saw, the yardstick of the quality figure.
 #[derive(Debug, Clone, Copy)]
 struct Reference {
@@ -128,19 +135,40 @@ impl Tracker {
 
     /// Tracks into `frame`, which must have the start frame's size.
     pub fn step(&mut self, frame: &impl ColorFrame) -> Result<TrackStep, VisionError> {
+        self.step_timed(frame, || 0.0).map(|(step, _)| step)
+    }
+
+    /// [`Tracker::step`], also saying how long its two stages took by `now_ms` (the caller's clock):
+    /// HSV + mask + back-projection, then CAMShift.
+    pub fn step_timed(
+        &mut self,
+        frame: &impl ColorFrame,
+        now_ms: impl Fn() -> f64,
+    ) -> Result<(TrackStep, StageTimes), VisionError> {
         VisionError::check_size(self.size, (frame.width(), frame.height()))?;
+        let started = now_ms();
         back_project_frame(frame, &self.lut, self.config.mask, &mut self.prob);
+        let projected = now_ms();
         let shift = cam_shift(&self.prob, self.window, self.config.criteria)?;
         self.window = shift.window();
         let mass = self.prob.sum_in(self.window);
         let quality = self.quality(mass);
         let lost = matches!(shift, CamShift::Lost { .. }) || quality.score < self.config.lost_below;
-        Ok(TrackStep {
+        let times = StageTimes {
+            backproject_ms: projected - started,
+            camshift_ms: now_ms() - projected,
+        };
+        let step = TrackStep {
             shift,
             mass,
             quality,
             lost,
-        })
+        };
+        Ok((step, times))
+    }
+
+    pub fn config(&self) -> &TrackerConfig {
+        &self.config
     }
 
     fn quality(&mut self, mass: u64) -> TrackQuality {
