@@ -43,7 +43,7 @@ step models scripts/models.sh
 step media scripts/media.sh
 step fmt cargo fmt --all -- --check
 step clippy cargo clippy --quiet --workspace --all-targets -- -D warnings
-step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web --target wasm32-unknown-unknown \
+step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web -p cobotsense-worker --target wasm32-unknown-unknown \
   --all-targets -- -D warnings
 step native-tests cargo test --workspace
 step wasm-core-tests "${WASM_TEST[@]}" core --test browser

@@ -18,9 +18,8 @@ function required(name) {
 }
 
 /** Starts `cobotsense bridge` and resolves once it prints the URL it serves. */
-export async function startBridge(extraArgs = []) {
+export async function startBridge(extraArgs = [], { staticDir = required("COBOTSENSE_DIST") } = {}) {
   const bin = required("COBOTSENSE_BIN");
-  const staticDir = required("COBOTSENSE_DIST");
   const child = spawn(bin, ["bridge", "--listen", "127.0.0.1:0", "--static", staticDir, ...extraArgs], {
     stdio: ["ignore", "pipe", "pipe"],
   });
@@ -37,9 +36,23 @@ export async function startBridge(extraArgs = []) {
   return { url, stop: () => child.kill("SIGTERM"), stderr: () => Buffer.concat(stderr).toString() };
 }
 
+/**
+ * Flags for camera tests: a fake webcam playing `y4m` (absolute path), and no GPU. Under SwiftShader,
+ * reading a video frame back into a canvas costs ~26 ms on these machines (a software GPU artefact; with
+ * the CPU path it is ~2 ms, as on a machine with a real GPU), which would swamp the per-frame numbers.
+ */
+export function fakeCameraArgs(y4m) {
+  return [
+    "--no-sandbox", "--disable-dev-shm-usage", "--disable-background-networking", "--disable-component-update",
+    "--disable-sync", "--no-first-run", "--disable-quic", "--disable-gpu",
+    "--use-fake-device-for-media-stream", "--use-fake-ui-for-media-stream",
+    ...(y4m ? [`--use-file-for-fake-video-capture=${y4m}`] : []),
+  ];
+}
+
 /** A headless Chromium page that records every console error and uncaught exception. */
-export async function openPage(url) {
-  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: CHROMIUM_ARGS });
+export async function openPage(url, { args = CHROMIUM_ARGS } = {}) {
+  const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args });
   const page = await browser.newPage();
   const errors = [];
   page.on("console", (message) => { if (message.type() === "error") errors.push(message.text()); });

@@ -5,19 +5,21 @@ use cobotsense_core::sim::Scenario;
 use leptos::prelude::*;
 
 use crate::bridge_socket::{BridgeLink, Live};
+use crate::camera::{CameraPanel, Vision};
 use crate::connection::Connection;
 use crate::panels::sonar::SonarPanel;
 use crate::panels::tof::TofPanel;
 use crate::test_hook;
-use crate::video_source::{self, VideoSource};
+use crate::video_source::VideoSource;
 
 #[component]
 pub fn App() -> impl IntoView {
     let live = Live::new();
     let video = RwSignal::new(VideoSource::Starting);
+    let vision = Vision::new();
     // Local storage: the link holds browser objects, which never leave the page's thread.
     let link = StoredValue::new_local(BridgeLink::connect(live));
-    if let Err(error) = test_hook::install(live, video) {
+    if let Err(error) = test_hook::install(live, video, vision) {
         leptos::logging::error!("cannot install window.cobotsense: {error:?}");
     }
     let simulated =
@@ -33,7 +35,7 @@ pub fn App() -> impl IntoView {
         </header>
         <main class="panels">
             <Panel id="camera" title="Camera and tracking">
-                <CameraPanel source=video />
+                <CameraPanel source=video vision=vision />
             </Panel>
             <Panel id="sonar" title="HC-SR04 sonar pair">
                 <SonarPanel sonar=live.sonar />
@@ -45,30 +47,6 @@ pub fn App() -> impl IntoView {
                 <p class="empty">"No depth source yet."</p>
             </Panel>
         </main>
-    }
-}
-
-/// The video (camera or demo) and which one it is. Tracking and recognition overlays come on top.
-#[component]
-fn CameraPanel(source: RwSignal<VideoSource>) -> impl IntoView {
-    let video_ref = NodeRef::<leptos::html::Video>::new();
-    Effect::new(move |started: Option<bool>| {
-        if started == Some(true) {
-            return true;
-        }
-        match video_ref.get() {
-            Some(video) => {
-                video_source::start(video, source);
-                true
-            }
-            None => false,
-        }
-    });
-    view! {
-        <p class="source" data-source=move || source.with(|s| s.kind().unwrap_or("none"))>
-            {move || source.with(VideoSource::describe)}
-        </p>
-        <video node_ref=video_ref class="feed" playsinline=true muted=true width="640" height="480"></video>
     }
 }
 

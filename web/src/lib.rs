@@ -7,11 +7,14 @@ pub mod connection;
 pub mod live;
 pub mod plot;
 pub mod tracking;
+pub mod vision_stats;
 
 #[cfg(target_arch = "wasm32")]
 mod app;
 #[cfg(target_arch = "wasm32")]
 mod bridge_socket;
+#[cfg(target_arch = "wasm32")]
+mod camera;
 #[cfg(target_arch = "wasm32")]
 mod panels;
 #[cfg(target_arch = "wasm32")]

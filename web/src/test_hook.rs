@@ -4,16 +4,50 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
 use crate::bridge_socket::Live;
+use crate::camera::Vision;
 use crate::connection::Connection;
 use crate::video_source::VideoSource;
 use leptos::prelude::*;
 
 /// The state as JSON; the shape is fixed by INTERFACES.md and grows with each feature.
-pub fn snapshot(live: &Live, video: &VideoSource) -> serde_json::Value {
+pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision) -> serde_json::Value {
     let connection = live.connection.get_untracked();
     let sonar = live.sonar.get_untracked();
     let tof = live.tof.get_untracked();
+    let stats = vision.stats.get_untracked();
+    let (people, objects) = (vision.people.get_untracked(), vision.objects.get_untracked());
+    let detections: Vec<_> = people
+        .iter()
+        .chain(&objects)
+        .map(|d| serde_json::json!({ "label": d.label, "score": d.score, "box_xyxy_px": d.box_xyxy_px }))
+        .collect();
+    let models: serde_json::Map<String, serde_json::Value> = vision
+        .models
+        .get_untracked()
+        .into_iter()
+        .map(|(role, state)| {
+            (
+                role.name().to_owned(),
+                serde_json::to_value(state).unwrap_or_default(),
+            )
+        })
+        .collect();
     serde_json::json!({
+        "frame": vision.frame.get_untracked(),
+        "media_time": vision.media_time.get_untracked(),
+        "frame_size": vision.size.get_untracked(),
+        "running": vision.running.get_untracked(),
+        "track": vision.track.get_untracked(),
+        "people": people,
+        "detections": detections,
+        "labels": vision.labels.get_untracked(),
+        "models": models,
+        "fps": stats.fps(),
+        "model_fps": stats.model_fps(),
+        "timings_ms": stats.timings_ms,
+        "overlay_latency_ms": stats.overlay_latency_ms,
+        "detect_latency_ms": stats.detect_latency_ms,
+        "problem": vision.problem.get_untracked(),
         "source": video.kind(),
         "video": video.describe(),
         "bridge": {
@@ -44,10 +78,10 @@ pub fn snapshot(live: &Live, video: &VideoSource) -> serde_json::Value {
 }
 
 /// Installs `window.cobotsense = { state() }`.
-pub fn install(live: Live, video: RwSignal<VideoSource>) -> Result<(), JsValue> {
+pub fn install(live: Live, video: RwSignal<VideoSource>, vision: Vision) -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
     let state = Closure::<dyn Fn() -> JsValue>::new(move || {
-        let json = snapshot(&live, &video.get_untracked()).to_string();
+        let json = snapshot(&live, &video.get_untracked(), &vision).to_string();
         js_sys::JSON::parse(&json).unwrap_or(JsValue::NULL)
     });
     let hook = js_sys::Object::new();

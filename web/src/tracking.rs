@@ -95,7 +95,12 @@ pub fn torso(detection: &Detection) -> Rect {
 
 fn box_rect(detection: &Detection) -> Rect {
     let [x1, y1, x2, y2] = detection.box_xyxy_px;
-    Rect::new(x1 as i32, y1 as i32, (x2 - x1).max(1.0) as i32, (y2 - y1).max(1.0) as i32)
+    Rect::new(
+        x1 as i32,
+        y1 as i32,
+        (x2 - x1).max(1.0) as i32,
+        (y2 - y1).max(1.0) as i32,
+    )
 }
 
 /// The track and when to ask the detector.
@@ -123,7 +128,9 @@ impl Supervisor {
 
     /// Whether a person detection is wanted now (`t_s`: page time, s).
     pub fn wants_detection(&self, t_s: f64) -> bool {
-        let due = self.last_detection_s.is_none_or(|at| t_s - at >= REDETECT_EVERY_S);
+        let due = self
+            .last_detection_s
+            .is_none_or(|at| t_s - at >= REDETECT_EVERY_S);
         match (&self.tracker, &self.last) {
             (None, _) | (Some(_), None) => true,
             (Some((_, Start::Hand)), Some(step)) => step.lost,
@@ -159,7 +166,9 @@ impl Supervisor {
             .iter()
             .max_by(|a, b| {
                 let overlap = |d: &Detection| current.map_or(0.0, |w| box_rect(d).iou(w));
-                overlap(a).total_cmp(&overlap(b)).then(a.score.total_cmp(&b.score))
+                overlap(a)
+                    .total_cmp(&overlap(b))
+                    .then(a.score.total_cmp(&b.score))
             })
             .filter(|d| d.score > settings.threshold);
         match best {
@@ -265,7 +274,9 @@ mod tests {
         let pixels = frame_with_block(40);
         let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
         assert!(supervisor.step(&frame, || 0.0).unwrap().is_none());
-        supervisor.on_people(&frame, &[person(40.0)], &settings, 0.0).unwrap();
+        supervisor
+            .on_people(&frame, &[person(40.0)], &settings, 0.0)
+            .unwrap();
         let (view, _) = supervisor.step(&frame, || 0.0).unwrap().unwrap();
         assert_eq!(view.started_by, "detector");
         assert!(!view.lost);
@@ -276,13 +287,18 @@ mod tests {
             let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
             let (view, _) = supervisor.step(&frame, || 0.0).unwrap().unwrap();
             let cx = view.cx.unwrap();
-            assert!((cx - (x as f32 + 10.0)).abs() < 3.0, "step {n}: centre {cx} vs block {x}");
+            assert!(
+                (cx - (x as f32 + 10.0)).abs() < 3.0,
+                "step {n}: centre {cx} vs block {x}"
+            );
         }
         // A detection that agrees with the track keeps it (no restart: same window afterwards).
         let pixels = frame_with_block(64);
         let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
         let before = supervisor.tracker.as_ref().unwrap().0.window();
-        supervisor.on_people(&frame, &[person(64.0)], &settings, 4.0).unwrap();
+        supervisor
+            .on_people(&frame, &[person(64.0)], &settings, 4.0)
+            .unwrap();
         assert_eq!(supervisor.tracker.as_ref().unwrap().0.window(), before);
     }
 
@@ -292,10 +308,14 @@ mod tests {
         let mut supervisor = Supervisor::default();
         let pixels = frame_with_block(40);
         let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
-        supervisor.start(&frame, Rect::new(40, 40, 20, 40), Start::Hand, &settings).unwrap();
+        supervisor
+            .start(&frame, Rect::new(40, 40, 20, 40), Start::Hand, &settings)
+            .unwrap();
         supervisor.step(&frame, || 0.0).unwrap();
         assert!(!supervisor.wants_detection(10.0), "hand track in good shape");
-        supervisor.on_people(&frame, &[person(120.0)], &settings, 10.0).unwrap();
+        supervisor
+            .on_people(&frame, &[person(120.0)], &settings, 10.0)
+            .unwrap();
         assert_eq!(supervisor.tracker.as_ref().unwrap().1, Start::Hand);
         // The block disappears: lost, and a detection is wanted.
         let grey = vec![128u8; 160 * 120 * 3];
@@ -304,6 +324,9 @@ mod tests {
         assert!(view.lost);
         assert!(supervisor.wants_detection(10.1));
         supervisor.on_people(&empty, &[], &settings, 10.2).unwrap();
-        assert!(supervisor.step(&empty, || 0.0).unwrap().is_none(), "no person: no track");
+        assert!(
+            supervisor.step(&empty, || 0.0).unwrap().is_none(),
+            "no person: no track"
+        );
     }
 }

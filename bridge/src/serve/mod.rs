@@ -13,7 +13,7 @@ use axum::serve::ListenerExt;
 use cobotsense_core::protocol::{Hello, PROTOCOL_VERSION, Source, Stream};
 use cobotsense_core::sim::{Scenario, SimConfig, Simulator};
 use tokio::sync::mpsc;
-use tower_http::services::{ServeDir, ServeFile};
+use tower_http::services::ServeDir;
 
 use std::time::Duration;
 
@@ -87,7 +87,9 @@ pub fn run(args: BridgeArgs) -> Result<()> {
         });
         let app = Router::new()
             .route("/ws", get(ws::upgrade))
-            .fallback_service(ServeDir::new(&args.static_dir).fallback(ServeFile::new(index)))
+            // Missing files are 404s (the app has no client-side routes): a missing model then reads as
+            // "not found" in the page, not as a model card made of HTML.
+            .fallback_service(ServeDir::new(&args.static_dir))
             .with_state(state);
         tracing::info!(static_dir = %args.static_dir.display(), "serving the web app");
         // The one line a user looks for: stdout, so scripts can read the URL.

@@ -1,0 +1,125 @@
+// The camera path end to end: Chromium's fake webcam plays the reference clip (vtest frames 30-129,
+// 640x480, 10 fps, looping); the worker loads the three models, the person detector starts the CAMShift
+// track, and the track box overlaps a person (cv2's reference track for that frame, or one of the
+// detector's people) on at least 90% of the frames. The overlay is really drawn, and the page's own
+// numbers (main-thread ms per frame, FPS, frame-to-overlay latency) are written to artifacts/.
+// A second test serves the app without its models: the page says what to do, and a box dragged by hand
+// still starts a track.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync, writeFileSync, mkdtempSync, readdirSync, symlinkSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { join, resolve } from "node:path";
+import { startBridge, openPage, fakeCameraArgs } from "./harness.mjs";
+
+const SHARED = resolve(import.meta.dirname, "../../../shared/testdata");
+const CLIP = join(SHARED, "video/vtest_f030-129_640x480.y4m");
+const REFERENCE = readFileSync(join(SHARED, "camshift/vtest_f030_camshift_cv4.csv"), "utf8")
+  .trim().split("\n").slice(1).map((line) => line.split(",").map(Number));
+
+const overlaps = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+
+test("the fake camera's person is detected and tracked on >= 90% of frames", async () => {
+  const bridge = await startBridge(["--simulate"]);
+  const { browser, page, errors } = await openPage(bridge.url, { args: fakeCameraArgs(CLIP) });
+  try {
+    await page.waitForFunction(() => window.cobotsense?.state().source === "camera", null, { timeout: 20_000 });
+    await page.waitForFunction(() => {
+      const s = window.cobotsense.state();
+      return s.track && !s.track.lost && s.labels.length === 3;
+    }, null, { timeout: 90_000, polling: 200 });
+    // Sample the live state for 12 s (1.2 loops of the clip).
+    const samples = [];
+    const until = Date.now() + 12_000;
+    let lastFrame = -1;
+    while (Date.now() < until) {
+      const s = await page.evaluate(() => window.cobotsense.state());
+      if (s.frame !== lastFrame && s.media_time !== null) {
+        samples.push({ t: s.media_time, track: s.track, people: s.people.map((p) => p.box_xyxy_px) });
+        lastFrame = s.frame;
+      }
+      await new Promise((r) => setTimeout(r, 60));
+    }
+    assert.ok(samples.length >= 60, `only ${samples.length} frames sampled`);
+    let hits = 0;
+    for (const { t, track, people } of samples) {
+      if (!track) continue;
+      const row = REFERENCE[Math.round(t * 10) % 100];
+      const box = [track.x, track.y, track.x + track.w, track.y + track.h];
+      const reference = [row[6], row[7], row[6] + row[8], row[7] + row[9]];
+      if (overlaps(box, reference) || people.some((p) => overlaps(box, p))) hits++;
+    }
+    const share = hits / samples.length;
+    assert.ok(share >= 0.9, `track on a person in ${(share * 100).toFixed(1)}% of ${samples.length} frames`);
+
+    const state = await page.evaluate(() => window.cobotsense.state());
+    assert.equal(state.source, "camera");
+    assert.ok(state.people.every((p) => p.label === "person" && p.score > 0.5));
+    assert.ok(state.labels.every((l) => l.prob > 0 && l.prob <= 1 && l.label === l.label.toLowerCase() || l.label));
+    for (const key of ["capture", "backproject", "camshift", "person", "classify"]) {
+      assert.ok(Number.isFinite(state.timings_ms[key]), `timings_ms.${key}: ${JSON.stringify(state.timings_ms)}`);
+    }
+    const perf = {
+      frames_sampled: samples.length,
+      track_on_person_share: share,
+      main_thread_ms_per_frame: state.timings_ms.main_thread,
+      capture_ms: state.timings_ms.capture,
+      backproject_ms: state.timings_ms.backproject,
+      camshift_ms: state.timings_ms.camshift,
+      video_fps: state.fps,
+      model_runs_per_s: state.model_fps,
+      model_ms: { person: state.timings_ms.person, classify: state.timings_ms.classify, objects: state.timings_ms.objects },
+      frame_to_overlay_ms: state.overlay_latency_ms,
+      frame_to_detection_ms: state.detect_latency_ms,
+    };
+    writeFileSync("artifacts/camera_perf.json", JSON.stringify(perf, null, 1));
+    console.log("camera perf", JSON.stringify(perf));
+
+    // The overlay is drawn: with the video paused, hiding the overlay changes the pixels in the track box.
+    await page.evaluate(() => document.querySelector("video.feed").pause());
+    await new Promise((r) => setTimeout(r, 300));
+    const feed = page.locator("#camera .feed-wrap");
+    const withOverlay = await feed.screenshot({ path: "artifacts/camera_tracking.png" });
+    await page.evaluate(() => { document.querySelector("canvas.overlay").style.visibility = "hidden"; });
+    const without = await feed.screenshot();
+    assert.notDeepEqual(withOverlay, without, "the overlay changes what is on screen");
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+    bridge.stop();
+  }
+});
+
+test("without models the page says what to do, and a box dragged by hand is tracked", async () => {
+  // The built app minus its models folder.
+  const dist = resolve(process.env.COBOTSENSE_DIST);
+  const bare = mkdtempSync(join(tmpdir(), "cobotsense-nomodels-"));
+  for (const entry of readdirSync(dist)) {
+    if (entry !== "models") symlinkSync(join(dist, entry), join(bare, entry));
+  }
+  const bridge = await startBridge(["--simulate"], { staticDir: bare });
+  const { browser, page, errors } = await openPage(bridge.url, { args: fakeCameraArgs(CLIP) });
+  try {
+    await page.waitForFunction(() => window.cobotsense?.state().models.person.state === "failed", null, { timeout: 30_000 });
+    const message = await page.locator('#camera .models li[data-role="person"]').textContent();
+    assert.match(message, /person detector failed: .*404.*scripts\/models\.sh.*by hand/);
+    await page.waitForFunction(() => window.cobotsense.state().frame > 5, null, { timeout: 20_000 });
+    // Drag a box around the reference person (frame 0: x 512..567, y 199..310) on the scaled canvas.
+    const canvas = page.locator("canvas.overlay");
+    const box = await canvas.boundingBox();
+    const at = (x, y) => [box.x + (x * box.width) / 640, box.y + (y * box.height) / 480];
+    await page.mouse.move(...at(512, 199));
+    await page.mouse.down();
+    await page.mouse.move(...at(540, 250));
+    await page.mouse.move(...at(567, 310));
+    await page.mouse.up();
+    await page.waitForFunction(() => window.cobotsense.state().track?.started_by === "hand", null, { timeout: 10_000 });
+    const state = await page.evaluate(() => window.cobotsense.state());
+    assert.ok(state.track.w > 0 && state.track.h > 0);
+    // The only errors are the failed model requests.
+    assert.ok(errors.every((e) => /models\/|404|Failed to load resource/.test(e)), errors.join("\n"));
+  } finally {
+    await browser.close();
+    bridge.stop();
+  }
+});

@@ -1,0 +1,78 @@
+//! The camera panel's numbers (seeds 002 and 004): per-stage milliseconds (smoothed), frames and
+//! model runs per second, main-thread time per frame and frame-to-overlay latency. Plain state.
+
+use std::collections::BTreeMap;
+
+use crate::live::Rate;
+
+/// Weight of the newest value in the smoothed timings.
+const SMOOTHING: f64 = 0.2;
+
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Stats {
+    /// Stage -> smoothed ms: capture, backproject, camshift, overlay, main_thread, and per model role.
+    pub timings_ms: BTreeMap<&'static str, f64>,
+    frames: Rate,
+    models: BTreeMap<&'static str, Rate>,
+    /// Frame presented -> its overlay drawn, ms (smoothed).
+    pub overlay_latency_ms: Option<f64>,
+    /// Frame captured -> the detector's boxes for it back on the page, ms (last).
+    pub detect_latency_ms: Option<f64>,
+}
+
+impl Stats {
+    /// Adds a measurement of `stage`.
+    pub fn record(&mut self, stage: &'static str, ms: f64) {
+        let value = self.timings_ms.entry(stage).or_insert(ms);
+        *value += SMOOTHING * (ms - *value);
+    }
+
+    pub fn record_latency(&mut self, ms: f64) {
+        let value = self.overlay_latency_ms.get_or_insert(ms);
+        *value += SMOOTHING * (ms - *value);
+    }
+
+    /// A processed video frame at `t_s`.
+    pub fn frame(&mut self, t_s: f64) {
+        self.frames.tick(t_s);
+    }
+
+    /// A model run of `role` finished at `t_s`, taking `ms` in the worker.
+    pub fn model_run(&mut self, role: &'static str, t_s: f64, ms: f64) {
+        self.models.entry(role).or_default().tick(t_s);
+        self.record(role, ms);
+    }
+
+    /// Processed video frames per second.
+    pub fn fps(&self) -> f64 {
+        self.frames.hz()
+    }
+
+    /// Runs per second of each model role.
+    pub fn model_fps(&self) -> BTreeMap<&'static str, f64> {
+        self.models
+            .iter()
+            .map(|(role, rate)| (*role, rate.hz()))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn timings_are_smoothed_and_rates_counted() {
+        let mut stats = Stats::default();
+        stats.record("camshift", 1.0);
+        stats.record("camshift", 2.0);
+        assert!((stats.timings_ms["camshift"] - 1.2).abs() < 1e-12);
+        for n in 0..31 {
+            stats.frame(f64::from(n) / 30.0);
+        }
+        assert!((stats.fps() - 30.0).abs() < 0.5);
+        stats.model_run("detect", 0.0, 90.0);
+        stats.model_run("detect", 0.5, 110.0);
+        assert!((stats.model_fps()["detect"] - 2.0).abs() < 1e-9);
+    }
+}
