@@ -48,6 +48,7 @@ step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web -p co
 step native-tests cargo test --workspace
 step wasm-core-tests "${WASM_TEST[@]}" core --test browser
 step wasm-vision-tests "${WASM_TEST[@]}" core --test vision_browser
+step wasm-models-tests "${WASM_TEST[@]}" core --test models_browser
 step wasm-web-tests "${WASM_TEST[@]}" web --test web
 step build-web scripts/build-web.sh
 mkdir -p tests/artifacts
