@@ -17,7 +17,11 @@ macro_rules! model_file {
 }
 macro_rules! image_file {
     ($name:literal) => {
-        include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/testdata/images/", $name))
+        include_bytes!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../shared/testdata/images/",
+            $name
+        ))
     };
 }
 
@@ -26,7 +30,11 @@ const PERSON_CARD: &str = include_str!("../../public/models/person_ssdlite_mbv2.
 
 /// (image, onnxruntime's top-1 ImageNet id, its person box or none), from `refs/models/<image>.json`.
 const CASES: [(&[u8], usize, Option<[f32; 4]>); 2] = [
-    (image_file!("skimage_astronaut.png"), 450, Some([3.1266, 34.0075, 377.0311, 508.9445])),
+    (
+        image_file!("skimage_astronaut.png"),
+        450,
+        Some([3.1266, 34.0075, 377.0311, 508.9445]),
+    ),
     (image_file!("skimage_chelsea.png"), 285, None),
 ];
 
