@@ -28,14 +28,24 @@ macro_rules! image_file {
 const CLASSIFIER_CARD: &str = include_str!("../../public/models/efficientnet_lite0.json");
 const PERSON_CARD: &str = include_str!("../../public/models/person_ssdlite_mbv2.json");
 
-/// (image, onnxruntime's top-1 ImageNet id, its person box or none), from `refs/models/<image>.json`.
-const CASES: [(&[u8], usize, Option<[f32; 4]>); 2] = [
-    (
-        image_file!("skimage_astronaut.png"),
-        450,
-        Some([3.1266, 34.0075, 377.0311, 508.9445]),
-    ),
-    (image_file!("skimage_chelsea.png"), 285, None),
+/// A reference photo with onnxruntime's answers for it (`refs/models/<image>.json`).
+struct Case {
+    image: &'static [u8],
+    top1: usize,
+    person: Option<[f32; 4]>,
+}
+
+const CASES: [Case; 2] = [
+    Case {
+        image: image_file!("skimage_astronaut.png"),
+        top1: 450,
+        person: Some([3.1266, 34.0075, 377.0311, 508.9445]),
+    },
+    Case {
+        image: image_file!("skimage_chelsea.png"),
+        top1: 285,
+        person: None,
+    },
 ];
 
 fn iou(a: [f32; 4], b: [f32; 4]) -> f32 {
@@ -53,7 +63,12 @@ fn classifier_and_person_detector_match_onnxruntime_in_the_browser() {
     let card = ModelCard::from_json(PERSON_CARD).unwrap();
     let labels = Labels::from_source(&card.labels, None).unwrap();
     let mut people = PersonDetector::new(&card, model_file!("person_ssdlite_mbv2.onnx"), labels).unwrap();
-    for (bytes, top1, person) in CASES {
+    for Case {
+        image: bytes,
+        top1,
+        person,
+    } in CASES
+    {
         let rgb = image::load_from_memory(bytes).unwrap().to_rgb8();
         let (w, h) = (rgb.width() as usize, rgb.height() as usize);
         let frame = PackedFrame::new(w, h, PixelFormat::Rgb, rgb.as_raw()).unwrap();
