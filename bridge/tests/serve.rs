@@ -29,14 +29,16 @@ fn http_get(address: &str, path: &str) -> String {
 }
 
 #[test]
-fn serves_the_app_and_falls_back_to_index() {
+fn serves_the_app_and_404s_missing_files() {
     let bridge = start_bridge("static");
     let index = http_get(&bridge.address, "/");
     assert!(index.starts_with("HTTP/1.1 200"), "{index}");
     assert!(index.contains("cobotsense test page"));
     let css = http_get(&bridge.address, "/style.css");
     assert!(css.contains("text/css"), "{css}");
-    assert!(http_get(&bridge.address, "/some/app/route").contains("cobotsense test page"));
+    // No client-side routes: a missing file (a model not made yet) is a 404, never index.html.
+    let missing = http_get(&bridge.address, "/models/person_ssdlite_mbv2.onnx");
+    assert!(missing.starts_with("HTTP/1.1 404"), "{missing}");
 }
 
 #[tokio::test]
