@@ -154,3 +154,61 @@ fn a_missing_card_or_a_model_of_the_wrong_kind_is_a_clear_error() {
     );
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn the_lighting_experiment_writes_its_table_plot_and_summary() {
+    let dir = std::env::temp_dir().join(format!("cobotsense-lighting-{}", std::process::id()));
+    let (photos, out) = (dir.join("photos"), dir.join("out"));
+    std::fs::create_dir_all(&photos).unwrap();
+    for name in ["skimage_astronaut.png", "skimage_chelsea.png"] {
+        std::fs::copy(image(name), photos.join(name)).unwrap();
+    }
+    let output = cobotsense(&[
+        "experiment",
+        "lighting",
+        "--images",
+        photos.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let table = std::fs::read_to_string(out.join("lighting.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = table.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(
+        rows[0],
+        [
+            "lux",
+            "images",
+            "draws",
+            "top1_agreement_pct",
+            "people",
+            "person_recall_pct",
+            "ms_per_image"
+        ]
+    );
+    assert_eq!(rows.len(), 7, "{table}");
+    let lux: Vec<&str> = rows[1..].iter().map(|r| r[0]).collect();
+    assert_eq!(lux, ["100", "300", "500", "700", "1000", "1500"]);
+    for row in &rows[1..] {
+        let agreement: f64 = row[3].parse().unwrap();
+        assert!((0.0..=100.0).contains(&agreement), "{row:?}");
+        assert_eq!(row[4], "1", "one person in the two photos");
+    }
+    assert!(
+        std::fs::read_to_string(out.join("lighting.svg"))
+            .unwrap()
+            .starts_with("<svg")
+    );
+    assert!(
+        std::fs::read_to_string(out.join("lighting.summary.txt"))
+            .unwrap()
+            .contains("1500 lux")
+    );
+    let missing = cobotsense(&["experiment", "lighting", "--out", out.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("--images"));
+    std::fs::remove_dir_all(dir).unwrap();
+}

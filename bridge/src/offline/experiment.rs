@@ -25,6 +25,9 @@ pub enum Experiment {
     TofStaticNoise,
     /// Seed 003 Fig. 6: sawtooth (triangle) motion along the axis, measured vs true.
     TofSawtooth,
+    /// Seed 004 Table 2: photos (--images) re-exposed from 100 to 1500 lux; top-1 agreement, person
+    /// recall and time per level (the models from $COBOTSENSE_MODELS or public/models).
+    Lighting,
 }
 
 #[derive(Debug, Args)]
@@ -33,9 +36,12 @@ pub struct ExperimentArgs {
     /// Folder for NAME.csv, NAME.svg and NAME.summary.txt.
     #[arg(long)]
     pub out: PathBuf,
-    /// Simulator seed.
+    /// Simulator seed (and the sensor noise of `lighting`).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Folder of PNG/JPEG photos (`lighting` only).
+    #[arg(long, value_name = "DIR")]
+    pub images: Option<PathBuf>,
     #[command(flatten)]
     pub sensors: SensorArgs,
 }
@@ -58,11 +64,25 @@ impl Run {
 pub fn run(args: &ExperimentArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let sensors = SensorConfig::from_args(&args.sensors)?;
+    let name = args
+        .name
+        .to_possible_value()
+        .map(|v| v.get_name().to_owned())
+        .unwrap_or_default();
+    let path = |extension: &str| args.out.join(format!("{name}.{extension}"));
+    if let Experiment::Lighting = args.name {
+        let images = args
+            .images
+            .as_deref()
+            .context("the lighting experiment needs --images DIR")?;
+        let (chart, summary) = super::lighting::run(images, &args.out, args.seed)?;
+        return finish(&chart, &summary, &path);
+    }
     let scenario = match args.name {
         Experiment::SonarAccuracy => Scenario::Sweep,
         Experiment::SonarStep => Scenario::Step,
         Experiment::TofStaticNoise => Scenario::Static,
-        Experiment::TofSawtooth => Scenario::Triangle,
+        Experiment::TofSawtooth | Experiment::Lighting => Scenario::Triangle,
     };
     let config = SimConfig {
         seed: args.seed,
@@ -74,18 +94,18 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         simulator: Simulator::new(config, sensors.sonar, sensors.tof.clone()),
         pipeline: sensors.pipeline(),
     };
-    let name = args
-        .name
-        .to_possible_value()
-        .map(|v| v.get_name().to_owned())
-        .unwrap_or_default();
-    let path = |extension: &str| args.out.join(format!("{name}.{extension}"));
     let (chart, summary) = match args.name {
         Experiment::SonarAccuracy => sonar_accuracy(&mut run, &path("csv"))?,
         Experiment::SonarStep => sonar_step(&mut run, &path("csv"))?,
         Experiment::TofStaticNoise => tof_static_noise(&mut run, &path("csv"))?,
         Experiment::TofSawtooth => tof_sawtooth(&mut run, &path("csv"))?,
+        Experiment::Lighting => unreachable!("run above"),
     };
+    finish(&chart, &summary, &path)
+}
+
+/// Writes the plot and the summary next to the CSV and says where they are.
+fn finish(chart: &Chart, summary: &str, path: &dyn Fn(&str) -> PathBuf) -> Result<()> {
     write(&path("svg"), &chart.to_svg())?;
     write(&path("summary.txt"), &format!("{summary}\n"))?;
     println!("{summary}");

@@ -5,6 +5,7 @@ pub mod csv;
 pub mod detect;
 pub mod experiment;
 pub mod export;
+pub mod lighting;
 pub mod log;
 pub mod model_files;
 pub mod pose;

@@ -9,6 +9,7 @@
 mod backproject;
 mod cam_shift;
 mod error;
+pub mod exposure;
 mod frame;
 mod histogram;
 mod hsv;
