@@ -1,0 +1,128 @@
+//! Inference time of the three models in tract, natively, one thread, on fixed input tensors:
+//! `cargo bench -p cobotsense-bridge --bench models`; `scripts/bench_models.sh` times onnxruntime (PyPI,
+//! one thread) on the same tensors and prints the ratio. Inputs: the classifier gets the onnxruntime
+//! reference tensor of `skimage_astronaut` (`refs/models/*.cls_in.npy`); the detectors get that photo
+//! through our Pillow-exact preprocessing, written to `$CARGO_TARGET_DIR/bench-models/` for the other side.
+//! Prints medians and p95 over 30 runs (after 3 warm-up runs), then one JSON line.
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use cobotsense_core::models::card::LabelSource;
+use cobotsense_core::models::resize::Resizer;
+use cobotsense_core::models::tensor::fill_input;
+use cobotsense_core::models::{Detector, ImageClassifier, Labels, ModelCard, Pick};
+use cobotsense_core::vision::{PackedFrame, PixelFormat};
+
+const RUNS: usize = 30;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn load(stem: &str) -> (ModelCard, Vec<u8>, Labels, PathBuf) {
+    let dir = root().join("public/models");
+    let card =
+        ModelCard::from_json(&std::fs::read_to_string(dir.join(format!("{stem}.json"))).unwrap()).unwrap();
+    let text = match &card.labels {
+        LabelSource::File(f) => Some(std::fs::read_to_string(dir.join(f)).unwrap()),
+        LabelSource::Inline(_) => None,
+    };
+    let labels = Labels::from_source(&card.labels, text.as_deref()).unwrap();
+    let onnx_path = dir.join(&card.file);
+    let onnx = std::fs::read(&onnx_path).expect("run scripts/models.sh first");
+    (card, onnx, labels, onnx_path)
+}
+
+fn npy_f32(path: &Path) -> Vec<f32> {
+    let bytes = std::fs::read(path).unwrap();
+    let header = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    bytes[10 + header..]
+        .chunks_exact(4)
+        .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+        .collect()
+}
+
+fn timed(mut run: impl FnMut()) -> (f64, f64) {
+    for _ in 0..3 {
+        run();
+    }
+    let mut ms: Vec<f64> = (0..RUNS)
+        .map(|_| {
+            let started = Instant::now();
+            run();
+            started.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    (ms[RUNS / 2], ms[(RUNS - 1) * 95 / 100])
+}
+
+fn main() {
+    let out = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"))
+        .join("bench-models");
+    std::fs::create_dir_all(&out).unwrap();
+    let photo = root().join("../shared/testdata/images/skimage_astronaut.png");
+    let rgb = image::open(&photo).unwrap().to_rgb8();
+    let frame = PackedFrame::new(
+        rgb.width() as usize,
+        rgb.height() as usize,
+        PixelFormat::Rgb,
+        rgb.as_raw(),
+    )
+    .unwrap();
+    let mut results = Vec::new();
+
+    let (card, onnx, labels, path) = load("efficientnet_lite0");
+    let classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
+    let tensor = npy_f32(&root().join("../shared/testdata/refs/models/skimage_astronaut.cls_in.npy"));
+    let (median, p95) = timed(|| {
+        black_box(classifier.scores(black_box(&tensor)).unwrap());
+    });
+    let input = out.join("efficientnet_lite0.f32");
+    std::fs::write(
+        &input,
+        tensor.iter().flat_map(|v| v.to_le_bytes()).collect::<Vec<u8>>(),
+    )
+    .unwrap();
+    results.push((card, path, input, median, p95));
+
+    for stem in ["person_ssdlite_mbv2", "ssd_mbv2_oidv4"] {
+        let (card, onnx, labels, path) = load(stem);
+        let detector = Detector::new(&card, &onnx, labels).unwrap();
+        let (mut small, mut tensor) = (Vec::new(), Vec::new());
+        Resizer::new().resize(&frame, card.input.width, card.input.height, &mut small);
+        fill_input(&small, &card.input, &mut tensor);
+        let (median, p95) = timed(|| {
+            black_box(
+                detector
+                    .detect_tensor(black_box(&tensor), (512, 512), Pick::BestClass, 0.5)
+                    .unwrap(),
+            );
+        });
+        let input = out.join(format!("{stem}.f32"));
+        std::fs::write(
+            &input,
+            tensor.iter().flat_map(|v| v.to_le_bytes()).collect::<Vec<u8>>(),
+        )
+        .unwrap();
+        results.push((card, path, input, median, p95));
+    }
+
+    for (card, _, _, median, p95) in &results {
+        println!("{:48} {median:7.1} ms (p95 {p95:.1})", card.name);
+    }
+    let json: Vec<serde_json::Value> = results
+        .iter()
+        .map(|(card, path, input, median, p95)| {
+            serde_json::json!({
+                "name": card.name, "onnx": path, "input_name": card.input.name, "input": input,
+                "shape": card.input.shape(), "median_ms": median, "p95_ms": p95,
+            })
+        })
+        .collect();
+    println!("{}", serde_json::Value::Array(json));
+}
