@@ -104,6 +104,11 @@ test("without models the page says what to do, and a box dragged by hand is trac
     const message = await page.locator('#camera .models li[data-role="person"]').textContent();
     assert.match(message, /person detector failed: .*404.*scripts\/models\.sh.*by hand/);
     await page.waitForFunction(() => window.cobotsense.state().frame > 5, null, { timeout: 20_000 });
+    // The camera picker lists the (fake) camera and the resolutions.
+    await page.waitForFunction(() => document.querySelectorAll(".camera-picker select")[0]?.options.length >= 2,
+      null, { timeout: 10_000 });
+    const resolutions = await page.locator(".camera-picker select").nth(1).locator("option").allTextContents();
+    assert.deepEqual(resolutions, ["640×480", "320×240", "1280×720"]);
     // Drag a box around the reference person (frame 0: x 512..567, y 199..310) on the scaled canvas.
     const canvas = page.locator("canvas.overlay");
     const box = await canvas.boundingBox();

@@ -57,13 +57,70 @@ fn dom_error(error: &JsValue) -> String {
     }
 }
 
-async fn open_camera(video: &HtmlVideoElement) -> Result<String, JsValue> {
+/// Resolutions offered in the picker; the first is the default.
+pub const RESOLUTIONS: [(u32, u32); 3] = [(640, 480), (320, 240), (1280, 720)];
+
+/// Which camera and size to ask for.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CameraChoice {
+    /// A `deviceId` from `enumerateDevices`; `None` = the browser's default camera.
+    pub device_id: Option<String>,
+    /// Index into [`RESOLUTIONS`].
+    pub resolution: usize,
+}
+
+/// The video inputs the browser lists: (deviceId, label). Labels are empty until permission is given.
+pub async fn cameras() -> Result<Vec<(String, String)>, JsValue> {
+    let devices = web_sys::window()
+        .ok_or("no window")?
+        .navigator()
+        .media_devices()?;
+    let list = JsFuture::from(devices.enumerate_devices()?).await?;
+    let field = |device: &JsValue, name: &str| {
+        js_sys::Reflect::get(device, &name.into())
+            .ok()
+            .and_then(|v| v.as_string())
+            .unwrap_or_default()
+    };
+    Ok(js_sys::Array::from(&list)
+        .iter()
+        .filter(|d| field(d, "kind") == "videoinput")
+        .enumerate()
+        .map(|(i, d)| {
+            let label = field(&d, "label");
+            let label = if label.is_empty() {
+                format!("camera {}", i + 1)
+            } else {
+                label
+            };
+            (field(&d, "deviceId"), label)
+        })
+        .collect())
+}
+
+async fn open_camera(video: &HtmlVideoElement, choice: &CameraChoice) -> Result<String, JsValue> {
     let devices = web_sys::window()
         .ok_or("no window")?
         .navigator()
         .media_devices()?;
     let constraints = MediaStreamConstraints::new();
-    let wanted = js_sys::JSON::parse(r#"{"width":{"ideal":640},"height":{"ideal":480}}"#)?;
+    let (width, height) = RESOLUTIONS
+        .get(choice.resolution)
+        .copied()
+        .unwrap_or(RESOLUTIONS[0]);
+    let device = choice
+        .device_id
+        .as_ref()
+        .map(|id| {
+            format!(
+                r#","deviceId":{{"exact":{}}}"#,
+                serde_json::Value::from(id.as_str())
+            )
+        })
+        .unwrap_or_default();
+    let wanted = js_sys::JSON::parse(&format!(
+        r#"{{"width":{{"ideal":{width}}},"height":{{"ideal":{height}}}{device}}}"#
+    ))?;
     constraints.set_video(&wanted);
     let stream: MediaStream = JsFuture::from(devices.get_user_media_with_constraints(&constraints)?)
         .await?
@@ -78,11 +135,24 @@ async fn open_camera(video: &HtmlVideoElement) -> Result<String, JsValue> {
     Ok(if label.is_empty() { "webcam".into() } else { label })
 }
 
-/// Starts the camera, or the demo video, into `video`; `source` follows.
-pub fn start(video: HtmlVideoElement, source: RwSignal<VideoSource>) {
+/// Stops the camera stream playing in `video`, if any.
+fn stop_stream(video: &HtmlVideoElement) {
+    if let Some(stream) = video.src_object() {
+        for track in stream.get_tracks().iter() {
+            if let Ok(track) = track.dyn_into::<web_sys::MediaStreamTrack>() {
+                track.stop();
+            }
+        }
+    }
+    video.set_src_object(None);
+}
+
+/// Starts the camera `choice` names, or the demo video, into `video`; `source` follows.
+pub fn start(video: HtmlVideoElement, source: RwSignal<VideoSource>, choice: CameraChoice) {
     wasm_bindgen_futures::spawn_local(async move {
         video.set_muted(true);
-        match open_camera(&video).await {
+        stop_stream(&video);
+        match open_camera(&video, &choice).await {
             Ok(label) => source.set(VideoSource::Camera { label }),
             Err(error) => {
                 video.set_src(DEMO_VIDEO_URL);

@@ -14,7 +14,7 @@ use cobotsense_core::worker_protocol::{ModelState, Role};
 use leptos::prelude::*;
 
 use crate::tracking::TrackSettings;
-use crate::video_source::{self, VideoSource};
+use crate::video_source::{self, CameraChoice, RESOLUTIONS, VideoSource};
 use frame_loop::Drag;
 pub use signals::Vision;
 
@@ -35,6 +35,24 @@ fn frame_point(event: &leptos::ev::MouseEvent) -> Option<(f64, f64)> {
 pub fn CameraPanel(source: RwSignal<VideoSource>, vision: Vision) -> impl IntoView {
     let video_ref = NodeRef::<leptos::html::Video>::new();
     let overlay_ref = NodeRef::<leptos::html::Canvas>::new();
+    let choice = RwSignal::new(CameraChoice::default());
+    let cameras = RwSignal::new(Vec::<(String, String)>::new());
+    // Once a camera is open its label (and the others') can be listed; a new choice reopens the stream.
+    Effect::new(move |_| {
+        if source.with(|s| matches!(s, VideoSource::Camera { .. })) {
+            wasm_bindgen_futures::spawn_local(async move {
+                if let Ok(list) = video_source::cameras().await {
+                    cameras.set(list);
+                }
+            });
+        }
+    });
+    let reopen = move |next: CameraChoice| {
+        choice.set(next.clone());
+        if let Some(video) = video_ref.get_untracked() {
+            video_source::start(video, source, next);
+        }
+    };
     let drag = Rc::new(RefCell::new(Drag::default()));
     let drag_for_loop = drag.clone();
     Effect::new(move |started: Option<bool>| {
@@ -43,7 +61,7 @@ pub fn CameraPanel(source: RwSignal<VideoSource>, vision: Vision) -> impl IntoVi
         }
         match (video_ref.get(), overlay_ref.get()) {
             (Some(video), Some(overlay)) => {
-                video_source::start(video.clone(), source);
+                video_source::start(video.clone(), source, choice.get_untracked());
                 if let Err(error) = frame_loop::start(video, overlay, vision, drag_for_loop.clone()) {
                     vision
                         .problem
@@ -81,6 +99,28 @@ pub fn CameraPanel(source: RwSignal<VideoSource>, vision: Vision) -> impl IntoVi
         <p class="source" data-source=move || source.with(|s| s.kind().unwrap_or("none"))>
             {move || source.with(VideoSource::describe)}
         </p>
+        <Show when=move || source.with(|s| matches!(s, VideoSource::Camera { .. }))>
+            <div class="controls camera-picker">
+                <label>"camera "
+                    <select on:change=move |e| {
+                        let id = event_target_value(&e);
+                        reopen(CameraChoice { device_id: (!id.is_empty()).then_some(id), ..choice.get_untracked() });
+                    }>
+                        <option value="">"(default)"</option>
+                        {move || cameras.get().into_iter().map(|(id, label)| view! { <option value=id>{label}</option> }).collect_view()}
+                    </select>
+                </label>
+                <label>"resolution "
+                    <select on:change=move |e| {
+                        if let Ok(resolution) = event_target_value(&e).parse::<usize>() {
+                            reopen(CameraChoice { resolution, ..choice.get_untracked() });
+                        }
+                    }>
+                        {RESOLUTIONS.iter().enumerate().map(|(i, (w, h))| view! { <option value=i.to_string()>{format!("{w}×{h}")}</option> }).collect_view()}
+                    </select>
+                </label>
+            </div>
+        </Show>
         <div class="feed-wrap">
             <video node_ref=video_ref class="feed" playsinline=true muted=true width="640" height="480"></video>
             <canvas node_ref=overlay_ref class="overlay" width="640" height="480"
