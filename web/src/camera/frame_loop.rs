@@ -50,6 +50,8 @@ struct LoopState {
     next_background: Role,
     vision: Vision,
     last_media_time: Option<f64>,
+    /// The frame's RGBA bytes, reused from frame to frame.
+    rgba: Vec<u8>,
 }
 
 /// A box the user is dragging, in frame pixels; `done` once the mouse is released.
@@ -103,6 +105,7 @@ pub fn start(
         next_background: Role::Classify,
         vision,
         last_media_time: None,
+        rgba: Vec::new(),
     }));
     schedule(state, drag);
     Ok(())
@@ -187,11 +190,15 @@ impl LoopState {
         }
         self.capture_ctx
             .draw_image_with_html_video_element(&self.video, 0.0, 0.0)?;
-        let rgba = self
+        // The pixels stay in JS until copied once into the reused wasm buffer; the JS array then goes to
+        // the worker as it is (transferred), so a frame is copied once on this thread.
+        let image = self
             .capture_ctx
-            .get_image_data(0.0, 0.0, f64::from(width), f64::from(height))?
-            .data()
-            .0;
+            .get_image_data(0.0, 0.0, f64::from(width), f64::from(height))?;
+        let pixels: js_sys::Uint8ClampedArray = Reflect::get(&image, &"data".into())?.dyn_into()?;
+        self.rgba.resize(pixels.length() as usize, 0);
+        pixels.copy_to(&mut self.rgba);
+        let rgba = std::mem::take(&mut self.rgba);
         let captured = now_ms();
         let frame = PackedFrame::new(width as usize, height as usize, PixelFormat::Rgba, &rgba)
             .map_err(|e| JsValue::from_str(&e.to_string()))?;
@@ -242,7 +249,7 @@ impl LoopState {
                     .take(1)
                     .collect()
             };
-            worker.send(&rgba, (width, height), roles, settings.threshold);
+            worker.send(&pixels, (width, height), roles, settings.threshold);
         }
 
         let track = stepped.map(|(view, _)| view);
@@ -276,6 +283,7 @@ impl LoopState {
                 stats.record_latency(finished - presented);
             }
         });
+        self.rgba = rgba;
         vision.track.set(track);
         vision.media_time.set(media_time);
         vision.frame.update(|n| *n += 1);

@@ -7,7 +7,7 @@ use std::rc::Rc;
 
 use cobotsense_core::models::Detection;
 use cobotsense_core::worker_protocol::{FromWorker, ModelState, Outcome, Role, ToWorker};
-use js_sys::{Array, Object, Reflect, Uint8Array};
+use js_sys::{Array, Object, Reflect};
 use leptos::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
@@ -135,8 +135,15 @@ impl WorkerLink {
         self.busy.get()
     }
 
-    /// Sends an RGBA frame for `roles` (a copy, transferred); does nothing while a frame is in the worker.
-    pub fn send(&self, rgba: &[u8], (width, height): (u32, u32), roles: Vec<Role>, threshold: f32) {
+    /// Sends an RGBA frame for `roles`, handing over (transferring, not copying) the buffer of `pixels`,
+    /// which the caller must not use afterwards; does nothing while a frame is in the worker.
+    pub fn send(
+        &self,
+        pixels: &js_sys::Uint8ClampedArray,
+        (width, height): (u32, u32),
+        roles: Vec<Role>,
+        threshold: f32,
+    ) {
         if self.busy.get() || roles.is_empty() {
             return;
         }
@@ -153,7 +160,6 @@ impl WorkerLink {
             return;
         };
         let object = message(&json);
-        let pixels = Uint8Array::new_from_slice(rgba);
         let _ = Reflect::set(&object, &"pixels".into(), &pixels.buffer());
         let transfer = Array::of1(&pixels.buffer());
         if self.worker.post_message_with_transfer(&object, &transfer).is_ok() {
