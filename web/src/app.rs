@@ -31,6 +31,7 @@ pub fn App() -> impl IntoView {
             <Show when=simulated>
                 <ScenarioPicker link=link />
             </Show>
+            <BridgeAddress link=link />
             <span class="status">{move || live.status.with(|s| s.as_ref().map(|s| s.message.clone()))}</span>
         </header>
         <main class="panels">
@@ -47,6 +48,50 @@ pub fn App() -> impl IntoView {
                 <p class="empty">"No depth source yet."</p>
             </Panel>
         </main>
+    }
+}
+
+/// Which bridge the page reads: its own (`/ws` of the page's origin) or an address the user enters
+/// (that bridge must allow this page's origin: `--allow-origin`).
+#[component]
+fn BridgeAddress(link: StoredValue<BridgeLink, LocalStorage>) -> impl IntoView {
+    let current = RwSignal::new(link.with_value(BridgeLink::url));
+    let problem = RwSignal::new(None::<String>);
+    let input_ref = NodeRef::<leptos::html::Input>::new();
+    let connect = move || {
+        let Some(input) = input_ref.get_untracked() else {
+            return;
+        };
+        let secure = web_sys::window()
+            .and_then(|w| w.location().protocol().ok())
+            .is_some_and(|p| p == "https:");
+        let typed = input.value();
+        let choice = if typed.trim().is_empty() {
+            Ok(None)
+        } else {
+            crate::connection::bridge_url_from_input(&typed, secure).map(Some)
+        };
+        match choice {
+            Ok(url) => {
+                problem.set(None);
+                link.with_value(|link| {
+                    link.switch_to(url);
+                    current.set(link.url());
+                });
+            }
+            Err(message) => problem.set(Some(message)),
+        }
+    };
+    view! {
+        <form class="bridge-address" on:submit=move |event: leptos::ev::SubmitEvent| {
+            event.prevent_default();
+            connect();
+        }>
+            <input node_ref=input_ref type="text" size="24" placeholder="bridge (empty: this page's)"
+                title=move || format!("reading {}", current.get()) />
+            <button type="submit">"connect"</button>
+            {move || problem.get().map(|p| view! { <span class="flag bad">{p}</span> })}
+        </form>
     }
 }
 

@@ -1,7 +1,7 @@
 //! The page's WebSocket to the bridge's `/ws`: connect, route each message to the live state,
 //! reconnect with backoff, and send control messages.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use cobotsense_core::protocol::{Control, Message};
@@ -58,6 +58,10 @@ struct LiveSocket {
 pub struct BridgeLink {
     pub live: Live,
     slot: Rc<RefCell<Option<LiveSocket>>>,
+    /// A URL the user entered (or `?bridge=` gave); `None` = this page's own `/ws`.
+    url: Rc<RefCell<Option<String>>>,
+    /// Bumped when the user switches bridges: callbacks of an older socket or retry then do nothing.
+    generation: Rc<Cell<u64>>,
 }
 
 impl BridgeLink {
@@ -66,9 +70,32 @@ impl BridgeLink {
         let link = Self {
             live,
             slot: Rc::default(),
+            url: Rc::new(RefCell::new(query_bridge_url())),
+            generation: Rc::default(),
         };
         link.open(1);
         link
+    }
+
+    /// The URL the link opens (entered, or the page's own).
+    pub fn url(&self) -> String {
+        self.url
+            .borrow()
+            .clone()
+            .or_else(|| own_bridge_url().ok())
+            .unwrap_or_default()
+    }
+
+    /// Connects to another bridge from now on (`None`: back to the page's own).
+    pub fn switch_to(&self, url: Option<String>) {
+        self.generation.set(self.generation.get() + 1);
+        *self.url.borrow_mut() = url;
+        if let Some(old) = self.slot.borrow_mut().take() {
+            old.socket.set_onclose(None);
+            old.socket.set_onmessage(None);
+            let _ = old.socket.close();
+        }
+        self.open(1);
     }
 
     /// Asks the bridge's simulator to switch scenario; false when not connected.
@@ -83,7 +110,9 @@ impl BridgeLink {
     fn open(&self, attempt: u32) {
         let live = self.live;
         live.connection.set(Connection::Connecting { attempt });
-        let socket = match bridge_url().and_then(|url| WebSocket::new(&url)) {
+        let generation = self.generation.get();
+        let url = self.url.borrow().clone().map_or_else(own_bridge_url, Ok);
+        let socket = match url.and_then(|url| WebSocket::new(&url)) {
             Ok(socket) => socket,
             Err(error) => {
                 let reason = error
@@ -99,6 +128,9 @@ impl BridgeLink {
         });
         let link = self.clone();
         let on_close = Closure::<dyn FnMut(CloseEvent)>::new(move |event: CloseEvent| {
+            if link.generation.get() != generation {
+                return;
+            }
             let connection = live.connection.get_untracked();
             if matches!(connection, Connection::Incompatible(_)) {
                 return;
@@ -132,8 +164,12 @@ impl BridgeLink {
             delay_ms,
             reason,
         });
-        let link = self.clone();
-        let reopen = Closure::once_into_js(move || link.open(attempt));
+        let (link, generation) = (self.clone(), self.generation.get());
+        let reopen = Closure::once_into_js(move || {
+            if link.generation.get() == generation {
+                link.open(attempt);
+            }
+        });
         if let Some(window) = web_sys::window() {
             let delay = i32::try_from(delay_ms).unwrap_or(i32::MAX);
             let _ =
@@ -142,8 +178,17 @@ impl BridgeLink {
     }
 }
 
+/// `?bridge=ADDRESS` in the page's URL, as a WebSocket URL.
+fn query_bridge_url() -> Option<String> {
+    let location = web_sys::window()?.location();
+    let search = location.search().ok()?;
+    let params = web_sys::UrlSearchParams::new_with_str(&search).ok()?;
+    let secure = location.protocol().ok()? == "https:";
+    crate::connection::bridge_url_from_input(&params.get("bridge")?, secure).ok()
+}
+
 /// The `/ws` URL of the page's own origin.
-fn bridge_url() -> Result<String, JsValue> {
+pub fn own_bridge_url() -> Result<String, JsValue> {
     let location = web_sys::window().ok_or("no window")?.location();
     let scheme = if location.protocol()? == "https:" {
         "wss"

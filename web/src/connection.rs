@@ -76,6 +76,37 @@ pub fn backoff_ms(attempt: u32) -> u32 {
         .min(MAX_MS)
 }
 
+/// A bridge address as a user types it (`ws://host:port/ws`, `http://host:port`, `host:port`) as the
+/// WebSocket URL to open; `secure` picks wss for bare addresses (a page served over https).
+pub fn bridge_url_from_input(input: &str, secure: bool) -> Result<String, String> {
+    let input = input.trim();
+    if input.is_empty() {
+        return Err("enter the bridge's address, e.g. ws://192.168.1.20:8080/ws".into());
+    }
+    if input.chars().any(char::is_whitespace) {
+        return Err(format!("{input:?} is not an address (it has spaces)"));
+    }
+    let (scheme, rest) = match input.split_once("://") {
+        Some(("ws" | "http", rest)) => ("ws", rest),
+        Some(("wss" | "https", rest)) => ("wss", rest),
+        Some((other, _)) => {
+            return Err(format!(
+                "{other}:// is not a bridge address (use ws:// or wss://)"
+            ));
+        }
+        None => (if secure { "wss" } else { "ws" }, input),
+    };
+    let (host, path) = match rest.split_once('/') {
+        Some((host, path)) => (host, path),
+        None => (rest, ""),
+    };
+    if host.is_empty() || host.starts_with(':') {
+        return Err(format!("{input:?} names no host"));
+    }
+    let path = if path.is_empty() { "ws" } else { path };
+    Ok(format!("{scheme}://{host}/{path}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,5 +132,22 @@ mod tests {
         assert_eq!(state.label(), "incompatible");
         assert!(state.describe().contains("version 7"), "{}", state.describe());
         assert_eq!(on("garbage"), connecting);
+    }
+
+    #[test]
+    fn typed_bridge_addresses_become_websocket_urls() {
+        let url = |input, secure| bridge_url_from_input(input, secure);
+        assert_eq!(
+            url("192.168.1.20:8080", false).unwrap(),
+            "ws://192.168.1.20:8080/ws"
+        );
+        assert_eq!(url(" http://cell-3:8080 ", false).unwrap(), "ws://cell-3:8080/ws");
+        assert_eq!(url("https://cell-3/", false).unwrap(), "wss://cell-3/ws");
+        assert_eq!(url("ws://cell-3:8080/ws", true).unwrap(), "ws://cell-3:8080/ws");
+        assert_eq!(url("cell-3:8080", true).unwrap(), "wss://cell-3:8080/ws");
+        assert!(url("", false).unwrap_err().contains("enter"));
+        assert!(url("ftp://x", false).unwrap_err().contains("ftp"));
+        assert!(url("ws://:8080", false).unwrap_err().contains("no host"));
+        assert!(url("a b", false).unwrap_err().contains("spaces"));
     }
 }
