@@ -4,6 +4,7 @@
 //! browser (wasm32). `ARCHITECTURE.md` maps each feature to its module.
 
 pub mod chart;
+pub mod cloud;
 pub mod models;
 pub mod pipeline;
 pub mod protocol;

@@ -1,3 +1,4 @@
 //! Helpers shared by the native test files.
 
 pub mod npy;
+pub mod npz;
