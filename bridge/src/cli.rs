@@ -35,6 +35,8 @@ pub enum Command {
     Classify(crate::offline::classify::ClassifyArgs),
     /// People (SSDLite-MobileNetV2 by default) or objects (OIDv4 SSD) in images, boxes in pixels.
     Detect(crate::offline::detect::DetectArgs),
+    /// Depth image (or a photo as seed 004's pseudo-depth) -> binary PLY point cloud.
+    Cloud(crate::offline::cloud::CloudArgs),
 }
 
 /// How the HC-SR04 pair is wired.

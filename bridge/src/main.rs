@@ -31,5 +31,6 @@ fn main() -> Result<()> {
         cli::Command::Track(args) => offline::track::run(&args),
         cli::Command::Classify(args) => offline::classify::run(&args),
         cli::Command::Detect(args) => offline::detect::run(&args),
+        cli::Command::Cloud(args) => offline::cloud::run(&args),
     }
 }

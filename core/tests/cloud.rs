@@ -3,12 +3,14 @@
 //! bookshelf frame (every point within 1e-5 m).
 #![cfg(not(target_arch = "wasm32"))]
 
-mod common;
+#[path = "common/npy.rs"]
+mod npy;
+#[path = "common/npz.rs"]
+mod npz;
 
 use std::path::{Path, PathBuf};
 
 use cobotsense_core::cloud::{DepthImage, Intrinsics, PointCloud, from_depth};
-use common::{npy, npz};
 use serde_json::Value;
 
 fn testdata() -> PathBuf {
@@ -83,12 +85,8 @@ fn assert_like_open3d(frame: &str, cloud: &PointCloud) {
         );
     }
     for (i, point) in reference["first3_points"].as_array().unwrap().iter().enumerate() {
-        let want = xyz(point);
-        for axis in 0..3 {
-            assert!(
-                (f64::from(cloud.positions[i][axis]) - want[axis]).abs() < 1e-6,
-                "{frame} point {i}"
-            );
+        for (ours, want) in cloud.positions[i].iter().zip(xyz(point)) {
+            assert!((f64::from(*ours) - want).abs() < 1e-6, "{frame} point {i}");
         }
     }
 }

@@ -4,7 +4,8 @@
 //! shipped ones, and clear errors for mismatched models, cards and labels.
 #![cfg(all(not(target_arch = "wasm32"), feature = "models"))]
 
-mod common;
+#[path = "common/npy.rs"]
+mod npy;
 
 use std::path::{Path, PathBuf};
 
@@ -14,7 +15,6 @@ use cobotsense_core::models::{
     card::LabelSource,
 };
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
-use common::npy;
 use serde_json::Value;
 
 fn models_dir() -> PathBuf {

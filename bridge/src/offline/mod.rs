@@ -1,6 +1,7 @@
 //! The offline subcommands: run `core` on files (serial logs, clips, images) and write CSV and plots.
 
 pub mod classify;
+pub mod cloud;
 pub mod csv;
 pub mod detect;
 pub mod experiment;

@@ -55,7 +55,10 @@ fn rays(intrinsics: &Intrinsics, stride: usize) -> (Vec<f64>, Vec<(usize, f64)>)
     (columns.collect(), rows.collect())
 }
 
-fn color_row(color: Option<&dyn Fn(usize, &mut [[u8; 3]])>, v: usize, row: &mut Vec<[u8; 3]>, width: usize) {
+/// Fills a row of point colours from image row `v`.
+type RowColors<'a> = &'a dyn Fn(usize, &mut [[u8; 3]]);
+
+fn color_row(color: Option<RowColors>, v: usize, row: &mut Vec<[u8; 3]>, width: usize) {
     row.resize(width, [255, 255, 255]);
     if let Some(read) = color {
         read(v, row);
@@ -92,7 +95,7 @@ pub fn from_depth(
     }
     let scale = 1.0 / intrinsics.depth_scale;
     let read = color.map(|frame| move |v: usize, row: &mut [[u8; 3]]| frame.rgb_row(v, row));
-    let read_ref = read.as_ref().map(|r| r as &dyn Fn(usize, &mut [[u8; 3]]));
+    let read_ref = read.as_ref().map(|r| r as RowColors);
     back_project(intrinsics, stride, cloud, read_ref, |u, v| {
         let z = f64::from(depth.values[v * depth.width + u]) * scale;
         (z > 0.0 && z < intrinsics.depth_trunc_m).then_some(z)
@@ -133,7 +136,7 @@ fn back_project(
     intrinsics: &Intrinsics,
     stride: usize,
     cloud: &mut PointCloud,
-    color: Option<&dyn Fn(usize, &mut [[u8; 3]])>,
+    color: Option<RowColors>,
     mut depth_at: impl FnMut(usize, usize) -> Option<f64>,
 ) {
     cloud.clear();

@@ -42,7 +42,7 @@ fn colours_come_from_the_frame_and_sizes_must_match() {
     assert_eq!(cloud.colors, [[10, 20, 30], [200, 100, 50]]);
     let gray = f32::from(gray_of(10, 20, 30)) / 255.0;
     assert!((cloud.positions[0][2] - gray).abs() < 1e-7);
-    assert!((cloud.positions[0][0] - (-1.0 * gray / 500.0)).abs() < 1e-9);
+    assert!((cloud.positions[0][0] - (-gray / 500.0)).abs() < 1e-9);
     let values = [1000u16; 4];
     let depth = DepthImage {
         width: 4,
