@@ -141,6 +141,8 @@ fn back_project(
 ) {
     cloud.clear();
     let (columns, rows) = rays(intrinsics, stride);
+    cloud.positions.reserve(columns.len() * rows.len());
+    cloud.colors.reserve(columns.len() * rows.len());
     let mut row_colors = Vec::new();
     for &(v, ray_y) in &rows {
         color_row(color, v, &mut row_colors, intrinsics.width);

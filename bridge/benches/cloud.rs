@@ -1,0 +1,60 @@
+//! Depth -> coloured point cloud at 640x480 (issue 8 target: <= 1 ms native): the real bookshelf frame
+//! (273 k valid pixels of 307 k, colour from its colour image) and seed 004's pseudo-depth of a 640x480
+//! frame (every pixel a point). `cargo bench -p cobotsense-bridge --bench cloud`: medians and p95 of 200 runs.
+
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Instant;
+
+use cobotsense_core::cloud::{ColorFrameDyn, DepthImage, Intrinsics, PointCloud, from_depth, pseudo_depth};
+use cobotsense_core::vision::{PackedFrame, PixelFormat};
+
+fn timed(mut run: impl FnMut()) -> (f64, f64) {
+    let mut ms: Vec<f64> = (0..200)
+        .map(|_| {
+            let started = Instant::now();
+            run();
+            started.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    ms.sort_by(f64::total_cmp);
+    (ms[100], ms[190])
+}
+
+fn main() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/testdata/rgbd/mrpt_openni2_bookshelf");
+    let intrinsics =
+        Intrinsics::from_json(&std::fs::read_to_string(dir.join("intrinsics.json")).unwrap()).unwrap();
+    let depth = image::open(dir.join("depth_mm.png")).unwrap().to_luma16();
+    let color = image::open(dir.join("color.png")).unwrap().to_rgb8();
+    let frame = PackedFrame::new(640, 480, PixelFormat::Rgb, color.as_raw()).unwrap();
+    let image = DepthImage {
+        width: 640,
+        height: 480,
+        values: depth.as_raw(),
+    };
+    let mut cloud = PointCloud::default();
+    let (median, p95) = timed(|| {
+        from_depth(
+            black_box(&image),
+            &intrinsics,
+            Some(&frame as &dyn ColorFrameDyn),
+            1,
+            &mut cloud,
+        )
+        .unwrap();
+        black_box(&cloud);
+    });
+    println!(
+        "depth 640x480 -> {} coloured points: {median:.3} ms (p95 {p95:.3})",
+        cloud.len()
+    );
+    let (median, p95) = timed(|| {
+        pseudo_depth(black_box(&frame), 1, &mut cloud).unwrap();
+        black_box(&cloud);
+    });
+    println!(
+        "seed 004 pseudo-depth 640x480 -> {} points: {median:.3} ms (p95 {p95:.3})",
+        cloud.len()
+    );
+}
