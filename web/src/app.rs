@@ -5,7 +5,12 @@ use cobotsense_core::sim::Scenario;
 use leptos::prelude::*;
 
 use crate::bridge_socket::{BridgeLink, Live};
+use std::cell::RefCell;
+use std::rc::Rc;
+
 use crate::camera::{CameraPanel, Vision};
+use crate::cloud_view::feed::CloudFeed;
+use crate::cloud_view::{CloudPanel, CloudStats};
 use crate::connection::Connection;
 use crate::panels::sonar::SonarPanel;
 use crate::panels::tof::TofPanel;
@@ -17,9 +22,12 @@ pub fn App() -> impl IntoView {
     let live = Live::new();
     let video = RwSignal::new(VideoSource::Starting);
     let vision = Vision::new();
+    // Local storage: the feed is shared by the camera loop and the 3D view on the page's thread.
+    let cloud_feed = StoredValue::new_local(Rc::new(RefCell::new(CloudFeed::default())));
+    let cloud_stats = RwSignal::new(CloudStats::default());
     // Local storage: the link holds browser objects, which never leave the page's thread.
     let link = StoredValue::new_local(BridgeLink::connect(live));
-    if let Err(error) = test_hook::install(live, video, vision) {
+    if let Err(error) = test_hook::install(live, video, vision, cloud_stats) {
         leptos::logging::error!("cannot install window.cobotsense: {error:?}");
     }
     let simulated =
@@ -36,7 +44,7 @@ pub fn App() -> impl IntoView {
         </header>
         <main class="panels">
             <Panel id="camera" title="Camera and tracking">
-                <CameraPanel source=video vision=vision />
+                <CameraPanel source=video vision=vision cloud=cloud_feed />
             </Panel>
             <Panel id="sonar" title="HC-SR04 sonar pair">
                 <SonarPanel sonar=live.sonar />
@@ -45,7 +53,7 @@ pub fn App() -> impl IntoView {
                 <TofPanel tof=live.tof />
             </Panel>
             <Panel id="cloud" title="Point cloud">
-                <p class="empty">"No depth source yet."</p>
+                <CloudPanel feed=cloud_feed stats=cloud_stats />
             </Panel>
         </main>
     }

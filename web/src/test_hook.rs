@@ -5,12 +5,13 @@ use wasm_bindgen::prelude::*;
 
 use crate::bridge_socket::Live;
 use crate::camera::Vision;
+use crate::cloud_view::CloudStats;
 use crate::connection::Connection;
 use crate::video_source::VideoSource;
 use leptos::prelude::*;
 
 /// The state as JSON; the shape is fixed by INTERFACES.md and grows with each feature.
-pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision) -> serde_json::Value {
+pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision, cloud: &CloudStats) -> serde_json::Value {
     let connection = live.connection.get_untracked();
     let sonar = live.sonar.get_untracked();
     let tof = live.tof.get_untracked();
@@ -48,6 +49,16 @@ pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision) -> serde_json
         "overlay_latency_ms": stats.overlay_latency_ms,
         "detect_latency_ms": stats.detect_latency_ms,
         "problem": vision.problem.get_untracked(),
+        "cloud": {
+            "points": cloud.points,
+            "backend": cloud.backend,
+            "source": "pseudo",
+            "build_ms": cloud.build_ms,
+            "render_ms": cloud.render_ms,
+            "fps": cloud.fps,
+            "refresh_delay_ms": cloud.refresh_delay_ms,
+            "problem": cloud.problem,
+        },
         "source": video.kind(),
         "video": video.describe(),
         "bridge": {
@@ -78,10 +89,15 @@ pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision) -> serde_json
 }
 
 /// Installs `window.cobotsense = { state() }`.
-pub fn install(live: Live, video: RwSignal<VideoSource>, vision: Vision) -> Result<(), JsValue> {
+pub fn install(
+    live: Live,
+    video: RwSignal<VideoSource>,
+    vision: Vision,
+    cloud: RwSignal<CloudStats>,
+) -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
     let state = Closure::<dyn Fn() -> JsValue>::new(move || {
-        let json = snapshot(&live, &video.get_untracked(), &vision).to_string();
+        let json = snapshot(&live, &video.get_untracked(), &vision, &cloud.get_untracked()).to_string();
         js_sys::JSON::parse(&json).unwrap_or(JsValue::NULL)
     });
     let hook = js_sys::Object::new();

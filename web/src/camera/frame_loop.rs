@@ -17,6 +17,7 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlVideoElement};
 use super::overlay::{self, Scene};
 use super::signals::Vision;
 use super::worker_link::{Inbox, WorkerLink};
+use crate::cloud_view::feed::CloudFeed;
 use crate::tracking::{Start, Supervisor, TrackSettings};
 
 fn now_ms() -> f64 {
@@ -52,6 +53,8 @@ struct LoopState {
     last_media_time: Option<f64>,
     /// The frame's RGBA bytes, reused from frame to frame.
     rgba: Vec<u8>,
+    /// Where the 3D view picks up the frame's pseudo-depth cloud.
+    cloud: Rc<RefCell<CloudFeed>>,
 }
 
 /// A box the user is dragging, in frame pixels; `done` once the mouse is released.
@@ -76,6 +79,7 @@ pub fn start(
     overlay: HtmlCanvasElement,
     vision: Vision,
     drag: Rc<RefCell<Drag>>,
+    cloud: Rc<RefCell<CloudFeed>>,
 ) -> Result<(), JsValue> {
     let document = web_sys::window()
         .ok_or("no window")?
@@ -106,6 +110,7 @@ pub fn start(
         vision,
         last_media_time: None,
         rgba: Vec::new(),
+        cloud,
     }));
     schedule(state, drag);
     Ok(())
@@ -252,6 +257,19 @@ impl LoopState {
             worker.send(&pixels, (width, height), roles, settings.threshold);
         }
 
+        {
+            // The 3D view's cloud, when it has drawn the last one (never more than it can show).
+            let mut feed = self.cloud.borrow_mut();
+            if feed.wanted && !feed.fresh {
+                let built = now_ms();
+                let CloudFeed { cloud, stride, .. } = &mut *feed;
+                if cobotsense_core::cloud::pseudo_depth(&frame, *stride, cloud).is_ok() {
+                    feed.build_ms = now_ms() - built;
+                    feed.captured_ms = started;
+                    feed.fresh = true;
+                }
+            }
+        }
         let track = stepped.map(|(view, _)| view);
         let (people, objects, labels) = (
             vision.people.get_untracked(),

@@ -32,7 +32,12 @@ fn frame_point(event: &leptos::ev::MouseEvent) -> Option<(f64, f64)> {
 }
 
 #[component]
-pub fn CameraPanel(source: RwSignal<VideoSource>, vision: Vision) -> impl IntoView {
+pub fn CameraPanel(
+    source: RwSignal<VideoSource>,
+    vision: Vision,
+    cloud: StoredValue<Rc<RefCell<crate::cloud_view::feed::CloudFeed>>, LocalStorage>,
+) -> impl IntoView {
+    let cloud = cloud.get_value();
     let video_ref = NodeRef::<leptos::html::Video>::new();
     let overlay_ref = NodeRef::<leptos::html::Canvas>::new();
     let choice = RwSignal::new(CameraChoice::default());
@@ -62,7 +67,9 @@ pub fn CameraPanel(source: RwSignal<VideoSource>, vision: Vision) -> impl IntoVi
         match (video_ref.get(), overlay_ref.get()) {
             (Some(video), Some(overlay)) => {
                 video_source::start(video.clone(), source, choice.get_untracked());
-                if let Err(error) = frame_loop::start(video, overlay, vision, drag_for_loop.clone()) {
+                if let Err(error) =
+                    frame_loop::start(video, overlay, vision, drag_for_loop.clone(), cloud.clone())
+                {
                     vision
                         .problem
                         .set(Some(format!("cannot process frames: {error:?}")));

@@ -1,0 +1,44 @@
+// The point cloud view: wgpu picks WebGPU in Chromium with the SwiftShader flags (the backend is shown),
+// the live pseudo-depth cloud of the demo video is built and drawn once started, and the canvas shows it
+// (not a blank clear colour).
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { startBridge, openPage } from "./harness.mjs";
+
+test("the live pseudo-depth cloud is drawn with WebGPU", async () => {
+  const bridge = await startBridge(["--simulate"]);
+  const { browser, page, errors } = await openPage(bridge.url);
+  try {
+    await page.waitForFunction(() => window.cobotsense && window.cobotsense.state().cloud.backend, null, { timeout: 30_000 });
+    assert.equal((await page.evaluate(() => window.cobotsense.state())).cloud.backend, "webgpu");
+    assert.equal(await page.locator('#cloud [data-field="backend"]').textContent(), "webgpu");
+    await page.waitForFunction(() => window.cobotsense.state().frame > 3, null, { timeout: 20_000 });
+    await page.locator("#cloud button.live").click();
+    await page.waitForFunction(() => window.cobotsense.state().cloud.points > 0, null, { timeout: 30_000, polling: 250 });
+    const state = await page.evaluate(() => window.cobotsense.state());
+    assert.equal(state.cloud.points, 160 * 120, "every 4th pixel of 640x480");
+    assert.equal(state.cloud.source, "pseudo");
+    assert.ok(state.cloud.build_ms >= 0 && state.cloud.render_ms >= 0);
+    await page.locator("#cloud button.live").click();
+    await new Promise((r) => setTimeout(r, 500));
+    const shot = await page.locator("canvas.cloud").screenshot({ path: "artifacts/cloud_view.png" });
+    // Decode the screenshot in the page; the clear colour is (15, 18, 23), the points have the video's colours.
+    const [drawn, total] = await page.evaluate(async (b64) => {
+      const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+      const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+      const ctx = canvas.getContext("2d");
+      ctx.drawImage(bitmap, 0, 0);
+      const px = ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
+      let n = 0;
+      for (let i = 0; i < px.length; i += 4) {
+        if (Math.abs(px[i] - 15) + Math.abs(px[i + 1] - 18) + Math.abs(px[i + 2] - 23) > 30) n++;
+      }
+      return [n, px.length / 4];
+    }, shot.toString("base64"));
+    assert.ok(drawn > total / 50, `only ${drawn} of ${total} pixels differ from the background`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+    bridge.stop();
+  }
+});

@@ -1,0 +1,299 @@
+//! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
+//! says which). The points live in a GPU vertex buffer (position + RGBA8, 16 bytes each), rewritten when
+//! a new cloud arrives and grown when it does not fit; each point is an instanced screen-space quad.
+
+use cobotsense_core::cloud::PointCloud;
+use web_sys::HtmlCanvasElement;
+use wgpu::util::DeviceExt;
+
+const VERTEX_BYTES: u64 = 16;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// How points are coloured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColorBy {
+    Rgb,
+    Depth,
+}
+
+pub struct Renderer {
+    surface: wgpu::Surface<'static>,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    config: wgpu::SurfaceConfiguration,
+    pipeline: wgpu::RenderPipeline,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    vertices: wgpu::Buffer,
+    capacity: u64,
+    count: u32,
+    depth_range: [f32; 2],
+    depth_view: wgpu::TextureView,
+    /// "webgpu" or "webgl".
+    pub backend: &'static str,
+}
+
+fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureView {
+    device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("cloud depth"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+        .create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+impl Renderer {
+    pub async fn new(canvas: HtmlCanvasElement) -> Result<Self, String> {
+        let (width, height) = (canvas.width().max(1), canvas.height().max(1));
+        let instance = wgpu::util::new_instance_with_webgpu_detection(
+            wgpu::InstanceDescriptor::new_without_display_handle(),
+        )
+        .await;
+        let surface = instance
+            .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
+            .map_err(|e| format!("no drawing surface: {e}"))?;
+        let adapter = instance
+            .request_adapter(&wgpu::RequestAdapterOptions {
+                compatible_surface: Some(&surface),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| format!("no GPU adapter (WebGPU or WebGL2): {e}"))?;
+        let backend = match adapter.get_info().backend {
+            wgpu::Backend::BrowserWebGpu => "webgpu",
+            _ => "webgl",
+        };
+        let (device, queue) = adapter
+            .request_device(&wgpu::DeviceDescriptor {
+                label: Some("cobotsense cloud"),
+                required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+                ..Default::default()
+            })
+            .await
+            .map_err(|e| format!("no GPU device: {e}"))?;
+        let mut config = surface
+            .get_default_config(&adapter, width, height)
+            .ok_or("the surface does not fit this adapter")?;
+        let capabilities = surface.get_capabilities(&adapter);
+        if let Some(linear) = capabilities.formats.iter().find(|f| !f.is_srgb()) {
+            config.format = *linear;
+        }
+        surface.configure(&device, &config);
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("cloud shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cloud uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cloud uniforms"),
+            contents: &[0u8; 96],
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cloud uniforms"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cloud"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("cloud points"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: VERTEX_BYTES,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(config.format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let capacity = 1u64 << 16;
+        let vertices = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cloud points"),
+            size: capacity * VERTEX_BYTES,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let depth_view = depth_view(&device, config.width, config.height);
+        Ok(Self {
+            surface,
+            device,
+            queue,
+            config,
+            pipeline,
+            uniforms,
+            bind_group,
+            vertices,
+            capacity,
+            count: 0,
+            depth_range: [0.0, 1.0],
+            depth_view,
+            backend,
+        })
+    }
+
+    /// Puts `cloud` into the GPU buffer (growing it when needed).
+    pub fn upload(&mut self, cloud: &PointCloud, packed: &mut Vec<u8>) {
+        packed.clear();
+        packed.reserve(cloud.len() * VERTEX_BYTES as usize);
+        for (p, c) in cloud.positions.iter().zip(&cloud.colors) {
+            for v in p {
+                packed.extend_from_slice(&v.to_le_bytes());
+            }
+            packed.extend_from_slice(&[c[0], c[1], c[2], 255]);
+        }
+        let needed = cloud.len() as u64;
+        if needed > self.capacity {
+            self.capacity = needed.next_power_of_two();
+            self.vertices = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cloud points"),
+                size: self.capacity * VERTEX_BYTES,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+        }
+        if !packed.is_empty() {
+            self.queue.write_buffer(&self.vertices, 0, packed);
+        }
+        self.count = cloud.len() as u32;
+        if let Some((lo, hi)) = cloud.bounds() {
+            self.depth_range = [lo[2], hi[2]];
+        }
+    }
+
+    pub fn resize(&mut self, width: u32, height: u32) {
+        let (width, height) = (width.max(1), height.max(1));
+        if (width, height) == (self.config.width, self.config.height) {
+            return;
+        }
+        self.config.width = width;
+        self.config.height = height;
+        self.surface.configure(&self.device, &self.config);
+        self.depth_view = depth_view(&self.device, width, height);
+    }
+
+    /// Draws the cloud as seen through `view_proj`.
+    pub fn render(
+        &mut self,
+        view_proj: &[f32; 16],
+        point_size_px: f32,
+        color_by: ColorBy,
+    ) -> Result<(), String> {
+        let mut uniforms = Vec::with_capacity(96);
+        let values = view_proj.iter().copied().chain([
+            self.config.width as f32,
+            self.config.height as f32,
+            point_size_px,
+            if color_by == ColorBy::Depth { 1.0 } else { 0.0 },
+            self.depth_range[0],
+            self.depth_range[1],
+            if self.config.format.is_srgb() { 1.0 } else { 0.0 },
+            0.0,
+        ]);
+        for v in values {
+            uniforms.extend_from_slice(&v.to_le_bytes());
+        }
+        self.queue.write_buffer(&self.uniforms, 0, &uniforms);
+        let frame = match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
+                frame
+            }
+            other => {
+                self.surface.configure(&self.device, &self.config);
+                return Err(format!("no frame to draw on ({other:?})"));
+            }
+        };
+        let view = frame.texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("cloud"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: 0.06,
+                            g: 0.07,
+                            b: 0.09,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if self.count > 0 {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_vertex_buffer(0, self.vertices.slice(..u64::from(self.count) * VERTEX_BYTES));
+                pass.draw(0..6, 0..self.count);
+            }
+        }
+        self.queue.submit([encoder.finish()]);
+        self.queue.present(frame);
+        Ok(())
+    }
+}
