@@ -1,17 +1,21 @@
-// The point cloud view: wgpu picks WebGPU in Chromium with the SwiftShader flags (the backend is shown),
+// The point cloud view on both backends: wgpu picks WebGPU in Chromium with the SwiftShader flags and WebGL2
+// without them (the backend is shown),
 // the live pseudo-depth cloud of the demo video is built and drawn once started, and the canvas shows it
 // (not a blank clear colour).
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { startBridge, openPage } from "./harness.mjs";
+import { startBridge, openPage, CHROMIUM_ARGS } from "./harness.mjs";
 
-test("the live pseudo-depth cloud is drawn with WebGPU", async () => {
+// Without the WebGPU flags Chromium has no WebGPU adapter and wgpu falls back to WebGL2.
+const WEBGL_ONLY = CHROMIUM_ARGS.filter((a) => !/webgpu|Vulkan|use-vulkan/.test(a));
+
+for (const [backend, args] of [["webgpu", CHROMIUM_ARGS], ["webgl", WEBGL_ONLY]]) test(`the live pseudo-depth cloud is drawn with ${backend}`, async () => {
   const bridge = await startBridge(["--simulate"]);
-  const { browser, page, errors } = await openPage(bridge.url);
+  const { browser, page, errors } = await openPage(bridge.url, { args });
   try {
     await page.waitForFunction(() => window.cobotsense && window.cobotsense.state().cloud.backend, null, { timeout: 30_000 });
-    assert.equal((await page.evaluate(() => window.cobotsense.state())).cloud.backend, "webgpu");
-    assert.equal(await page.locator('#cloud [data-field="backend"]').textContent(), "webgpu");
+    assert.equal((await page.evaluate(() => window.cobotsense.state())).cloud.backend, backend);
+    assert.equal(await page.locator('#cloud [data-field="backend"]').textContent(), backend);
     await page.waitForFunction(() => window.cobotsense.state().frame > 3, null, { timeout: 20_000 });
     await page.locator("#cloud button.live").click();
     await page.waitForFunction(() => window.cobotsense.state().cloud.points > 0, null, { timeout: 30_000, polling: 250 });
@@ -21,7 +25,7 @@ test("the live pseudo-depth cloud is drawn with WebGPU", async () => {
     assert.ok(state.cloud.build_ms >= 0 && state.cloud.render_ms >= 0);
     await page.locator("#cloud button.live").click();
     await new Promise((r) => setTimeout(r, 500));
-    const shot = await page.locator("canvas.cloud").screenshot({ path: "artifacts/cloud_view.png" });
+    const shot = await page.locator("canvas.cloud").screenshot({ path: `artifacts/cloud_view_${backend}.png` });
     // Decode the screenshot in the page; the clear colour is (15, 18, 23), the points have the video's colours.
     const [drawn, total] = await page.evaluate(async (b64) => {
       const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
