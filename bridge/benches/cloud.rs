@@ -4,21 +4,15 @@
 
 use std::hint::black_box;
 use std::path::Path;
-use std::time::Instant;
 
 use cobotsense_core::cloud::{ColorFrameDyn, DepthImage, Intrinsics, PointCloud, from_depth, pseudo_depth};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
-fn timed(mut run: impl FnMut()) -> (f64, f64) {
-    let mut ms: Vec<f64> = (0..200)
-        .map(|_| {
-            let started = Instant::now();
-            run();
-            started.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    ms.sort_by(f64::total_cmp);
-    (ms[100], ms[190])
+#[path = "common/timing.rs"]
+mod timing;
+
+fn timed(run: impl FnMut()) -> (f64, f64) {
+    timing::median_p95_ms(200, 0, run)
 }
 
 fn main() {

@@ -7,7 +7,6 @@
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use cobotsense_core::models::card::LabelSource;
 use cobotsense_core::models::resize::Resizer;
@@ -44,19 +43,11 @@ fn npy_f32(path: &Path) -> Vec<f32> {
         .collect()
 }
 
-fn timed(mut run: impl FnMut()) -> (f64, f64) {
-    for _ in 0..3 {
-        run();
-    }
-    let mut ms: Vec<f64> = (0..RUNS)
-        .map(|_| {
-            let started = Instant::now();
-            run();
-            started.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    ms.sort_by(f64::total_cmp);
-    (ms[RUNS / 2], ms[(RUNS - 1) * 95 / 100])
+#[path = "common/timing.rs"]
+mod timing;
+
+fn timed(run: impl FnMut()) -> (f64, f64) {
+    timing::median_p95_ms(RUNS, 3, run)
 }
 
 fn main() {
