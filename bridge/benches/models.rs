@@ -9,8 +9,7 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use cobotsense_core::models::card::LabelSource;
-use cobotsense_core::models::resize::Resizer;
-use cobotsense_core::models::tensor::fill_input;
+use cobotsense_core::models::tensor::ModelInput;
 use cobotsense_core::models::{Detector, ImageClassifier, Labels, ModelCard, Pick};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
@@ -84,9 +83,8 @@ fn main() {
     for stem in ["person_ssdlite_mbv2", "ssd_mbv2_oidv4"] {
         let (card, onnx, labels, path) = load(stem);
         let detector = Detector::new(&card, &onnx, labels).unwrap();
-        let (mut small, mut tensor) = (Vec::new(), Vec::new());
-        Resizer::new().resize(&frame, card.input.width, card.input.height, &mut small);
-        fill_input(&small, &card.input, &mut tensor);
+        let mut input = ModelInput::default();
+        let tensor = input.prepare(&frame, &card.input).to_vec();
         let (median, p95) = timed(|| {
             black_box(
                 detector

@@ -135,12 +135,10 @@ fn classifier_logits_match_onnxruntime_on_the_reference_tensors() {
 #[test]
 fn our_resize_gives_pillows_input_tensor() {
     let (card, ..) = model("efficientnet_lite0");
-    let mut resizer = cobotsense_core::models::resize::Resizer::new();
-    let (mut rgb, mut tensor) = (Vec::new(), Vec::new());
+    let mut input = cobotsense_core::models::tensor::ModelInput::default();
     for (stem, pixels, w, h) in images() {
         let frame = PackedFrame::new(w, h, PixelFormat::Rgb, &pixels).unwrap();
-        resizer.resize(&frame, 224, 224, &mut rgb);
-        cobotsense_core::models::tensor::fill_input(&rgb, &card.input, &mut tensor);
+        let tensor = input.prepare(&frame, &card.input);
         let (_, expected) = npy::read_f32(&read(&refs_dir().join(format!("{stem}.cls_in.npy"))));
         let diffs: Vec<f32> = tensor.iter().zip(&expected).map(|(a, b)| (a - b).abs()).collect();
         let max = diffs.iter().copied().fold(0.0, f32::max);

@@ -5,8 +5,7 @@ use super::card::{ModelCard, Output, Scores, Task};
 use super::labels::Labels;
 use super::network::Network;
 use super::output::{Prediction, softmax, top_k};
-use super::resize::Resizer;
-use super::tensor::fill_input;
+use super::tensor::ModelInput;
 use super::{ModelError, check_classes};
 use crate::vision::ColorFrame;
 
@@ -17,9 +16,7 @@ pub struct ImageClassifier {
     scores: Scores,
     network: Network,
     labels: Labels,
-    resizer: Resizer,
-    rgb: Vec<u8>,
-    tensor: Vec<f32>,
+    input: ModelInput,
 }
 
 impl ImageClassifier {
@@ -37,9 +34,7 @@ impl ImageClassifier {
             scores: output.scores,
             network,
             labels,
-            resizer: Resizer::new(),
-            rgb: Vec::new(),
-            tensor: Vec::new(),
+            input: ModelInput::default(),
         })
     }
 
@@ -49,14 +44,9 @@ impl ImageClassifier {
 
     /// The `top` most probable classes of `frame`.
     pub fn classify(&mut self, frame: &impl ColorFrame, top: usize) -> Result<Vec<Prediction>, ModelError> {
-        let input = &self.card.input;
-        self.resizer
-            .resize(frame, input.width, input.height, &mut self.rgb);
-        let mut tensor = std::mem::take(&mut self.tensor);
-        fill_input(&self.rgb, input, &mut tensor);
-        let result = self.classify_tensor(&tensor, top);
-        self.tensor = tensor;
-        result
+        let tensor = self.input.prepare(frame, &self.card.input);
+        let scores = self.network.run(tensor)?.swap_remove(0);
+        Ok(self.predictions(scores, top))
     }
 
     /// The model's raw output for a prepared input tensor (the card's shape).
@@ -66,18 +56,21 @@ impl ImageClassifier {
 
     /// The `top` most probable classes for a prepared input tensor.
     pub fn classify_tensor(&self, tensor: &[f32], top: usize) -> Result<Vec<Prediction>, ModelError> {
-        let scores = self.scores(tensor)?;
+        Ok(self.predictions(self.scores(tensor)?, top))
+    }
+
+    fn predictions(&self, scores: Vec<f32>, top: usize) -> Vec<Prediction> {
         let probs = match self.scores {
             Scores::Logits => softmax(&scores),
             Scores::Probabilities => scores,
         };
-        Ok(top_k(&probs, top)
+        top_k(&probs, top)
             .into_iter()
             .map(|id| Prediction {
                 id,
                 label: self.labels.name(id),
                 prob: probs[id],
             })
-            .collect())
+            .collect()
     }
 }

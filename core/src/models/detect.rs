@@ -6,9 +6,8 @@ use super::card::{BoxEncoding, DetectorOutput, ModelCard, Output, Scores, Task};
 use super::labels::Labels;
 use super::network::Network;
 use super::output::{DEFAULT_THRESHOLD, Detection};
-use super::resize::Resizer;
 use super::ssd::{Anchor, Candidate, Corners, decode_box, non_max_suppression, ssd300_anchors};
-use super::tensor::fill_input;
+use super::tensor::ModelInput;
 use super::{ModelError, check_classes};
 use crate::vision::ColorFrame;
 
@@ -34,9 +33,7 @@ pub struct Detector {
     labels: Labels,
     /// Present when the boxes are raw offsets.
     anchors: Option<Vec<Anchor>>,
-    resizer: Resizer,
-    rgb: Vec<u8>,
-    tensor: Vec<f32>,
+    input: ModelInput,
 }
 
 impl Detector {
@@ -76,9 +73,7 @@ impl Detector {
             network,
             labels,
             anchors,
-            resizer: Resizer::new(),
-            rgb: Vec::new(),
-            tensor: Vec::new(),
+            input: ModelInput::default(),
         })
     }
 
@@ -97,14 +92,9 @@ impl Detector {
         pick: Pick,
         threshold: f32,
     ) -> Result<Vec<Detection>, ModelError> {
-        let input = &self.card.input;
-        self.resizer
-            .resize(frame, input.width, input.height, &mut self.rgb);
-        let mut tensor = std::mem::take(&mut self.tensor);
-        fill_input(&self.rgb, input, &mut tensor);
-        let result = self.detect_tensor(&tensor, (frame.width(), frame.height()), pick, threshold);
-        self.tensor = tensor;
-        result
+        let tensor = self.input.prepare(frame, &self.card.input);
+        let outputs = self.network.run(tensor)?;
+        Ok(self.detections(&outputs, (frame.width(), frame.height()), pick, threshold))
     }
 
     /// Detections for a prepared input tensor, boxes mapped to a frame of `size` (width, height) px.
@@ -116,6 +106,17 @@ impl Detector {
         threshold: f32,
     ) -> Result<Vec<Detection>, ModelError> {
         let outputs = self.network.run(tensor)?;
+        Ok(self.detections(&outputs, size, pick, threshold))
+    }
+
+    /// The model's two outputs (boxes, scores) as detections in a frame of `size` px.
+    fn detections(
+        &self,
+        outputs: &[Vec<f32>],
+        size: (usize, usize),
+        pick: Pick,
+        threshold: f32,
+    ) -> Vec<Detection> {
         let classes = self.labels.len();
         let candidates = outputs[0]
             .chunks_exact(4)
@@ -137,7 +138,7 @@ impl Detector {
             })
             .collect();
         let (width, height) = (size.0 as f32, size.1 as f32);
-        Ok(non_max_suppression(candidates, threshold, self.output.nms_iou)
+        non_max_suppression(candidates, threshold, self.output.nms_iou)
             .into_iter()
             .map(|c| Detection {
                 label: self.labels.name(c.class_id).to_lowercase(),
@@ -150,7 +151,7 @@ impl Detector {
                     (c.corners.ymax * height).clamp(0.0, height),
                 ],
             })
-            .collect())
+            .collect()
     }
 
     fn score(&self, scores: &[f32], pick: Pick) -> Option<(usize, f32)> {

@@ -1,6 +1,27 @@
-//! Packed RGB pixels -> the model's float input tensor: layout (NHWC/NCHW) and normalisation.
+//! Frames -> the model's float input tensor: resize, layout (NHWC/NCHW) and normalisation.
 
 use super::card::{Input, Layout};
+use super::resize::Resizer;
+use crate::vision::ColorFrame;
+
+/// The way from a frame to a model's input tensor (Pillow-exact resize, then [`fill_input`]), with its
+/// buffers kept from frame to frame.
+#[derive(Debug, Clone, Default)]
+pub struct ModelInput {
+    resizer: Resizer,
+    rgb: Vec<u8>,
+    tensor: Vec<f32>,
+}
+
+impl ModelInput {
+    /// `frame` as the tensor `input` describes.
+    pub fn prepare(&mut self, frame: &impl ColorFrame, input: &Input) -> &[f32] {
+        self.resizer
+            .resize(frame, input.width, input.height, &mut self.rgb);
+        fill_input(&self.rgb, input, &mut self.tensor);
+        &self.tensor
+    }
+}
 
 /// Fills `out` with `rgb` (packed, `input.width` x `input.height`) as the model's input tensor.
 pub fn fill_input(rgb: &[u8], input: &Input, out: &mut Vec<f32>) {
