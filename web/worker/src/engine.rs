@@ -2,7 +2,7 @@
 //! roles a frame message asks for, each with its own time. Pure (no browser APIs), tested natively.
 
 use cobotsense_core::models::{
-    Detector, ImageClassifier, Labels, ModelCard, ModelError, Pick, output::DEFAULT_TOP,
+    ImageClassifier, Labels, ModelCard, ModelError, ObjectDetector, PersonDetector, output::DEFAULT_TOP,
 };
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 use cobotsense_core::worker_protocol::{FromWorker, Outcome, Role};
@@ -11,9 +11,9 @@ use cobotsense_core::worker_protocol::{FromWorker, Outcome, Role};
 #[derive(Debug)]
 enum Loaded {
     /// People only: the detector's "person" class (any detector with one works).
-    Person(Detector, usize),
+    Person(PersonDetector),
     Classify(ImageClassifier),
-    Objects(Detector),
+    Objects(ObjectDetector),
 }
 
 /// The worker's models, at most one per role.
@@ -32,23 +32,13 @@ impl Engine {
         labels: Labels,
     ) -> Result<String, ModelError> {
         let loaded = match role {
-            Role::Person => {
-                let detector = Detector::new(card, onnx, labels)?;
-                let person = detector
-                    .class_named("person")
-                    .ok_or_else(|| ModelError::Card("the labels have no class named \"person\"".into()))?;
-                Loaded::Person(detector, person)
-            }
+            Role::Person => Loaded::Person(PersonDetector::new(card, onnx, labels)?),
             Role::Classify => Loaded::Classify(ImageClassifier::new(card, onnx, labels)?),
-            Role::Objects => Loaded::Objects(Detector::new(card, onnx, labels)?),
+            Role::Objects => Loaded::Objects(ObjectDetector::new(card, onnx, labels)?),
         };
         self.models.retain(|(r, _)| *r != role);
         self.models.push((role, loaded));
         Ok(card.name.clone())
-    }
-
-    pub fn has(&self, role: Role) -> bool {
-        self.models.iter().any(|(r, _)| *r == role)
     }
 
     /// Runs `roles` on an RGBA frame; `now_ms` is the clock the times are taken with.
@@ -101,12 +91,18 @@ impl Engine {
 
 fn run_one(model: &mut Loaded, frame: &PackedFrame<'_>, threshold: f32) -> Result<Outcome, ModelError> {
     Ok(match model {
-        Loaded::Person(detector, person) => Outcome::Detections {
-            detections: detector.detect(frame, Pick::Class(*person), threshold)?,
-        },
-        Loaded::Objects(detector) => Outcome::Detections {
-            detections: detector.detect(frame, Pick::BestClass, threshold)?,
-        },
+        Loaded::Person(detector) => {
+            detector.threshold = threshold;
+            Outcome::Detections {
+                detections: detector.detect(frame)?,
+            }
+        }
+        Loaded::Objects(detector) => {
+            detector.threshold = threshold;
+            Outcome::Detections {
+                detections: detector.detect(frame)?,
+            }
+        }
         Loaded::Classify(classifier) => Outcome::Labels {
             labels: classifier.classify(frame, DEFAULT_TOP)?,
         },
