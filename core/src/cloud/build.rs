@@ -55,21 +55,6 @@ fn rays(intrinsics: &Intrinsics, stride: usize) -> (Vec<f64>, Vec<(usize, f64)>)
     (columns.collect(), rows.collect())
 }
 
-/// Fills a row of point colours from image row `v`.
-type RowColors<'a> = &'a dyn Fn(usize, &mut [[u8; 3]]);
-
-fn color_row(color: Option<RowColors>, v: usize, row: &mut Vec<[u8; 3]>, width: usize) {
-    row.resize(width, [255, 255, 255]);
-    if let Some(read) = color {
-        read(v, row);
-    }
-}
-
-/// `color` (the RGB frame, same size as the depth image) read row by row for the points' colours.
-fn frame_rows(frame: &impl ColorFrame) -> impl Fn(usize, &mut [[u8; 3]]) + '_ {
-    move |v, row| frame.map_row(v, 0, row, |r, g, b| [r, g, b])
-}
-
 /// Points of a real depth image (Open3D's `create_from_depth_image`: z = value / depth_scale, kept when
 /// 0 < z < depth_trunc), every `stride`-th pixel in both directions, coloured from `color` when given
 /// (white otherwise), into `cloud` (cleared first).
@@ -94,9 +79,7 @@ pub fn from_depth(
         check_color(frame.size(), intrinsics)?;
     }
     let scale = 1.0 / intrinsics.depth_scale;
-    let read = color.map(|frame| move |v: usize, row: &mut [[u8; 3]]| frame.rgb_row(v, row));
-    let read_ref = read.as_ref().map(|r| r as RowColors);
-    back_project(intrinsics, stride, cloud, read_ref, |u, v| {
+    back_project(intrinsics, stride, cloud, color, |u, v, _| {
         let z = f64::from(depth.values[v * depth.width + u]) * scale;
         (z > 0.0 && z < intrinsics.depth_trunc_m).then_some(z)
     });
@@ -113,17 +96,10 @@ pub fn pseudo_depth(
 ) -> Result<Intrinsics, CloudError> {
     let intrinsics = Intrinsics::seed_004(frame.width(), frame.height());
     check(frame.width(), frame.height(), &intrinsics, stride)?;
-    let mut gray_row = vec![0f64; frame.width()];
-    let mut gray_at = usize::MAX;
-    let mut gray = |u: usize, v: usize| {
-        if gray_at != v {
-            frame.map_row(v, 0, &mut gray_row, |r, g, b| f64::from(gray_of(r, g, b)) / 255.0);
-            gray_at = v;
-        }
-        Some(gray_row[u])
-    };
-    let read = frame_rows(frame);
-    back_project(&intrinsics, stride, cloud, Some(&read), &mut gray);
+    // The depth is the gray level of the colour the point gets: the frame is read once per row.
+    back_project(&intrinsics, stride, cloud, Some(frame), |_, _, [r, g, b]| {
+        Some(f64::from(gray_of(r, g, b)) / 255.0)
+    });
     Ok(intrinsics)
 }
 
@@ -136,19 +112,22 @@ fn back_project(
     intrinsics: &Intrinsics,
     stride: usize,
     cloud: &mut PointCloud,
-    color: Option<RowColors>,
-    mut depth_at: impl FnMut(usize, usize) -> Option<f64>,
+    color: Option<&dyn ColorFrameDyn>,
+    depth_at: impl Fn(usize, usize, [u8; 3]) -> Option<f64>,
 ) {
     cloud.clear();
     let (columns, rows) = rays(intrinsics, stride);
     cloud.positions.reserve(columns.len() * rows.len());
     cloud.colors.reserve(columns.len() * rows.len());
-    let mut row_colors = Vec::new();
+    // White where there is no colour image.
+    let mut row_colors = vec![[255u8; 3]; intrinsics.width];
     for &(v, ray_y) in &rows {
-        color_row(color, v, &mut row_colors, intrinsics.width);
+        if let Some(frame) = color {
+            frame.rgb_row(v, &mut row_colors);
+        }
         for (i, &ray_x) in columns.iter().enumerate() {
             let u = i * stride;
-            if let Some(z) = depth_at(u, v) {
+            if let Some(z) = depth_at(u, v, row_colors[u]) {
                 cloud
                     .positions
                     .push([(ray_x * z) as f32, (ray_y * z) as f32, z as f32]);
