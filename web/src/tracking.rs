@@ -134,7 +134,7 @@ impl Supervisor {
         match (&self.tracker, &self.last) {
             (None, _) | (Some(_), None) => true,
             (Some((_, Start::Hand)), Some(step)) => step.lost,
-            (Some(_), Some(step)) => due || step.lost || step.quality.score < DOUBTFUL_QUALITY,
+            (Some(_), Some(step)) => due || in_doubt(step),
         }
     }
 
@@ -149,16 +149,15 @@ impl Supervisor {
     ) -> Result<(), VisionError> {
         self.last_detection_s = Some(t_s);
         let current = self.tracker.as_ref().map(|(t, _)| t.window());
-        let keep = match (current, &self.last, self.tracker.as_ref().map(|t| t.1)) {
-            (Some(_), _, Some(Start::Hand)) if !self.last.is_some_and(|s| s.lost) => return Ok(()),
-            (Some(window), Some(step), _) => {
-                !step.lost
-                    && step.quality.score >= DOUBTFUL_QUALITY
-                    && people.iter().any(|p| box_rect(p).intersect(window).area_px() > 0)
-            }
-            _ => false,
-        };
-        if keep {
+        let lost = self.last.is_some_and(|s| s.lost);
+        // A hand track is the user's: only its loss hands it back to the detector.
+        if self.tracker.as_ref().is_some_and(|t| t.1 == Start::Hand) && !lost {
+            return Ok(());
+        }
+        let healthy = self.last.is_some_and(|s| !in_doubt(&s));
+        if let Some(window) = current.filter(|_| healthy)
+            && people.iter().any(|p| box_rect(p).intersect(window).area_px() > 0)
+        {
             return Ok(());
         }
         // The person overlapping the old window most, else the most confident one.
@@ -173,9 +172,8 @@ impl Supervisor {
             .filter(|d| d.score > settings.threshold);
         match best {
             Some(person) => self.start(frame, torso(person), Start::Detector, settings),
-            None if self.last.is_some_and(|s| s.lost) => {
-                self.tracker = None;
-                self.last = None;
+            None if lost => {
+                self.stop();
                 Ok(())
             }
             None => Ok(()),
@@ -214,6 +212,11 @@ impl Supervisor {
     pub fn probability(&self) -> Option<&cobotsense_core::vision::Plane> {
         self.tracker.as_ref().map(|(t, _)| t.probability())
     }
+}
+
+/// Lost, or not sure it still holds the target: the detector should look.
+fn in_doubt(step: &TrackStep) -> bool {
+    step.lost || step.quality.score < DOUBTFUL_QUALITY
 }
 
 fn view(step: &TrackStep, start: Start) -> TrackView {
