@@ -8,6 +8,11 @@ use crate::live::Rate;
 /// Weight of the newest value in the smoothed timings.
 const SMOOTHING: f64 = 0.2;
 
+/// Moves a smoothed figure towards `new` (exponential moving average).
+pub fn smooth(value: &mut f64, new: f64) {
+    *value += SMOOTHING * (new - *value);
+}
+
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Stats {
     /// Stage -> smoothed ms: capture, backproject, camshift, overlay, main_thread, and per model role.
@@ -23,13 +28,11 @@ pub struct Stats {
 impl Stats {
     /// Adds a measurement of `stage`.
     pub fn record(&mut self, stage: &'static str, ms: f64) {
-        let value = self.timings_ms.entry(stage).or_insert(ms);
-        *value += SMOOTHING * (ms - *value);
+        smooth(self.timings_ms.entry(stage).or_insert(ms), ms);
     }
 
     pub fn record_latency(&mut self, ms: f64) {
-        let value = self.overlay_latency_ms.get_or_insert(ms);
-        *value += SMOOTHING * (ms - *value);
+        smooth(self.overlay_latency_ms.get_or_insert(ms), ms);
     }
 
     /// A processed video frame at `t_s`.

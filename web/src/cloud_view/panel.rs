@@ -131,7 +131,7 @@ fn run_loop(
             view.rate.tick(finished / 1e3);
             let fps = view.rate.hz();
             stats.update(|s| {
-                s.render_ms += 0.2 * ((finished - started) - s.render_ms);
+                crate::vision_stats::smooth(&mut s.render_ms, finished - started);
                 s.fps = fps;
                 if let Some(captured) = delay {
                     s.refresh_delay_ms = finished - captured;
