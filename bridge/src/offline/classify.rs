@@ -8,7 +8,6 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use clap::Args;
 use cobotsense_core::models::{ImageClassifier, Prediction, Task};
-use cobotsense_core::vision::{PackedFrame, PixelFormat};
 use serde::Serialize;
 
 use super::model_files::{ModelFiles, read_image};
@@ -43,9 +42,8 @@ pub fn run(args: &ClassifyArgs) -> Result<()> {
         .with_context(|| files.context())?;
     let mut out = std::io::stdout().lock();
     for path in &args.images {
-        let (pixels, width, height) = read_image(path)?;
-        let frame = PackedFrame::new(width, height, PixelFormat::Rgb, &pixels)
-            .with_context(|| format!("{}", path.display()))?;
+        let photo = read_image(path)?;
+        let frame = photo.frame().with_context(|| format!("{}", path.display()))?;
         let started = Instant::now();
         let top = classifier.classify(&frame, args.top)?;
         let ms = started.elapsed().as_secs_f64() * 1e3;

@@ -10,7 +10,6 @@ use clap::Args;
 use cobotsense_core::cloud::{
     ColorFrameDyn, DepthImage, Intrinsics, PointCloud, from_depth, pseudo_depth, to_ply, voxel_downsample,
 };
-use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
 use super::model_files::read_image;
 
@@ -49,8 +48,8 @@ pub fn run(args: &CloudArgs) -> Result<()> {
     let mut cloud = PointCloud::default();
     let started;
     if let Some(photo) = &args.pseudo {
-        let (pixels, width, height) = read_image(photo)?;
-        let frame = PackedFrame::new(width, height, PixelFormat::Rgb, &pixels)?;
+        let photo = read_image(photo)?;
+        let frame = photo.frame()?;
         started = Instant::now();
         pseudo_depth(&frame, args.stride, &mut cloud)?;
     } else {
@@ -77,12 +76,7 @@ pub fn run(args: &CloudArgs) -> Result<()> {
             values: depth.as_raw(),
         };
         let color = args.color.as_deref().map(read_image).transpose()?;
-        let frame = match &color {
-            Some((pixels, width, height)) => {
-                Some(PackedFrame::new(*width, *height, PixelFormat::Rgb, pixels)?)
-            }
-            None => None,
-        };
+        let frame = color.as_ref().map(|photo| photo.frame()).transpose()?;
         started = Instant::now();
         from_depth(
             &image,

@@ -9,7 +9,6 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use cobotsense_core::models::{Detector, Pick, Task};
-use cobotsense_core::vision::{PackedFrame, PixelFormat};
 use serde::Serialize;
 
 use super::model_files::{ModelFiles, read_image};
@@ -65,9 +64,8 @@ pub fn run(args: &DetectArgs) -> Result<()> {
     };
     let mut out = std::io::stdout().lock();
     for path in &args.images {
-        let (pixels, width, height) = read_image(path)?;
-        let frame = PackedFrame::new(width, height, PixelFormat::Rgb, &pixels)
-            .with_context(|| format!("{}", path.display()))?;
+        let photo = read_image(path)?;
+        let frame = photo.frame().with_context(|| format!("{}", path.display()))?;
         let started = Instant::now();
         let found = detector.detect(&frame, pick, args.threshold)?;
         let ms = started.elapsed().as_secs_f64() * 1e3;

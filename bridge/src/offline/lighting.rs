@@ -24,18 +24,11 @@ pub const PHOTO_LUX: f64 = 500.0;
 /// Noise draws per photo and level: one draw flips a borderline photo by luck.
 pub const DRAWS: usize = 5;
 
-fn iou(a: [f32; 4], b: [f32; 4]) -> f32 {
-    let w = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
-    let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
-    let area = |r: [f32; 4]| (r[2] - r[0]) * (r[3] - r[1]);
-    w * h / (area(a) + area(b) - w * h).max(1e-6)
-}
-
 /// How many of `expected` one of `found` matches with IoU >= 0.5.
 fn recalled(expected: &[Detection], found: &[Detection]) -> usize {
     expected
         .iter()
-        .filter(|e| found.iter().any(|f| iou(e.box_xyxy_px, f.box_xyxy_px) >= 0.5))
+        .filter(|e| found.iter().any(|f| e.iou(f) >= 0.5))
         .count()
 }
 
@@ -86,8 +79,8 @@ pub fn run(images_dir: &Path, out_dir: &Path, seed: u64) -> Result<(Chart, Strin
         "image,lux,top1_id,top1_label,top1_prob,baseline_top1_id,people,baseline_people",
     )?;
     for path in &paths {
-        let (pixels, width, height) = read_image(path)?;
-        let frame = PackedFrame::new(width, height, PixelFormat::Rgb, &pixels)?;
+        let photo = read_image(path)?;
+        let frame = photo.frame()?;
         let baseline_top = classifier.classify(&frame, 1)?;
         let baseline_people = people.detect(&frame)?;
         total_people += baseline_people.len();
@@ -96,8 +89,8 @@ pub fn run(images_dir: &Path, out_dir: &Path, seed: u64) -> Result<(Chart, Strin
             .map(|i| (i, LEVELS_LUX[i]))
         {
             let level = &mut levels[index];
-            expose(&pixels, lux / PHOTO_LUX, &sensor, &mut rng, &mut exposed);
-            let frame = PackedFrame::new(width, height, PixelFormat::Rgb, &exposed)?;
+            expose(&photo.pixels, lux / PHOTO_LUX, &sensor, &mut rng, &mut exposed);
+            let frame = PackedFrame::new(photo.width, photo.height, PixelFormat::Rgb, &exposed)?;
             let started = Instant::now();
             let top = classifier.classify(&frame, 1)?;
             let found = people.detect(&frame)?;

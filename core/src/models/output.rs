@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::ssd::Corners;
+
 /// Default number of labels reported (seed 004: top-3).
 pub const DEFAULT_TOP: usize = 3;
 
@@ -24,6 +26,19 @@ pub struct Detection {
     pub class_id: usize,
     pub score: f32,
     pub box_xyxy_px: [f32; 4],
+}
+
+impl Detection {
+    /// Intersection over union of the two boxes.
+    pub fn iou(&self, other: &Detection) -> f32 {
+        let corners = |[x1, y1, x2, y2]: [f32; 4]| Corners {
+            ymin: y1,
+            xmin: x1,
+            ymax: y2,
+            xmax: x2,
+        };
+        corners(self.box_xyxy_px).iou(&corners(other.box_xyxy_px))
+    }
 }
 
 /// Probabilities from logits, computed stably (max subtracted first).
