@@ -9,6 +9,7 @@ pub mod models;
 pub mod pipeline;
 pub mod protocol;
 pub mod rng;
+pub mod safety;
 pub mod serial;
 pub mod sim;
 pub mod ultrasonic;
