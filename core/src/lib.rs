@@ -5,6 +5,7 @@
 
 pub mod chart;
 pub mod cloud;
+pub mod experiments;
 pub mod models;
 pub mod pipeline;
 pub mod protocol;

@@ -1,0 +1,31 @@
+//! The seeds' experiments as accumulators: samples in (from the simulator or live hardware, with the
+//! true value where it is known), a report out: a CSV table, a chart and a one-line summary. The CLI
+//! (`cobotsense experiment`) and the page's experiments panel run the same code.
+
+mod cloud_rates;
+mod sonar_accuracy;
+mod sonar_step;
+mod table;
+mod tof_noise;
+mod tof_sawtooth;
+
+pub use cloud_rates::{CloudRateRow, CloudRates};
+pub use sonar_accuracy::{AccuracyStep, DISTANCES_M, PER_STEP, SonarAccuracy};
+pub use sonar_step::SonarStep;
+pub use table::{Table, mean_std};
+pub use tof_noise::TofStaticNoise;
+pub use tof_sawtooth::TofSawtooth;
+
+use crate::chart::Chart;
+
+/// What an experiment produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    pub table: Table,
+    pub chart: Chart,
+    /// One line, starting with the experiment's name.
+    pub summary: String,
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests;
