@@ -5,8 +5,10 @@
 
 pub mod cloud_view;
 pub mod connection;
+pub mod lab;
 pub mod live;
 pub mod plot;
+pub mod safety_feed;
 pub mod tracking;
 pub mod vision_stats;
 

@@ -1,0 +1,471 @@
+//! The page's experiments (seeds 000 and 003) as one-click runs: which experiment, whether it runs
+//! unattended on the simulator or guided on real hardware, feeding each sample to `core`'s
+//! accumulators, and the report at the end. Plain state, tested natively; the panel draws it.
+
+use cobotsense_core::experiments::{
+    DISTANCES_M, PER_STEP, Report, SonarAccuracy, SonarStep, TofSawtooth, TofStaticNoise,
+};
+use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
+use cobotsense_core::sim::Scenario;
+
+/// Seconds of samples the timed experiments take.
+const NOISE_S: f64 = 10.0;
+const SAWTOOTH_S: f64 = 12.0;
+/// The step experiment records this long after the step.
+const AFTER_STEP_S: f64 = 5.0;
+/// ... and gives up on a step this long after it started.
+const STEP_TIMEOUT_S: f64 = 30.0;
+/// The simulator's levels (core::sim::scenario): where each scenario starts.
+const SIM_STEP_BEFORE_M: f64 = 0.5;
+const SIM_STEP_AFTER_M: f64 = 1.0;
+const SIM_STATIC_Z_MM: f64 = 400.0;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    SonarAccuracy,
+    SonarStep,
+    TofStaticNoise,
+    TofSawtooth,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 4] = [
+        Kind::SonarAccuracy,
+        Kind::SonarStep,
+        Kind::TofStaticNoise,
+        Kind::TofSawtooth,
+    ];
+
+    /// The name used for files and by `cobotsense experiment`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::SonarAccuracy => "sonar-accuracy",
+            Kind::SonarStep => "sonar-step",
+            Kind::TofStaticNoise => "tof-static-noise",
+            Kind::TofSawtooth => "tof-sawtooth",
+        }
+    }
+
+    pub fn title(self) -> &'static str {
+        match self {
+            Kind::SonarAccuracy => "Seed 000 exp. 1: accuracy at 10-100 cm (Fig. 3)",
+            Kind::SonarStep => "Seed 000 exp. 2: step response and update time (Fig. 4)",
+            Kind::TofStaticNoise => "Seed 003: static noise of X, Y, Z (Fig. 8)",
+            Kind::TofSawtooth => "Seed 003: triangle motion, measured vs true z (Fig. 6)",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Kind> {
+        Kind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The simulator scenario the unattended run switches to.
+    pub fn scenario(self) -> Scenario {
+        match self {
+            Kind::SonarAccuracy => Scenario::Sweep,
+            Kind::SonarStep => Scenario::Step,
+            Kind::TofStaticNoise => Scenario::Static,
+            Kind::TofSawtooth => Scenario::Triangle,
+        }
+    }
+
+    /// What a user does with real hardware (`None`: the run needs the simulator's ground truth).
+    pub fn hardware_instructions(self) -> Option<&'static str> {
+        match self {
+            Kind::SonarAccuracy => Some(
+                "Place a flat object at the distance shown, measured from the pair's midpoint, and press \
+                 \"take 10\"; repeat for each distance.",
+            ),
+            Kind::SonarStep => Some(
+                "Hold the object at the first distance; after the run starts, move it to the second and press \
+                 \"moved\" at that moment.",
+            ),
+            Kind::TofStaticNoise => Some("Keep the receiver board still for 10 s."),
+            Kind::TofSawtooth => None,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Accumulator {
+    Accuracy(SonarAccuracy),
+    Step(SonarStep),
+    Noise(TofStaticNoise),
+    Sawtooth(TofSawtooth),
+}
+
+/// Where a run is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Phase {
+    Idle,
+    /// Unattended: waiting for the simulator's scenario to start (its first level in the truth).
+    WaitingForScenario,
+    /// Guided accuracy run: waiting for the user to place the object at the next distance.
+    WaitingForUser { true_m: f64 },
+    Running,
+    Done,
+    Failed(String),
+}
+
+#[derive(Debug, Clone)]
+pub struct Lab {
+    pub kind: Kind,
+    /// Unattended on the simulator (truth in the samples) or guided on hardware.
+    pub simulated: bool,
+    pub phase: Phase,
+    accumulator: Accumulator,
+    first_t_ns: Option<u64>,
+    /// Seconds from the run's first sample to its latest.
+    elapsed_s: f64,
+    /// Guided accuracy: the distance being measured and the pings still wanted there.
+    guided: Option<(f64, usize)>,
+    /// The last truth seen while waiting for the sweep to (re)start.
+    previous_truth_m: Option<f64>,
+    pub report: Option<Report>,
+    pub samples: usize,
+}
+
+impl Default for Lab {
+    fn default() -> Self {
+        Self::new(Kind::SonarAccuracy, true)
+    }
+}
+
+fn seconds_since(first_t_ns: u64, t_ns: u64) -> f64 {
+    t_ns.saturating_sub(first_t_ns) as f64 * 1e-9
+}
+
+impl Lab {
+    pub fn new(kind: Kind, simulated: bool) -> Self {
+        Self {
+            kind,
+            simulated,
+            phase: Phase::Idle,
+            accumulator: Self::accumulator(kind, simulated),
+            first_t_ns: None,
+            elapsed_s: 0.0,
+            guided: None,
+            previous_truth_m: None,
+            report: None,
+            samples: 0,
+        }
+    }
+
+    fn accumulator(kind: Kind, simulated: bool) -> Accumulator {
+        match kind {
+            Kind::SonarAccuracy => Accumulator::Accuracy(SonarAccuracy::default()),
+            Kind::SonarStep => Accumulator::Step(SonarStep::new(if simulated { SIM_STEP_AFTER_M } else { 1.0 })),
+            Kind::TofStaticNoise => Accumulator::Noise(TofStaticNoise::default()),
+            Kind::TofSawtooth => Accumulator::Sawtooth(TofSawtooth::default()),
+        }
+    }
+
+    pub fn is_active(&self) -> bool {
+        matches!(
+            self.phase,
+            Phase::WaitingForScenario | Phase::WaitingForUser { .. } | Phase::Running
+        )
+    }
+
+    /// Starts a fresh run of `kind`; on the simulator the caller switches it to `kind.scenario()`.
+    /// `step_to_m` is the distance after the step for a guided step run.
+    pub fn start(kind: Kind, simulated: bool, step_to_m: f64) -> Lab {
+        let mut lab = Lab::new(kind, simulated);
+        if !simulated && let Accumulator::Step(_) = lab.accumulator {
+            lab.accumulator = Accumulator::Step(SonarStep::new(step_to_m));
+        }
+        lab.phase = match (kind.hardware_instructions(), simulated) {
+            (_, true) => Phase::WaitingForScenario,
+            (None, false) => Phase::Failed(format!(
+                "{} needs the simulator's ground truth: start the bridge with --simulate",
+                kind.name()
+            )),
+            (Some(_), false) if kind == Kind::SonarAccuracy => Phase::WaitingForUser {
+                true_m: DISTANCES_M[0],
+            },
+            (Some(_), false) => Phase::Running,
+        };
+        lab
+    }
+
+    /// Guided accuracy: the object is at `true_m` now; take the next `PER_STEP` samples there.
+    pub fn take(&mut self, true_m: f64) {
+        if let Phase::WaitingForUser { .. } = self.phase {
+            self.guided = Some((true_m, PER_STEP));
+            self.phase = Phase::Running;
+        }
+    }
+
+    /// Guided step: the user moved the object now (`t_ns` on the bridge's clock: the last sample's).
+    pub fn mark_step(&mut self, t_ns: u64) {
+        if let (Accumulator::Step(step), Some(first)) = (&mut self.accumulator, self.first_t_ns) {
+            step.mark_step(seconds_since(first, t_ns));
+        }
+    }
+
+    /// Ends a guided accuracy run early (the distances measured so far make the report).
+    pub fn finish(&mut self) {
+        if self.is_active() {
+            self.complete();
+        }
+    }
+
+    /// 0..1 for the progress bar.
+    pub fn progress(&self) -> f64 {
+        let elapsed = |total: f64| match (self.first_t_ns, &self.phase) {
+            (_, Phase::Done) => 1.0,
+            (Some(_), _) => (self.elapsed_s / total).clamp(0.0, 1.0),
+            _ => 0.0,
+        };
+        match &self.accumulator {
+            Accumulator::Accuracy(acc) => {
+                if self.phase == Phase::Done {
+                    return 1.0;
+                }
+                let done = acc.steps().iter().map(|s| s.pings.min(PER_STEP)).sum::<usize>();
+                done as f64 / (DISTANCES_M.len() * PER_STEP) as f64
+            }
+            Accumulator::Step(step) => match step.step_at_s() {
+                Some(at) => elapsed(at + AFTER_STEP_S),
+                None => elapsed(STEP_TIMEOUT_S) * 0.5,
+            },
+            Accumulator::Noise(_) => elapsed(NOISE_S),
+            Accumulator::Sawtooth(_) => elapsed(SAWTOOTH_S),
+        }
+    }
+
+    pub fn on_sonar(&mut self, sample: &Hcsr04Sample) {
+        let truth = sample.truth.map(|t| t.distance_m);
+        if self.phase == Phase::WaitingForScenario {
+            let started = match self.kind {
+                // The sweep (re)starts at its first level: a change into it from another level.
+                Kind::SonarAccuracy => truth.is_some_and(|t| {
+                    let at_start = (t - DISTANCES_M[0]).abs() < 1e-9;
+                    let from_elsewhere = self.previous_truth_m.is_some_and(|p| (p - t).abs() > 1e-9);
+                    at_start && from_elsewhere
+                }),
+                Kind::SonarStep => truth.is_some_and(|t| (t - SIM_STEP_BEFORE_M).abs() < 1e-9),
+                _ => false,
+            };
+            self.previous_truth_m = truth;
+            if !started {
+                return;
+            }
+            self.phase = Phase::Running;
+        }
+        if self.phase != Phase::Running {
+            return;
+        }
+        let t_s = self.clock(sample.t_ns);
+        match &mut self.accumulator {
+            Accumulator::Accuracy(acc) => {
+                let true_m = match (self.simulated, &mut self.guided) {
+                    (true, _) => truth,
+                    (false, Some((true_m, left))) => {
+                        *left -= 1;
+                        Some(*true_m)
+                    }
+                    (false, None) => None,
+                };
+                let Some(true_m) = true_m else { return };
+                acc.push(true_m, sample);
+                self.samples += 1;
+                let pings: usize = acc.steps().iter().map(|s| s.pings).sum();
+                if self.simulated && pings >= DISTANCES_M.len() * PER_STEP {
+                    self.complete();
+                } else if let Some((true_m, 0)) = self.guided {
+                    self.guided = None;
+                    match DISTANCES_M.iter().find(|d| **d > true_m + 1e-9) {
+                        Some(next) => self.phase = Phase::WaitingForUser { true_m: *next },
+                        None => self.complete(),
+                    }
+                }
+            }
+            Accumulator::Step(step) => {
+                step.push(t_s, truth, sample);
+                self.samples += 1;
+                let done = match step.step_at_s() {
+                    Some(at) => t_s >= at + AFTER_STEP_S,
+                    None => t_s >= STEP_TIMEOUT_S,
+                };
+                if done {
+                    self.complete();
+                }
+            }
+            _ => {}
+        }
+    }
+
+    pub fn on_tof(&mut self, sample: &TofSample) {
+        let truth = sample.truth.map(|t| t.xyz_mm);
+        if self.phase == Phase::WaitingForScenario {
+            let started = match self.kind {
+                Kind::TofStaticNoise => truth.is_some_and(|t| (t[2] - SIM_STATIC_Z_MM).abs() < 1e-9),
+                Kind::TofSawtooth => truth.is_some(),
+                _ => false,
+            };
+            if !started {
+                return;
+            }
+            self.phase = Phase::Running;
+        }
+        if self.phase != Phase::Running {
+            return;
+        }
+        let t_s = self.clock(sample.t_ns);
+        let (recorded, total) = match &mut self.accumulator {
+            Accumulator::Noise(noise) => {
+                noise.push(t_s, sample);
+                (true, NOISE_S)
+            }
+            Accumulator::Sawtooth(sawtooth) => match truth {
+                Some(t) => {
+                    sawtooth.push(t_s, t[2], sample);
+                    (true, SAWTOOTH_S)
+                }
+                None => (false, SAWTOOTH_S),
+            },
+            _ => return,
+        };
+        self.samples += usize::from(recorded);
+        if t_s >= total {
+            self.complete();
+        }
+    }
+
+    /// Seconds since the run's first sample (the bridge's clock), remembered for the progress bar.
+    fn clock(&mut self, t_ns: u64) -> f64 {
+        let first = *self.first_t_ns.get_or_insert(t_ns);
+        self.elapsed_s = seconds_since(first, t_ns);
+        self.elapsed_s
+    }
+
+    fn complete(&mut self) {
+        self.report = Some(match &self.accumulator {
+            Accumulator::Accuracy(acc) => acc.report(),
+            Accumulator::Step(step) => step.report(),
+            Accumulator::Noise(noise) => noise.report(),
+            Accumulator::Sawtooth(sawtooth) => sawtooth.report(),
+        });
+        self.phase = Phase::Done;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cobotsense_core::pipeline::Pipeline;
+    use cobotsense_core::protocol::Message;
+    use cobotsense_core::serial::parse_line;
+    use cobotsense_core::sim::{SimConfig, Simulator, Truth};
+
+    /// Simulated samples as the bridge sends them (truth attached), from a simulator that starts in
+    /// `scenario` and switches to the lab's after `switch_after` lines.
+    fn feed(lab: &mut Lab, start: Scenario, switch_after: usize, lines: usize) {
+        let config = SimConfig {
+            seed: 3,
+            sonar_scenario: start,
+            tof_scenario: start,
+            ..SimConfig::default()
+        };
+        let mut simulator = Simulator::new(config, Default::default(), layout());
+        let mut pipeline = pipeline();
+        for n in 0..lines {
+            if n == switch_after {
+                simulator.set_scenario(lab.kind.scenario());
+            }
+            let line = simulator.next_line();
+            let parsed = parse_line(line.text.as_bytes()).unwrap();
+            match (pipeline.sample(&parsed, line.at_ns), line.truth) {
+                (Message::Hcsr04(mut sample), Truth::Sonar(truth)) => {
+                    sample.truth = Some(truth);
+                    lab.on_sonar(&sample);
+                }
+                (Message::Tof(mut sample), Truth::Tof(truth)) => {
+                    sample.truth = Some(truth);
+                    lab.on_tof(&sample);
+                }
+                _ => {}
+            }
+            if lab.phase == Phase::Done {
+                return;
+            }
+        }
+    }
+
+    fn layout() -> cobotsense_core::ultrasonic::tof::Layout {
+        cobotsense_core::ultrasonic::tof::TofGeometry::default().layout().unwrap()
+    }
+
+    fn pipeline() -> Pipeline {
+        Pipeline::new(Default::default(), Default::default(), layout(), true)
+    }
+
+    /// A sonar sample with the object 0.5 m ahead, no truth (real hardware).
+    fn hardware_sample() -> Hcsr04Sample {
+        match pipeline().sample(&parse_line(b"HC,1,2915,2915,20").unwrap(), 0) {
+            Message::Hcsr04(sample) => sample,
+            other => panic!("not a sonar sample: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn unattended_accuracy_waits_for_the_sweep_and_measures_ten_distances() {
+        let mut lab = Lab::start(Kind::SonarAccuracy, true, 1.0);
+        assert_eq!(lab.phase, Phase::WaitingForScenario);
+        feed(&mut lab, Scenario::Static, 40, 20_000);
+        assert_eq!(lab.phase, Phase::Done);
+        let report = lab.report.as_ref().unwrap();
+        assert_eq!(report.table.rows.len(), 10);
+        let trues: Vec<&str> = report.table.rows.iter().map(|r| r[0].as_str()).collect();
+        assert_eq!(trues[0], "0.1");
+        assert_eq!(trues[9], "1");
+        assert!((lab.progress() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn unattended_step_records_five_seconds_after_the_step() {
+        let mut lab = Lab::start(Kind::SonarStep, true, 1.0);
+        feed(&mut lab, Scenario::Static, 10, 20_000);
+        assert_eq!(lab.phase, Phase::Done);
+        let report = lab.report.as_ref().unwrap();
+        assert!(report.summary.contains("within 2ΔD of 1.0 m after the step"), "{}", report.summary);
+        assert!(!report.summary.ends_with("never") && !report.summary.ends_with("no step seen"));
+    }
+
+    #[test]
+    fn unattended_tof_runs_last_their_duration() {
+        for kind in [Kind::TofStaticNoise, Kind::TofSawtooth] {
+            let mut lab = Lab::start(kind, true, 1.0);
+            feed(&mut lab, Scenario::Step, 100, 50_000);
+            assert_eq!(lab.phase, Phase::Done, "{kind:?}");
+            assert!(lab.samples > 400, "{kind:?}: {}", lab.samples);
+        }
+    }
+
+    #[test]
+    fn guided_accuracy_takes_ten_samples_per_distance_the_user_sets() {
+        let mut lab = Lab::start(Kind::SonarAccuracy, false, 1.0);
+        assert_eq!(lab.phase, Phase::WaitingForUser { true_m: 0.1 });
+        let mut sample = hardware_sample();
+        // Samples before "take" are not counted.
+        lab.on_sonar(&sample);
+        assert_eq!(lab.samples, 0);
+        lab.take(0.5);
+        for _ in 0..PER_STEP {
+            sample.t_ns += 66_000_000;
+            lab.on_sonar(&sample);
+        }
+        assert_eq!(lab.phase, Phase::WaitingForUser { true_m: 0.6 });
+        lab.finish();
+        assert_eq!(lab.phase, Phase::Done);
+        assert_eq!(lab.report.as_ref().unwrap().table.rows[0][0], "0.5");
+    }
+
+    #[test]
+    fn runs_that_need_truth_say_so_on_hardware() {
+        let lab = Lab::start(Kind::TofSawtooth, false, 1.0);
+        assert!(matches!(lab.phase, Phase::Failed(ref why) if why.contains("--simulate")));
+        assert_eq!(Kind::from_name("sonar-step"), Some(Kind::SonarStep));
+    }
+}
