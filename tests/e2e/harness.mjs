@@ -18,9 +18,12 @@ function required(name) {
 }
 
 /** Starts `cobotsense bridge` and resolves once it prints the URL it serves. */
-export async function startBridge(extraArgs = [], { staticDir = required("COBOTSENSE_DIST") } = {}) {
+export async function startBridge(
+  extraArgs = [],
+  { staticDir = required("COBOTSENSE_DIST"), listen = "127.0.0.1:0" } = {},
+) {
   const bin = required("COBOTSENSE_BIN");
-  const child = spawn(bin, ["bridge", "--listen", "127.0.0.1:0", "--static", staticDir, ...extraArgs], {
+  const child = spawn(bin, ["bridge", "--listen", listen, "--static", staticDir, ...extraArgs], {
     stdio: ["ignore", "pipe", "pipe"],
   });
   const stderr = [];
@@ -33,7 +36,13 @@ export async function startBridge(extraArgs = [], { staticDir = required("COBOTS
     });
     child.on("exit", (code) => reject(new Error(`bridge exited (${code}): ${Buffer.concat(stderr)}`)));
   });
-  return { url, stop: () => child.kill("SIGTERM"), stderr: () => Buffer.concat(stderr).toString() };
+  const exited = new Promise((resolve) => child.on("exit", resolve));
+  return {
+    url,
+    /** Stops the bridge; await it to know the port is free again. */
+    stop: () => { child.kill("SIGTERM"); return exited; },
+    stderr: () => Buffer.concat(stderr).toString(),
+  };
 }
 
 /**

@@ -12,8 +12,11 @@ use crate::camera::{CameraPanel, Vision};
 use crate::cloud_view::feed::CloudFeed;
 use crate::cloud_view::{CloudPanel, CloudStats};
 use crate::connection::Connection;
+use crate::panels::experiments::ExperimentsPanel;
+use crate::panels::safety::SafetyPanel;
 use crate::panels::sonar::SonarPanel;
 use crate::panels::tof::TofPanel;
+use crate::safety_feed::SafetyState;
 use crate::test_hook;
 use crate::video_source::VideoSource;
 
@@ -27,7 +30,9 @@ pub fn App() -> impl IntoView {
     let cloud_stats = RwSignal::new(CloudStats::default());
     // Local storage: the link holds browser objects, which never leave the page's thread.
     let link = StoredValue::new_local(BridgeLink::connect(live));
-    if let Err(error) = test_hook::install(live, video, vision, cloud_stats) {
+    let safety = RwSignal::new(SafetyState::default());
+    feed_safety(live, vision, safety);
+    if let Err(error) = test_hook::install(live, video, vision, cloud_stats, safety) {
         leptos::logging::error!("cannot install window.cobotsense: {error:?}");
     }
     let simulated =
@@ -49,14 +54,58 @@ pub fn App() -> impl IntoView {
             <Panel id="sonar" title="HC-SR04 sonar pair">
                 <SonarPanel sonar=live.sonar />
             </Panel>
+            <Panel id="safety" title="Safety view (camera + sonar)">
+                <SafetyPanel safety=safety />
+            </Panel>
             <Panel id="tof" title="TOF board pose">
                 <TofPanel tof=live.tof />
             </Panel>
             <Panel id="cloud" title="Point cloud">
                 <CloudPanel feed=cloud_feed stats=cloud_stats />
             </Panel>
+            <Panel id="experiments" title="Experiments (seeds 000, 003)">
+                <ExperimentsPanel live=live link=link />
+            </Panel>
         </main>
     }
+}
+
+/// Keeps the safety view's decision current: on each sonar sample and camera frame, and every 250 ms so a
+/// silent input goes stale (and the view fails safe) even when nothing arrives.
+fn feed_safety(live: Live, vision: Vision, safety: RwSignal<SafetyState>) {
+    let now_s = || crate::clock::now_ms() / 1e3;
+    Effect::new(move |_| {
+        if let Some(sample) = live.sonar.with(|v| v.latest.clone()) {
+            safety.update(|s| {
+                s.on_sonar(&sample, now_s());
+                s.decide(now_s());
+            });
+        }
+    });
+    Effect::new(move |_| {
+        let people = vision.people.get();
+        safety.update(|s| s.camera.on_people(&people, now_s()));
+    });
+    Effect::new(move |_| {
+        let track = vision.track.get();
+        let (width, _) = vision.size.get_untracked();
+        safety.update(|s| {
+            s.on_frame(track.as_ref(), width, now_s());
+            s.decide(now_s());
+        });
+    });
+    let tick = wasm_bindgen::closure::Closure::<dyn Fn()>::new(move || {
+        safety.update(|s| {
+            s.decide(now_s());
+        });
+    });
+    if let Some(window) = web_sys::window() {
+        use wasm_bindgen::JsCast;
+        let _ =
+            window.set_interval_with_callback_and_timeout_and_arguments_0(tick.as_ref().unchecked_ref(), 250);
+    }
+    // The interval runs for the life of the page.
+    tick.forget();
 }
 
 /// Which bridge the page reads: its own (`/ws` of the page's origin) or an address the user enters

@@ -12,6 +12,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::{CloseEvent, MessageEvent, WebSocket};
 
 use crate::connection::{Connection, backoff_ms};
+use crate::lab::Lab;
 use crate::live::{SonarView, TofView};
 
 /// Everything the bridge tells the page, as signals the UI reads.
@@ -21,6 +22,8 @@ pub struct Live {
     pub sonar: RwSignal<SonarView>,
     pub tof: RwSignal<TofView>,
     pub status: RwSignal<Option<cobotsense_core::protocol::Status>>,
+    /// The experiment being run on the samples (fed every sample while it is active).
+    pub lab: RwSignal<Lab>,
 }
 
 impl Live {
@@ -30,6 +33,7 @@ impl Live {
             sonar: RwSignal::new(SonarView::default()),
             tof: RwSignal::new(TofView::default()),
             status: RwSignal::new(None),
+            lab: RwSignal::new(Lab::default()),
         }
     }
 
@@ -38,8 +42,18 @@ impl Live {
         self.connection
             .update(|connection| *connection = connection.after(&decoded));
         match decoded {
-            Ok(Message::Hcsr04(sample)) => self.sonar.update(|view| view.push(sample)),
-            Ok(Message::Tof(sample)) => self.tof.update(|view| view.push(*sample)),
+            Ok(Message::Hcsr04(sample)) => {
+                if self.lab.with_untracked(Lab::is_active) {
+                    self.lab.update(|lab| lab.on_sonar(&sample));
+                }
+                self.sonar.update(|view| view.push(sample));
+            }
+            Ok(Message::Tof(sample)) => {
+                if self.lab.with_untracked(Lab::is_active) {
+                    self.lab.update(|lab| lab.on_tof(&sample));
+                }
+                self.tof.update(|view| view.push(*sample));
+            }
             Ok(Message::Status(status)) => self.status.set(Some(status)),
             Ok(Message::Hello(_) | Message::Control(_)) | Err(_) => {}
         }

@@ -101,7 +101,9 @@ pub enum Phase {
     /// Unattended: waiting for the simulator's scenario to start (its first level in the truth).
     WaitingForScenario,
     /// Guided accuracy run: waiting for the user to place the object at the next distance.
-    WaitingForUser { true_m: f64 },
+    WaitingForUser {
+        true_m: f64,
+    },
     Running,
     Done,
     Failed(String),
@@ -154,7 +156,9 @@ impl Lab {
     fn accumulator(kind: Kind, simulated: bool) -> Accumulator {
         match kind {
             Kind::SonarAccuracy => Accumulator::Accuracy(SonarAccuracy::default()),
-            Kind::SonarStep => Accumulator::Step(SonarStep::new(if simulated { SIM_STEP_AFTER_M } else { 1.0 })),
+            Kind::SonarStep => {
+                Accumulator::Step(SonarStep::new(if simulated { SIM_STEP_AFTER_M } else { 1.0 }))
+            }
             Kind::TofStaticNoise => Accumulator::Noise(TofStaticNoise::default()),
             Kind::TofSawtooth => Accumulator::Sawtooth(TofSawtooth::default()),
         }
@@ -394,7 +398,9 @@ mod tests {
     }
 
     fn layout() -> cobotsense_core::ultrasonic::tof::Layout {
-        cobotsense_core::ultrasonic::tof::TofGeometry::default().layout().unwrap()
+        cobotsense_core::ultrasonic::tof::TofGeometry::default()
+            .layout()
+            .unwrap()
     }
 
     fn pipeline() -> Pipeline {
@@ -429,7 +435,11 @@ mod tests {
         feed(&mut lab, Scenario::Static, 10, 20_000);
         assert_eq!(lab.phase, Phase::Done);
         let report = lab.report.as_ref().unwrap();
-        assert!(report.summary.contains("within 2ΔD of 1.0 m after the step"), "{}", report.summary);
+        assert!(
+            report.summary.contains("within 2ΔD of 1.0 m after the step"),
+            "{}",
+            report.summary
+        );
         assert!(!report.summary.ends_with("never") && !report.summary.ends_with("no step seen"));
     }
 

@@ -183,7 +183,11 @@ mod tests {
         ];
         for (valid, in_beam, d, distance, clear) in table {
             let input = sonar_input(&sample(valid, in_beam, d), 1.0);
-            assert_eq!((input.distance_m, input.clear), (distance, clear), "{valid} {in_beam} {d:?}");
+            assert_eq!(
+                (input.distance_m, input.clear),
+                (distance, clear),
+                "{valid} {in_beam} {d:?}"
+            );
         }
     }
 
@@ -220,10 +224,14 @@ mod tests {
         assert_eq!(range.input(None, 640, 0.0, &config), None);
         range.on_people(&[person(200.0), person(340.0)], 1.0);
         let focal = focal_px_from_hfov(640.0, CAMERA_HFOV_DEG);
-        let at_box = range.input(Some(&track(100.0, false)), 640, 1.0, &config).unwrap();
+        let at_box = range
+            .input(Some(&track(100.0, false)), 640, 1.0, &config)
+            .unwrap();
         assert!((at_box.distance_m - focal * 1.7 / 340.0).abs() < 1e-9);
         // The track grew by half: the person came closer by a third.
-        let closer = range.input(Some(&track(150.0, false)), 640, 2.0, &config).unwrap();
+        let closer = range
+            .input(Some(&track(150.0, false)), 640, 2.0, &config)
+            .unwrap();
         assert!((closer.distance_m - at_box.distance_m / 1.5).abs() < 1e-9);
         assert_eq!(closer.at_s, 2.0);
         // Track lost: the box is the reading, as old as the box.

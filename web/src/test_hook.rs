@@ -7,11 +7,19 @@ use crate::bridge_socket::Live;
 use crate::camera::Vision;
 use crate::cloud_view::CloudStats;
 use crate::connection::Connection;
+use crate::lab::Phase;
+use crate::safety_feed::SafetyState;
 use crate::video_source::VideoSource;
 use leptos::prelude::*;
 
 /// The state as JSON; the shape is fixed by INTERFACES.md and grows with each feature.
-pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision, cloud: &CloudStats) -> serde_json::Value {
+pub fn snapshot(
+    live: &Live,
+    video: &VideoSource,
+    vision: &Vision,
+    cloud: &CloudStats,
+    safety: &SafetyState,
+) -> serde_json::Value {
     let connection = live.connection.get_untracked();
     let sonar = live.sonar.get_untracked();
     let tof = live.tof.get_untracked();
@@ -33,7 +41,40 @@ pub fn snapshot(live: &Live, video: &VideoSource, vision: &Vision, cloud: &Cloud
             )
         })
         .collect();
+    let decision = safety.decision.as_ref();
+    let lab = live.lab.get_untracked();
     serde_json::json!({
+        "sensors": {
+            "connected": matches!(connection, Connection::Open(_)),
+            "hcsr04": sonar.latest,
+            "tof": tof.latest,
+            "rates_hz": { "hcsr04": sonar.rate.hz(), "tof": tof.rate.hz() },
+        },
+        "safety": {
+            "zone": decision.map(|d| d.zone.name()),
+            "distance_m": decision.and_then(|d| d.distance_m),
+            "reason": decision.map(|d| d.reason.clone()),
+            "input": decision.and_then(|d| d.input),
+            "protective_m": decision.and_then(|d| d.protective_m),
+            "warning_m": decision.and_then(|d| d.warning_m),
+            "changes": safety.monitor.log().count(),
+        },
+        "experiment": {
+            "name": lab.kind.name(),
+            "simulated": lab.simulated,
+            "phase": match &lab.phase {
+                Phase::Idle => "idle".to_owned(),
+                Phase::WaitingForScenario => "waiting".to_owned(),
+                Phase::WaitingForUser { .. } => "guided".to_owned(),
+                Phase::Running => "running".to_owned(),
+                Phase::Done => "done".to_owned(),
+                Phase::Failed(why) => format!("failed: {why}"),
+            },
+            "progress": lab.progress(),
+            "samples": lab.samples,
+            "summary": lab.report.as_ref().map(|r| r.summary.clone()),
+            "csv": lab.report.as_ref().map(|r| r.table.to_csv()),
+        },
         "frame": vision.frame.get_untracked(),
         "media_time": vision.media_time.get_untracked(),
         "frame_size": vision.size.get_untracked(),
@@ -94,10 +135,20 @@ pub fn install(
     video: RwSignal<VideoSource>,
     vision: Vision,
     cloud: RwSignal<CloudStats>,
+    safety: RwSignal<SafetyState>,
 ) -> Result<(), JsValue> {
     let window = web_sys::window().ok_or("no window")?;
     let state = Closure::<dyn Fn() -> JsValue>::new(move || {
-        let json = snapshot(&live, &video.get_untracked(), &vision, &cloud.get_untracked()).to_string();
+        let json = safety.with_untracked(|safety| {
+            snapshot(
+                &live,
+                &video.get_untracked(),
+                &vision,
+                &cloud.get_untracked(),
+                safety,
+            )
+            .to_string()
+        });
         js_sys::JSON::parse(&json).unwrap_or(JsValue::NULL)
     });
     let hook = js_sys::Object::new();

@@ -113,7 +113,7 @@ impl ZoneMonitor {
     }
 
     /// Zone changes, oldest first.
-    pub fn log(&self) -> impl Iterator<Item = &ZoneChange> {
+    pub fn log(&self) -> impl DoubleEndedIterator<Item = &ZoneChange> + ExactSizeIterator {
         self.log.iter()
     }
 

@@ -3,6 +3,7 @@
 //! when it is idle (person detection when the track wants one, else the classifier and the object
 //! detector in turn), draw the overlay and update the numbers. Everything heavy runs in the worker.
 
+use crate::clock::now_ms;
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -19,12 +20,6 @@ use super::signals::Vision;
 use super::worker_link::{Inbox, WorkerLink};
 use crate::cloud_view::feed::CloudFeed;
 use crate::tracking::{Start, Supervisor, TrackSettings};
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
-}
 
 fn context(canvas: &HtmlCanvasElement, read_often: bool) -> Result<CanvasRenderingContext2d, JsValue> {
     let options = js_sys::Object::new();

@@ -2,6 +2,7 @@
 //! `cobotsense-worker`), asks it to load the three models, sends it at most one frame at a time and
 //! routes its answers to the signals and the frame loop's inbox.
 
+use crate::clock::now_ms;
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
@@ -38,12 +39,6 @@ pub struct WorkerLink {
     next_id: Cell<u64>,
     _on_message: Closure<dyn FnMut(MessageEvent)>,
     _on_error: Closure<dyn FnMut(web_sys::ErrorEvent)>,
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
 
 fn message(json: &str) -> Object {

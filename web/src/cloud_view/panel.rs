@@ -1,6 +1,7 @@
 //! The 3D view's panel: canvas, controls, numbers; a requestAnimationFrame loop that uploads a fresh
 //! cloud and draws.
 
+use crate::clock::now_ms;
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -26,12 +27,6 @@ pub struct CloudStats {
     /// Frame captured -> its cloud drawn, ms.
     pub refresh_delay_ms: f64,
     pub problem: Option<String>,
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
 }
 
 struct ViewState {

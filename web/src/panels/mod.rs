@@ -1,4 +1,6 @@
 //! The live sensor panels.
 
+pub mod experiments;
+pub mod safety;
 pub mod sonar;
 pub mod tof;
