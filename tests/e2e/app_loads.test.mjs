@@ -8,10 +8,10 @@ test("the app served by the bridge mounts, shows its panels and connects without
   const bridge = await startBridge();
   const { browser, page, errors } = await openPage(bridge.url);
   try {
-    for (const id of ["camera", "sonar", "tof", "cloud"]) {
+    for (const id of ["camera", "sonar", "safety", "tof", "cloud", "experiments"]) {
       await page.locator(`section.panel#${id} h2`).waitFor({ timeout: 30_000 });
     }
-    assert.equal(await page.locator("section.panel").count(), 4);
+    assert.equal(await page.locator("section.panel").count(), 6);
     await page.locator('.connection[data-state="connected"]').waitFor({ timeout: 15_000 });
     const state = await page.evaluate(() => window.cobotsense.state());
     assert.equal(state.bridge.state, "connected");

@@ -8,7 +8,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use cobotsense_core::cloud::{
-    ColorFrameDyn, DepthImage, Intrinsics, PointCloud, from_depth, pseudo_depth, to_ply, voxel_downsample,
+    ColorFrameDyn, DepthPng, Intrinsics, PointCloud, from_depth, pseudo_depth, to_ply, voxel_downsample,
 };
 
 use super::model_files::read_image;
@@ -60,21 +60,10 @@ pub fn run(args: &CloudArgs) -> Result<()> {
             .with_context(|| format!("cannot read {}", intrinsics_path.display()))?;
         let intrinsics =
             Intrinsics::from_json(&text).with_context(|| intrinsics_path.display().to_string())?;
-        let depth =
-            image::open(depth_path).with_context(|| format!("cannot read {}", depth_path.display()))?;
-        if !matches!(depth.color(), image::ColorType::L16 | image::ColorType::La16) {
-            bail!(
-                "{} is {:?}, not a 16-bit grayscale depth image (PNG, 0 = no depth)",
-                depth_path.display(),
-                depth.color()
-            );
-        }
-        let depth = depth.to_luma16();
-        let image = DepthImage {
-            width: depth.width() as usize,
-            height: depth.height() as usize,
-            values: depth.as_raw(),
-        };
+        let bytes =
+            std::fs::read(depth_path).with_context(|| format!("cannot read {}", depth_path.display()))?;
+        let depth = DepthPng::decode(&bytes).with_context(|| depth_path.display().to_string())?;
+        let image = depth.image();
         let color = args.color.as_deref().map(read_image).transpose()?;
         let frame = color.as_ref().map(|photo| photo.frame()).transpose()?;
         started = Instant::now();

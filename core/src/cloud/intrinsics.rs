@@ -27,6 +27,8 @@ pub enum CloudError {
     Stride,
     #[error("voxel size must be finite and > 0, got {0}")]
     Voxel(f32),
+    #[error("depth image: {0}")]
+    DepthPng(String),
 }
 
 /// Pinhole intrinsics of a depth camera, and how to read its depth values.

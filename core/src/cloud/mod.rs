@@ -5,11 +5,13 @@
 //! voxel downsampling; binary PLY out. One pass, buffers reused, no per-point allocation.
 
 mod build;
+mod depth_png;
 mod intrinsics;
 mod ply;
 mod voxel;
 
 pub use build::{ColorFrameDyn, DepthImage, PointCloud, from_depth, gray_of, pseudo_depth};
+pub use depth_png::DepthPng;
 pub use intrinsics::{CloudError, Intrinsics};
 pub use ply::to_ply;
 pub use voxel::voxel_downsample;

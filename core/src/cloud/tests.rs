@@ -92,3 +92,29 @@ fn voxels_average_their_points_and_ply_has_the_fixed_header() {
     assert_eq!(ply.len() - at, 3 * 15);
     assert_eq!(&ply[at..at + 4], &0.01f32.to_le_bytes());
 }
+
+fn encode_png(width: u32, height: u32, color: png::ColorType, depth: png::BitDepth, data: &[u8]) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(color);
+    encoder.set_depth(depth);
+    let mut writer = encoder.write_header().unwrap();
+    writer.write_image_data(data).unwrap();
+    writer.finish().unwrap();
+    bytes
+}
+
+#[test]
+fn depth_pngs_decode_to_their_16_bit_values_and_others_are_refused() {
+    let values: [u16; 6] = [0, 1, 1000, 4095, 65535, 257];
+    let data: Vec<u8> = values.iter().flat_map(|v| v.to_be_bytes()).collect();
+    let bytes = encode_png(3, 2, png::ColorType::Grayscale, png::BitDepth::Sixteen, &data);
+    let depth = DepthPng::decode(&bytes).unwrap();
+    assert_eq!((depth.width, depth.height), (3, 2));
+    assert_eq!(depth.values, values);
+    assert_eq!(depth.image().values.len(), 6);
+    let rgb = encode_png(2, 1, png::ColorType::Rgb, png::BitDepth::Eight, &[0; 6]);
+    let error = DepthPng::decode(&rgb).unwrap_err().to_string();
+    assert!(error.contains("16-bit grayscale"), "{error}");
+    assert!(DepthPng::decode(b"not a png").is_err());
+}

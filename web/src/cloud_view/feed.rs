@@ -18,6 +18,8 @@ pub struct CloudFeed {
     pub build_ms: f64,
     /// performance.now() of the frame's capture.
     pub captured_ms: f64,
+    /// The view should frame this cloud afresh (a dropped depth image, not the next live frame).
+    pub reframe: bool,
 }
 
 impl Default for CloudFeed {
@@ -29,6 +31,7 @@ impl Default for CloudFeed {
             fresh: false,
             build_ms: 0.0,
             captured_ms: 0.0,
+            reframe: false,
         }
     }
 }

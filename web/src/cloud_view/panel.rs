@@ -10,14 +10,19 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
+use super::depth_files::DepthFiles;
 use super::feed::CloudFeed;
+use super::file_drop::{files_of, read_into};
 use super::orbit::Orbit;
 use super::renderer::{ColorBy, Renderer};
-use crate::live::Rate;
+use super::scene;
+use crate::live::{Rate, TofView};
 
 /// What the panel and `window.cobotsense.state().cloud` report.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CloudStats {
+    /// "pseudo" (the live camera frames) or "depth" (dropped depth files).
+    pub source: &'static str,
     pub points: usize,
     /// "webgpu" | "webgl" once the renderer is up.
     pub backend: Option<&'static str>,
@@ -27,6 +32,24 @@ pub struct CloudStats {
     /// Frame captured -> its cloud drawn, ms.
     pub refresh_delay_ms: f64,
     pub problem: Option<String>,
+    /// Reference line segments drawn (grid, axes, TOF board).
+    pub scene_lines: usize,
+    /// The TOF board is drawn at a pose from the bridge.
+    pub tof_drawn: bool,
+}
+
+/// Bounds the grid covers before there is a cloud, m (room for the TOF board ahead of the camera).
+const EMPTY_BOUNDS: ([f32; 3], [f32; 3]) = ([-0.5, -0.3, 0.0], [0.5, 0.3, 1.0]);
+/// A moving TOF board redraws the view at most this often, ms (a software GPU must keep up with video).
+const POSE_REDRAW_MS: f64 = 100.0;
+
+/// What the reference lines are built from; rebuilt when it changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SceneInputs {
+    bounds: ([f32; 3], [f32; 3]),
+    pose: Option<[f64; 16]>,
+    grid: bool,
+    board: bool,
 }
 
 struct ViewState {
@@ -40,6 +63,48 @@ struct ViewState {
     /// draws only then, so a software GPU is not kept busy redrawing the same picture.
     dirty: bool,
     last_settings: (f32, ColorBy),
+    cloud_bounds: Option<([f32; 3], [f32; 3])>,
+    scene: Option<(SceneInputs, f64)>,
+    lines: Vec<scene::LineVertex>,
+}
+
+impl ViewState {
+    /// Rebuilds and uploads the reference lines when their inputs changed (a moving board at most every
+    /// `POSE_REDRAW_MS`); true when it did.
+    fn refresh_scene(
+        &mut self,
+        inputs: SceneInputs,
+        layout: Option<&cobotsense_core::ultrasonic::tof::Layout>,
+        now: f64,
+    ) -> bool {
+        if let Some((last, at)) = self.scene {
+            let only_pose = SceneInputs {
+                pose: inputs.pose,
+                ..last
+            } == inputs;
+            if last == inputs || (only_pose && now - at < POSE_REDRAW_MS) {
+                return false;
+            }
+        }
+        self.lines.clear();
+        if inputs.grid {
+            scene::camera_axes(&mut self.lines);
+            scene::floor_grid(&mut self.lines, inputs.bounds.0, inputs.bounds.1);
+        }
+        if let (true, Some(pose), Some(layout)) = (inputs.board, inputs.pose, layout) {
+            scene::tof_board(&mut self.lines, layout, &pose);
+        }
+        let ViewState {
+            renderer,
+            packed,
+            lines,
+            ..
+        } = self;
+        renderer.upload_lines(lines, packed);
+        self.scene = Some((inputs, now));
+        self.dirty = true;
+        true
+    }
 }
 
 /// The view's settings the loop reads.
@@ -49,6 +114,9 @@ struct Controls {
     color_by: RwSignal<ColorBy>,
     live: RwSignal<bool>,
     stride: RwSignal<usize>,
+    grid: RwSignal<bool>,
+    board: RwSignal<bool>,
+    tof: RwSignal<TofView>,
 }
 
 fn run_loop(
@@ -63,7 +131,13 @@ fn run_loop(
         color_by,
         live,
         stride,
+        grid,
+        board,
+        tof,
     } = controls;
+    let layout = cobotsense_core::ultrasonic::tof::TofGeometry::default()
+        .layout()
+        .ok();
     type Frame = Closure<dyn FnMut(f64)>;
     let slot: Rc<RefCell<Option<Frame>>> = Rc::new(RefCell::new(None));
     let again = slot.clone();
@@ -96,18 +170,35 @@ fn run_loop(
                     feed.fresh = false;
                     delay = Some(feed.captured_ms);
                     view.dirty = true;
-                    if !view.framed
+                    if (feed.reframe || !view.framed)
                         && let Some((lo, hi)) = feed.cloud.bounds()
                     {
                         view.orbit = Orbit::framing(lo, hi);
                         view.framed = true;
+                        feed.reframe = false;
                     }
+                    view.cloud_bounds = feed.cloud.bounds();
                     let (points, build_ms) = (feed.cloud.len(), feed.build_ms);
                     stats.update(|s| {
                         s.points = points;
                         s.build_ms = build_ms;
                     });
                 }
+            }
+            let pose = tof.with_untracked(|v| v.last_valid.as_ref().and_then(|s| s.emitter_from_receiver));
+            let inputs = SceneInputs {
+                bounds: view.cloud_bounds.unwrap_or(EMPTY_BOUNDS),
+                pose,
+                grid: grid.get_untracked(),
+                board: board.get_untracked(),
+            };
+            if view.refresh_scene(inputs, layout.as_ref(), now_ms()) {
+                let lines = view.lines.len() / 2;
+                let drawn = inputs.board && inputs.pose.is_some() && layout.is_some();
+                stats.update(|s| {
+                    s.scene_lines = lines;
+                    s.tof_drawn = drawn;
+                });
             }
             if !view.dirty {
                 drop(view);
@@ -149,18 +240,25 @@ fn run_loop(
 pub fn CloudPanel(
     feed: StoredValue<Rc<RefCell<CloudFeed>>, LocalStorage>,
     stats: RwSignal<CloudStats>,
+    tof: RwSignal<TofView>,
 ) -> impl IntoView {
     let feed = feed.get_value();
+    let feed_for_files = feed.clone();
     let canvas_ref = NodeRef::<leptos::html::Canvas>::new();
     let point_size = RwSignal::new(2.0f32);
     let color_by = RwSignal::new(ColorBy::Rgb);
     let live = RwSignal::new(false);
     let stride = RwSignal::new(super::feed::DEFAULT_STRIDE);
+    let grid = RwSignal::new(true);
+    let board = RwSignal::new(true);
     let controls = Controls {
         point_size,
         color_by,
         live,
         stride,
+        grid,
+        board,
+        tof,
     };
     let view_state: Rc<RefCell<Option<Rc<RefCell<ViewState>>>>> = Rc::default();
     let for_start = view_state.clone();
@@ -187,6 +285,9 @@ pub fn CloudPanel(
                         drag: None,
                         dirty: true,
                         last_settings: (0.0, ColorBy::Rgb),
+                        cloud_bounds: None,
+                        scene: None,
+                        lines: Vec::new(),
                     }));
                     *slot.borrow_mut() = Some(state.clone());
                     run_loop(state, feed, stats, controls, canvas);
@@ -196,6 +297,45 @@ pub fn CloudPanel(
         });
         true
     });
+    // Dropped (or picked) depth files: gathered across drops, built into the view's cloud.
+    let dropped = Rc::new(RefCell::new(DepthFiles::default()));
+    let drop_note = RwSignal::new(None::<(bool, String)>);
+    let load = move |files: Vec<web_sys::File>| {
+        let (dropped, feed) = (dropped.clone(), feed_for_files.clone());
+        wasm_bindgen_futures::spawn_local(async move {
+            let mut gathered = dropped.borrow().clone();
+            let problems = read_into(files, &mut gathered).await;
+            let started = now_ms();
+            let built = {
+                let mut feed = feed.borrow_mut();
+                let built = gathered.build(stride.get_untracked(), &mut feed.cloud);
+                if let Ok(Some(_)) = built {
+                    feed.fresh = true;
+                    feed.reframe = true;
+                    feed.build_ms = now_ms() - started;
+                    feed.captured_ms = started;
+                }
+                built
+            };
+            let note = match built {
+                Ok(Some(what)) => {
+                    live.set(false);
+                    stats.update(|s| s.source = "depth");
+                    (problems.is_empty(), [vec![what], problems].concat().join("; "))
+                }
+                Ok(None) => (
+                    problems.is_empty(),
+                    [problems, vec![gathered.missing().unwrap_or_default().to_owned()]]
+                        .concat()
+                        .join("; "),
+                ),
+                Err(problem) => (false, [problems, vec![problem]].concat().join("; ")),
+            };
+            drop_note.set(Some(note));
+            *dropped.borrow_mut() = gathered;
+        });
+    };
+    let load_picked = load.clone();
     let with_view = move |f: &dyn Fn(&mut ViewState)| {
         if let Some(state) = view_state.borrow().as_ref() {
             f(&mut state.borrow_mut());
@@ -203,7 +343,12 @@ pub fn CloudPanel(
     };
     let (down, moved, up, wheel) = (with_view.clone(), with_view.clone(), with_view.clone(), with_view);
     view! {
-        <div class="cloud-wrap">
+        <div class="cloud-wrap"
+            on:dragover=move |e: leptos::ev::DragEvent| e.prevent_default()
+            on:drop=move |e: leptos::ev::DragEvent| {
+                e.prevent_default();
+                load(files_of(e.data_transfer().and_then(|d| d.files())));
+            }>
             <canvas node_ref=canvas_ref class="cloud" title="drag: orbit, shift-drag: pan, wheel: zoom"
                 on:mousedown=move |e: leptos::ev::MouseEvent| down(&|v| v.drag = Some((f64::from(e.client_x()), f64::from(e.client_y()), e.shift_key())))
                 on:mousemove=move |e: leptos::ev::MouseEvent| moved(&|v| {
@@ -224,7 +369,10 @@ pub fn CloudPanel(
                 }></canvas>
         </div>
         <div class="controls">
-            <button class="live" on:click=move |_| live.update(|l| *l = !*l)>
+            <button class="live" on:click=move |_| {
+                live.update(|l| *l = !*l);
+                stats.update(|s| s.source = "pseudo");
+            }>
                 {move || if live.get() { "stop live cloud" } else { "start live cloud" }}
             </button>
             <label>"every "
@@ -244,8 +392,22 @@ pub fn CloudPanel(
                     <option value="depth">"depth"</option>
                 </select>
             </label>
+            <label><input type="checkbox" prop:checked=grid on:change=move |_| grid.update(|g| *g = !*g) />" grid, axes"</label>
+            <label><input type="checkbox" prop:checked=board on:change=move |_| board.update(|b| *b = !*b) />" TOF board"</label>
         </div>
+        <p class="drop">
+            <label>"depth files (or drop them on the view): "
+                <input type="file" class="depth-files" multiple accept=".png,.json,.jpg,.jpeg"
+                    on:change=move |e: leptos::ev::Event| {
+                        let input = e.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok());
+                        load_picked(files_of(input.and_then(|i| i.files())));
+                    } />
+            </label>
+            {move || drop_note.get().map(|(ok, note)| view! { <span class="flag" class:bad=!ok>{note}</span> })}
+        </p>
         <table class="values stats">
+            <tr><th>"source"</th><td data-field="source">{move || stats.with(|s| if s.source == "depth" { "depth image" } else { "live pseudo-depth" })}</td>
+                <th></th><td></td></tr>
             <tr><th>"backend"</th><td data-field="backend">{move || stats.with(|s| s.backend.unwrap_or("starting…"))}</td>
                 <th>"points"</th><td>{move || stats.with(|s| s.points.to_string())}</td></tr>
             <tr><th>"cloud build"</th><td>{move || stats.with(|s| format!("{:.1} ms", s.build_ms))}</td>
@@ -253,6 +415,8 @@ pub fn CloudPanel(
             <tr><th>"FPS"</th><td>{move || stats.with(|s| format!("{:.0}", s.fps))}</td>
                 <th>"refresh delay"</th><td>{move || stats.with(|s| format!("{:.0} ms", s.refresh_delay_ms))}</td></tr>
         </table>
+        <p class="note">"Axes: x red, y green, z blue (camera frame, y down). The TOF board: emitter triangle \
+            (yellow) at the camera, receiver triangle (cyan) and its axes at the pose the bridge sends."</p>
         <p class="note">"Live pseudo-depth (seed 004): the camera frame's gray level as depth, fx = fy = 500 — a \
             picture of brightness, not a distance. Off until started: on a software GPU drawing it slows the camera."</p>
         {move || stats.with(|s| s.problem.clone()).map(|p| view! { <p class="flag bad">{p}</p> })}

@@ -1,8 +1,11 @@
 //! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
 //! says which). The points live in a GPU vertex buffer (position + RGBA8, 16 bytes each), rewritten when
 //! a new cloud arrives and grown when it does not fit; each point is an instanced screen-space quad.
+//! Reference lines (grid, axes, the TOF board) share the uniforms and are drawn as a line list.
 
 use cobotsense_core::cloud::PointCloud;
+
+use super::scene::LineVertex;
 use web_sys::HtmlCanvasElement;
 use wgpu::util::DeviceExt;
 
@@ -16,17 +19,71 @@ pub enum ColorBy {
     Depth,
 }
 
+/// A vertex buffer that grows to fit what is written to it.
+struct Vertices {
+    label: &'static str,
+    buffer: wgpu::Buffer,
+    /// In vertices.
+    capacity: u64,
+    count: u32,
+}
+
+impl Vertices {
+    fn new(device: &wgpu::Device, label: &'static str, capacity: u64) -> Self {
+        Self {
+            label,
+            buffer: Self::allocate(device, label, capacity),
+            capacity,
+            count: 0,
+        }
+    }
+
+    fn allocate(device: &wgpu::Device, label: &'static str, capacity: u64) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: capacity * VERTEX_BYTES,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Replaces the contents with `packed` (`VERTEX_BYTES` per vertex).
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, packed: &[u8]) {
+        let needed = packed.len() as u64 / VERTEX_BYTES;
+        if needed > self.capacity {
+            self.capacity = needed.next_power_of_two();
+            self.buffer = Self::allocate(device, self.label, self.capacity);
+        }
+        if !packed.is_empty() {
+            queue.write_buffer(&self.buffer, 0, packed);
+        }
+        self.count = needed as u32;
+    }
+
+    fn slice(&self) -> wgpu::BufferSlice<'_> {
+        self.buffer.slice(..u64::from(self.count) * VERTEX_BYTES)
+    }
+}
+
+/// One vertex as the shaders read it: position (3 x f32) and RGBA8.
+fn pack(out: &mut Vec<u8>, position: &[f32; 3], rgba: [u8; 4]) {
+    for v in position {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+    out.extend_from_slice(&rgba);
+}
+
 pub struct Renderer {
     surface: wgpu::Surface<'static>,
     device: wgpu::Device,
     queue: wgpu::Queue,
     config: wgpu::SurfaceConfiguration,
     pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    vertices: wgpu::Buffer,
-    capacity: u64,
-    count: u32,
+    points: Vertices,
+    lines: Vertices,
     depth_range: [f32; 2],
     depth_view: wgpu::TextureView,
     /// "webgpu" or "webgl".
@@ -125,44 +182,56 @@ impl Renderer {
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("cloud points"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: VERTEX_BYTES,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &attributes,
-                })],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(config.format.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let capacity = 1u64 << 16;
-        let vertices = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("cloud points"),
-            size: capacity * VERTEX_BYTES,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let make_pipeline = |label, entry_point, step_mode, topology| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(entry_point),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: VERTEX_BYTES,
+                        step_mode,
+                        attributes: &attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(config.format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipeline = make_pipeline(
+            "cloud points",
+            "vs_main",
+            wgpu::VertexStepMode::Instance,
+            wgpu::PrimitiveTopology::TriangleList,
+        );
+        let line_pipeline = make_pipeline(
+            "scene lines",
+            "vs_line",
+            wgpu::VertexStepMode::Vertex,
+            wgpu::PrimitiveTopology::LineList,
+        );
+        let points = Vertices::new(&device, "cloud points", 1 << 16);
+        let lines = Vertices::new(&device, "scene lines", 1 << 10);
         let depth_view = depth_view(&device, config.width, config.height);
         Ok(Self {
             surface,
@@ -170,11 +239,11 @@ impl Renderer {
             queue,
             config,
             pipeline,
+            line_pipeline,
             uniforms,
             bind_group,
-            vertices,
-            capacity,
-            count: 0,
+            points,
+            lines,
             depth_range: [0.0, 1.0],
             depth_view,
             backend,
@@ -186,28 +255,21 @@ impl Renderer {
         packed.clear();
         packed.reserve(cloud.len() * VERTEX_BYTES as usize);
         for (p, c) in cloud.positions.iter().zip(&cloud.colors) {
-            for v in p {
-                packed.extend_from_slice(&v.to_le_bytes());
-            }
-            packed.extend_from_slice(&[c[0], c[1], c[2], 255]);
+            pack(packed, p, [c[0], c[1], c[2], 255]);
         }
-        let needed = cloud.len() as u64;
-        if needed > self.capacity {
-            self.capacity = needed.next_power_of_two();
-            self.vertices = self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("cloud points"),
-                size: self.capacity * VERTEX_BYTES,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-        }
-        if !packed.is_empty() {
-            self.queue.write_buffer(&self.vertices, 0, packed);
-        }
-        self.count = cloud.len() as u32;
+        self.points.write(&self.device, &self.queue, packed);
         if let Some((lo, hi)) = cloud.bounds() {
             self.depth_range = [lo[2], hi[2]];
         }
+    }
+
+    /// Replaces the reference lines (pairs of vertices).
+    pub fn upload_lines(&mut self, lines: &[LineVertex], packed: &mut Vec<u8>) {
+        packed.clear();
+        for v in lines {
+            pack(packed, &v.position, v.color);
+        }
+        self.lines.write(&self.device, &self.queue, packed);
     }
 
     pub fn resize(&mut self, width: u32, height: u32) {
@@ -285,11 +347,16 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            if self.count > 0 {
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            if self.points.count > 0 {
                 pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &self.bind_group, &[]);
-                pass.set_vertex_buffer(0, self.vertices.slice(..u64::from(self.count) * VERTEX_BYTES));
-                pass.draw(0..6, 0..self.count);
+                pass.set_vertex_buffer(0, self.points.slice());
+                pass.draw(0..6, 0..self.points.count);
+            }
+            if self.lines.count > 0 {
+                pass.set_pipeline(&self.line_pipeline);
+                pass.set_vertex_buffer(0, self.lines.slice());
+                pass.draw(0..self.lines.count, 0..1);
             }
         }
         self.queue.submit([encoder.finish()]);
