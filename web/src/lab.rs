@@ -240,8 +240,8 @@ impl Lab {
 
     pub fn on_sonar(&mut self, sample: &Hcsr04Sample) {
         let truth = sample.truth.map(|t| t.distance_m);
-        if self.phase == Phase::WaitingForScenario {
-            let started = match self.kind {
+        let started = self.phase == Phase::WaitingForScenario
+            && match self.kind {
                 // The sweep (re)starts at its first level: a change into it from another level.
                 Kind::SonarAccuracy => truth.is_some_and(|t| {
                     let at_start = (t - DISTANCES_M[0]).abs() < 1e-9;
@@ -251,16 +251,10 @@ impl Lab {
                 Kind::SonarStep => truth.is_some_and(|t| (t - SIM_STEP_BEFORE_M).abs() < 1e-9),
                 _ => false,
             };
-            self.previous_truth_m = truth;
-            if !started {
-                return;
-            }
-            self.phase = Phase::Running;
-        }
-        if self.phase != Phase::Running {
+        self.previous_truth_m = truth;
+        let Some(t_s) = self.running_at(started, sample.t_ns) else {
             return;
-        }
-        let t_s = self.clock(sample.t_ns);
+        };
         match &mut self.accumulator {
             Accumulator::Accuracy(acc) => {
                 let true_m = match (self.simulated, &mut self.guided) {
@@ -302,21 +296,15 @@ impl Lab {
 
     pub fn on_tof(&mut self, sample: &TofSample) {
         let truth = sample.truth.map(|t| t.xyz_mm);
-        if self.phase == Phase::WaitingForScenario {
-            let started = match self.kind {
+        let started = self.phase == Phase::WaitingForScenario
+            && match self.kind {
                 Kind::TofStaticNoise => truth.is_some_and(|t| (t[2] - SIM_STATIC_Z_MM).abs() < 1e-9),
                 Kind::TofSawtooth => truth.is_some(),
                 _ => false,
             };
-            if !started {
-                return;
-            }
-            self.phase = Phase::Running;
-        }
-        if self.phase != Phase::Running {
+        let Some(t_s) = self.running_at(started, sample.t_ns) else {
             return;
-        }
-        let t_s = self.clock(sample.t_ns);
+        };
         let (recorded, total) = match &mut self.accumulator {
             Accumulator::Noise(noise) => {
                 noise.push(t_s, sample);
@@ -335,6 +323,15 @@ impl Lab {
         if t_s >= total {
             self.complete();
         }
+    }
+
+    /// Starts a waiting run when its scenario has `started`; for a running run, the sample's time on the
+    /// run's clock (`None`: the sample is not part of the run).
+    fn running_at(&mut self, started: bool, t_ns: u64) -> Option<f64> {
+        if started {
+            self.phase = Phase::Running;
+        }
+        (self.phase == Phase::Running).then(|| self.clock(t_ns))
     }
 
     /// Seconds since the run's first sample (the bridge's clock), remembered for the progress bar.
