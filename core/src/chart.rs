@@ -39,7 +39,13 @@ const COLOURS: [&str; 4] = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd"];
 
 /// "Nice" tick spacing for a span: 1, 2 or 5 times a power of ten, about 6 ticks.
 fn tick_step(span: f64) -> f64 {
-    let raw = (span / 6.0).max(f64::MIN_POSITIVE);
+    nice_step(span, 6.0)
+}
+
+/// "Nice" spacing that cuts `span` into about `parts`: 1, 2 or 5 times a power of ten (chart ticks, the 3D
+/// view's grid).
+pub fn nice_step(span: f64, parts: f64) -> f64 {
+    let raw = (span / parts).max(f64::MIN_POSITIVE);
     let power = 10f64.powf(raw.log10().floor());
     [1.0, 2.0, 5.0, 10.0]
         .into_iter()

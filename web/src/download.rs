@@ -3,7 +3,9 @@
 
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
-use web_sys::{Blob, BlobPropertyBag, HtmlAnchorElement, HtmlCanvasElement, HtmlImageElement, Url};
+use web_sys::{Blob, BlobPropertyBag, HtmlAnchorElement, HtmlImageElement, Url};
+
+use crate::canvas::{context_2d, new_canvas};
 
 fn blob(text: &str, mime: &str) -> Result<Blob, JsValue> {
     let parts = js_sys::Array::of1(&JsValue::from_str(text));
@@ -36,14 +38,8 @@ pub fn save_svg_as_png(file_name: &str, svg: &str, width: u32, height: u32) -> R
     let (name, for_load, for_url) = (file_name.to_owned(), image.clone(), url.clone());
     let on_load = Closure::once_into_js(move || {
         let saved = (|| -> Result<(), JsValue> {
-            let document = web_sys::window()
-                .and_then(|w| w.document())
-                .ok_or("no document")?;
-            let canvas: HtmlCanvasElement = document.create_element("canvas")?.dyn_into()?;
-            canvas.set_width(width);
-            canvas.set_height(height);
-            let context: web_sys::CanvasRenderingContext2d =
-                canvas.get_context("2d")?.ok_or("no 2d context")?.dyn_into()?;
+            let canvas = new_canvas(width, height)?;
+            let context = context_2d(&canvas, false)?;
             context.set_fill_style_str("#fff");
             context.fill_rect(0.0, 0.0, f64::from(width), f64::from(height));
             context.draw_image_with_html_image_element(&for_load, 0.0, 0.0)?;

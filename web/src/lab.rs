@@ -2,15 +2,13 @@
 //! unattended on the simulator or guided on real hardware, feeding each sample to `core`'s
 //! accumulators, and the report at the end. Plain state, tested natively; the panel draws it.
 
+pub use cobotsense_core::experiments::Kind;
 use cobotsense_core::experiments::{
-    DISTANCES_M, PER_STEP, Report, SonarAccuracy, SonarStep, TofSawtooth, TofStaticNoise,
+    DISTANCES_M, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep, TofSawtooth,
+    TofStaticNoise,
 };
 use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
-use cobotsense_core::sim::Scenario;
 
-/// Seconds of samples the timed experiments take.
-const NOISE_S: f64 = 10.0;
-const SAWTOOTH_S: f64 = 12.0;
 /// The step experiment records this long after the step.
 const AFTER_STEP_S: f64 = 5.0;
 /// ... and gives up on a step this long after it started.
@@ -19,72 +17,6 @@ const STEP_TIMEOUT_S: f64 = 30.0;
 const SIM_STEP_BEFORE_M: f64 = 0.5;
 const SIM_STEP_AFTER_M: f64 = 1.0;
 const SIM_STATIC_Z_MM: f64 = 400.0;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    SonarAccuracy,
-    SonarStep,
-    TofStaticNoise,
-    TofSawtooth,
-}
-
-impl Kind {
-    pub const ALL: [Kind; 4] = [
-        Kind::SonarAccuracy,
-        Kind::SonarStep,
-        Kind::TofStaticNoise,
-        Kind::TofSawtooth,
-    ];
-
-    /// The name used for files and by `cobotsense experiment`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Kind::SonarAccuracy => "sonar-accuracy",
-            Kind::SonarStep => "sonar-step",
-            Kind::TofStaticNoise => "tof-static-noise",
-            Kind::TofSawtooth => "tof-sawtooth",
-        }
-    }
-
-    pub fn title(self) -> &'static str {
-        match self {
-            Kind::SonarAccuracy => "Seed 000 exp. 1: accuracy at 10-100 cm (Fig. 3)",
-            Kind::SonarStep => "Seed 000 exp. 2: step response and update time (Fig. 4)",
-            Kind::TofStaticNoise => "Seed 003: static noise of X, Y, Z (Fig. 8)",
-            Kind::TofSawtooth => "Seed 003: triangle motion, measured vs true z (Fig. 6)",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Kind> {
-        Kind::ALL.into_iter().find(|k| k.name() == name)
-    }
-
-    /// The simulator scenario the unattended run switches to.
-    pub fn scenario(self) -> Scenario {
-        match self {
-            Kind::SonarAccuracy => Scenario::Sweep,
-            Kind::SonarStep => Scenario::Step,
-            Kind::TofStaticNoise => Scenario::Static,
-            Kind::TofSawtooth => Scenario::Triangle,
-        }
-    }
-
-    /// What a user does with real hardware (`None`: the run needs the simulator's ground truth).
-    pub fn hardware_instructions(self) -> Option<&'static str> {
-        match self {
-            Kind::SonarAccuracy => Some(
-                "Place a flat object at the distance shown, measured from the pair's midpoint, and press \
-                 \"take 10\"; repeat for each distance.",
-            ),
-            Kind::SonarStep => Some(
-                "Hold the object at the first distance; after the run starts, move it to the second and press \
-                 \"moved\" at that moment.",
-            ),
-            Kind::TofStaticNoise => Some("Keep the receiver board still for 10 s."),
-            Kind::TofSawtooth => None,
-        }
-    }
-}
 
 #[derive(Debug, Clone)]
 enum Accumulator {
@@ -107,6 +39,20 @@ pub enum Phase {
     Running,
     Done,
     Failed(String),
+}
+
+impl Phase {
+    /// One word for the page's `data-phase` and the test hook.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Phase::Idle => "idle",
+            Phase::WaitingForScenario => "waiting",
+            Phase::WaitingForUser { .. } => "guided",
+            Phase::Running => "running",
+            Phase::Done => "done",
+            Phase::Failed(_) => "failed",
+        }
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -143,7 +89,7 @@ impl Lab {
             kind,
             simulated,
             phase: Phase::Idle,
-            accumulator: Self::accumulator(kind, simulated),
+            accumulator: Self::accumulator(kind, SIM_STEP_AFTER_M),
             first_t_ns: None,
             elapsed_s: 0.0,
             guided: None,
@@ -153,12 +99,11 @@ impl Lab {
         }
     }
 
-    fn accumulator(kind: Kind, simulated: bool) -> Accumulator {
+    /// A fresh accumulator; `step_to_m` is where the step experiment's object ends up.
+    fn accumulator(kind: Kind, step_to_m: f64) -> Accumulator {
         match kind {
             Kind::SonarAccuracy => Accumulator::Accuracy(SonarAccuracy::default()),
-            Kind::SonarStep => {
-                Accumulator::Step(SonarStep::new(if simulated { SIM_STEP_AFTER_M } else { 1.0 }))
-            }
+            Kind::SonarStep => Accumulator::Step(SonarStep::new(step_to_m)),
             Kind::TofStaticNoise => Accumulator::Noise(TofStaticNoise::default()),
             Kind::TofSawtooth => Accumulator::Sawtooth(TofSawtooth::default()),
         }
@@ -175,8 +120,8 @@ impl Lab {
     /// `step_to_m` is the distance after the step for a guided step run.
     pub fn start(kind: Kind, simulated: bool, step_to_m: f64) -> Lab {
         let mut lab = Lab::new(kind, simulated);
-        if !simulated && let Accumulator::Step(_) = lab.accumulator {
-            lab.accumulator = Accumulator::Step(SonarStep::new(step_to_m));
+        if !simulated {
+            lab.accumulator = Self::accumulator(kind, step_to_m);
         }
         lab.phase = match (kind.hardware_instructions(), simulated) {
             (_, true) => Phase::WaitingForScenario,
@@ -233,7 +178,7 @@ impl Lab {
                 Some(at) => elapsed(at + AFTER_STEP_S),
                 None => elapsed(STEP_TIMEOUT_S) * 0.5,
             },
-            Accumulator::Noise(_) => elapsed(NOISE_S),
+            Accumulator::Noise(_) => elapsed(STATIC_NOISE_S),
             Accumulator::Sawtooth(_) => elapsed(SAWTOOTH_S),
         }
     }
@@ -308,7 +253,7 @@ impl Lab {
         let (recorded, total) = match &mut self.accumulator {
             Accumulator::Noise(noise) => {
                 noise.push(t_s, sample);
-                (true, NOISE_S)
+                (true, STATIC_NOISE_S)
             }
             Accumulator::Sawtooth(sawtooth) => match truth {
                 Some(t) => {
@@ -358,7 +303,7 @@ mod tests {
     use cobotsense_core::pipeline::Pipeline;
     use cobotsense_core::protocol::Message;
     use cobotsense_core::serial::parse_line;
-    use cobotsense_core::sim::{SimConfig, Simulator, Truth};
+    use cobotsense_core::sim::{Scenario, SimConfig, Simulator, Truth};
 
     /// Simulated samples as the bridge sends them (truth attached), from a simulator that starts in
     /// `scenario` and switches to the lab's after `switch_after` lines.

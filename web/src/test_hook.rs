@@ -63,12 +63,8 @@ pub fn snapshot(
             "name": lab.kind.name(),
             "simulated": lab.simulated,
             "phase": match &lab.phase {
-                Phase::Idle => "idle".to_owned(),
-                Phase::WaitingForScenario => "waiting".to_owned(),
-                Phase::WaitingForUser { .. } => "guided".to_owned(),
-                Phase::Running => "running".to_owned(),
-                Phase::Done => "done".to_owned(),
                 Phase::Failed(why) => format!("failed: {why}"),
+                phase => phase.name().to_owned(),
             },
             "progress": lab.progress(),
             "samples": lab.samples,
@@ -93,7 +89,7 @@ pub fn snapshot(
         "cloud": {
             "points": cloud.points,
             "backend": cloud.backend,
-            "source": if cloud.source == "depth" { "depth" } else { "pseudo" },
+            "source": cloud.source.name(),
             "build_ms": cloud.build_ms,
             "render_ms": cloud.render_ms,
             "fps": cloud.fps,

@@ -1,4 +1,5 @@
-//! CSV output shared by the offline tools: fields that cannot be computed are empty (INTERFACES.md).
+//! CSV output shared by the offline tools, row by row; fields that cannot be computed are empty
+//! (INTERFACES.md, `cobotsense_core::experiments::csv_field`).
 
 use std::io::Write;
 use std::path::Path;
@@ -30,12 +31,4 @@ impl CsvWriter {
     pub fn finish(mut self) -> Result<()> {
         self.out.flush().with_context(|| format!("writing {}", self.path))
     }
-}
-
-/// A number, or an empty field when absent.
-pub fn opt(value: Option<f64>) -> String {
-    value
-        .filter(|v| v.is_finite())
-        .map(|v| v.to_string())
-        .unwrap_or_default()
 }

@@ -9,7 +9,8 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use cobotsense_core::chart::Chart;
 use cobotsense_core::experiments::{
-    DISTANCES_M, PER_STEP, Report, SonarAccuracy, SonarStep, TofSawtooth, TofStaticNoise,
+    DISTANCES_M, Kind, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep, TofSawtooth,
+    TofStaticNoise,
 };
 use cobotsense_core::protocol::{Message, TofSample, TofTruth};
 use cobotsense_core::serial::parse_line;
@@ -92,18 +93,18 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             let (chart, summary) = super::lighting::run(images, &args.out, args.seed)?;
             return finish(&chart, &summary, &path);
         }
-        Experiment::SonarAccuracy => sonar_accuracy(&mut simulate(Scenario::Sweep))?,
-        Experiment::SonarStep => sonar_step(&mut simulate(Scenario::Step))?,
+        Experiment::SonarAccuracy => sonar_accuracy(&mut simulate(Kind::SonarAccuracy.scenario()))?,
+        Experiment::SonarStep => sonar_step(&mut simulate(Kind::SonarStep.scenario()))?,
         Experiment::TofStaticNoise => {
             let mut noise = TofStaticNoise::default();
-            tof_samples(&mut simulate(Scenario::Static), 10.0, |t_s, _, sample| {
-                noise.push(t_s, sample)
-            })?;
+            let mut run = simulate(Kind::TofStaticNoise.scenario());
+            tof_samples(&mut run, STATIC_NOISE_S, |t_s, _, sample| noise.push(t_s, sample))?;
             noise.report()
         }
         Experiment::TofSawtooth => {
             let mut sawtooth = TofSawtooth::default();
-            tof_samples(&mut simulate(Scenario::Triangle), 12.0, |t_s, truth, sample| {
+            let mut run = simulate(Kind::TofSawtooth.scenario());
+            tof_samples(&mut run, SAWTOOTH_S, |t_s, truth, sample| {
                 sawtooth.push(t_s, truth.xyz_mm[2], sample)
             })?;
             sawtooth.report()

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use anyhow::{Result, bail};
 use clap::Args;
+use cobotsense_core::experiments::csv_field;
 use cobotsense_core::serial::Line;
 use cobotsense_core::ultrasonic::tof::{TofSolver, pose};
 
-use super::csv::{CsvWriter, opt};
+use super::csv::CsvWriter;
 use crate::cli::SensorArgs;
 use crate::config::SensorConfig;
 
@@ -55,13 +56,13 @@ pub fn run(args: &PoseArgs) -> Result<()> {
         let rpy = board.map(|p| pose::roll_pitch_yaw_deg(&p.rotation.to_rotation_matrix()));
         out.row(&[
             seq.to_string(),
-            opt(xyz.map(|v| v.x)),
-            opt(xyz.map(|v| v.y)),
-            opt(xyz.map(|v| v.z)),
-            opt(rpy.map(|r| r[0])),
-            opt(rpy.map(|r| r[1])),
-            opt(rpy.map(|r| r[2])),
-            opt(fix.rms_mm),
+            csv_field(xyz.map(|v| v.x)),
+            csv_field(xyz.map(|v| v.y)),
+            csv_field(xyz.map(|v| v.z)),
+            csv_field(rpy.map(|r| r[0])),
+            csv_field(rpy.map(|r| r[1])),
+            csv_field(rpy.map(|r| r[2])),
+            csv_field(fix.rms_mm),
             fix.valid().to_string(),
         ])
     })?;

@@ -4,10 +4,11 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+use cobotsense_core::experiments::csv_field;
 use cobotsense_core::serial::Line;
 use cobotsense_core::ultrasonic::sonar;
 
-use super::csv::{CsvWriter, opt};
+use super::csv::CsvWriter;
 use crate::cli::SensorArgs;
 use crate::config::SensorConfig;
 
@@ -41,12 +42,12 @@ pub fn run(args: &SonarArgs) -> Result<()> {
         let fix = sonar::solve_times(&config.sonar, &config.budget, t1_us, t2_us, temp_c);
         out.row(&[
             seq.to_string(),
-            opt(fix.d1_m),
-            opt(fix.d2_m),
-            opt(fix.x_m),
-            opt(fix.y_m),
-            opt(fix.distance_m),
-            opt(fix.distance_error.map(|e| e.total_m)),
+            csv_field(fix.d1_m),
+            csv_field(fix.d2_m),
+            csv_field(fix.x_m),
+            csv_field(fix.y_m),
+            csv_field(fix.distance_m),
+            csv_field(fix.distance_error.map(|e| e.total_m)),
             fix.valid().to_string(),
         ])
     })?;

@@ -3,6 +3,7 @@
 //! (`cobotsense experiment`) and the page's experiments panel run the same code.
 
 mod cloud_rates;
+mod kind;
 mod sonar_accuracy;
 mod sonar_step;
 mod table;
@@ -10,9 +11,10 @@ mod tof_noise;
 mod tof_sawtooth;
 
 pub use cloud_rates::{CloudRateRow, CloudRates};
+pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S};
 pub use sonar_accuracy::{AccuracyStep, DISTANCES_M, PER_STEP, SonarAccuracy};
 pub use sonar_step::SonarStep;
-pub use table::{Table, mean_std};
+pub use table::{Table, csv_field, mean_std};
 pub use tof_noise::TofStaticNoise;
 pub use tof_sawtooth::TofSawtooth;
 

@@ -1,7 +1,7 @@
 //! Seed 000 exp. 1: the object at 10..100 cm, 10 measurements at each distance; mean ± ΔD against the
 //! true distance (seed Fig. 3), beside the seed's eq. 3 for comparison.
 
-use super::{Report, Table, mean_std};
+use super::{Report, Table, csv_field, mean_std};
 use crate::chart::{Chart, Series, Style};
 use crate::protocol::Hcsr04Sample;
 use crate::ultrasonic::sonar::seed_000;
@@ -75,10 +75,10 @@ impl SonarAccuracy {
             table.push(vec![
                 step.true_m.to_string(),
                 samples.len().to_string(),
-                Table::field(has.then_some(mean)),
-                Table::field((samples.len() > 1).then_some(std)),
-                Table::field(has.then_some(error)),
-                Table::field(has.then_some(eq3)),
+                csv_field(has.then_some(mean)),
+                csv_field((samples.len() > 1).then_some(std)),
+                csv_field(has.then_some(error)),
+                csv_field(has.then_some(eq3)),
             ]);
             if has {
                 measured.push((step.true_m, mean, error));

@@ -1,7 +1,7 @@
 //! Seed 000 exp. 2: the object steps from one distance to another; distance against time (seed Fig. 4),
 //! the mean update time, and how long after the step the reading is within 2ΔD of the new distance.
 
-use super::{Report, Table, mean_std};
+use super::{Report, Table, csv_field, mean_std};
 use crate::chart::{Chart, Series, Style};
 use crate::protocol::Hcsr04Sample;
 
@@ -44,10 +44,10 @@ impl SonarStep {
     pub fn push(&mut self, t_s: f64, true_m: Option<f64>, sample: &Hcsr04Sample) {
         self.table.push(vec![
             t_s.to_string(),
-            Table::field(sample.distance_m),
-            Table::field(sample.distance_err_m),
+            csv_field(sample.distance_m),
+            csv_field(sample.distance_err_m),
             sample.valid.to_string(),
-            Table::field(true_m),
+            csv_field(true_m),
         ]);
         if let Some(true_m) = true_m {
             if self.step_at_s.is_none() && (true_m - self.after_m).abs() < 1e-9 {

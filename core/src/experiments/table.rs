@@ -19,14 +19,6 @@ impl Table {
         self.rows.push(row);
     }
 
-    /// A number as a field: empty when absent or not finite.
-    pub fn field(value: Option<f64>) -> String {
-        value
-            .filter(|v| v.is_finite())
-            .map(|v| v.to_string())
-            .unwrap_or_default()
-    }
-
     pub fn to_csv(&self) -> String {
         let mut csv = self.header.join(",");
         csv.push('\n');
@@ -36,6 +28,14 @@ impl Table {
         }
         csv
     }
+}
+
+/// A number as a CSV field: empty when absent or not finite.
+pub fn csv_field(value: Option<f64>) -> String {
+    value
+        .filter(|v| v.is_finite())
+        .map(|v| v.to_string())
+        .unwrap_or_default()
 }
 
 /// Mean and sample standard deviation (0 for fewer than two values, mean 0 for none).

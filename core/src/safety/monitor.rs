@@ -36,7 +36,7 @@ pub enum InputKind {
 }
 
 impl InputKind {
-    fn name(self) -> &'static str {
+    pub fn name(self) -> &'static str {
         match self {
             InputKind::Sonar => "sonar",
             InputKind::Camera => "camera",

@@ -3,6 +3,7 @@
 //! when it is idle (person detection when the track wants one, else the classifier and the object
 //! detector in turn), draw the overlay and update the numbers. Everything heavy runs in the worker.
 
+use crate::canvas::{context_2d, new_canvas};
 use crate::clock::now_ms;
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -20,16 +21,6 @@ use super::signals::Vision;
 use super::worker_link::{Inbox, WorkerLink};
 use crate::cloud_view::feed::CloudFeed;
 use crate::tracking::{Start, Supervisor, TrackSettings};
-
-fn context(canvas: &HtmlCanvasElement, read_often: bool) -> Result<CanvasRenderingContext2d, JsValue> {
-    let options = js_sys::Object::new();
-    Reflect::set(&options, &"willReadFrequently".into(), &read_often.into())?;
-    canvas
-        .get_context_with_context_options("2d", &options)?
-        .ok_or("no 2d context")?
-        .dyn_into()
-        .map_err(|_| "not a 2d context".into())
-}
 
 /// What the loop keeps between frames.
 struct LoopState {
@@ -76,11 +67,7 @@ pub fn start(
     drag: Rc<RefCell<Drag>>,
     cloud: Rc<RefCell<CloudFeed>>,
 ) -> Result<(), JsValue> {
-    let document = web_sys::window()
-        .ok_or("no window")?
-        .document()
-        .ok_or("no document")?;
-    let capture: HtmlCanvasElement = document.create_element("canvas")?.dyn_into()?;
+    let capture = new_canvas(1, 1)?;
     let inbox = Rc::new(RefCell::new(Inbox::default()));
     let worker = match WorkerLink::start(vision, inbox.clone()) {
         Ok(worker) => Some(worker),
@@ -92,8 +79,8 @@ pub fn start(
         }
     };
     let state = Rc::new(RefCell::new(LoopState {
-        overlay_ctx: context(&overlay, false)?,
-        capture_ctx: context(&capture, true)?,
+        overlay_ctx: context_2d(&overlay, false)?,
+        capture_ctx: context_2d(&capture, true)?,
         video,
         overlay,
         capture,

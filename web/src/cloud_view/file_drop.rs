@@ -6,6 +6,7 @@ use wasm_bindgen_futures::JsFuture;
 use web_sys::{File, FileList};
 
 use super::depth_files::{DepthFiles, FileKind, Rgba, kind_of};
+use crate::canvas::{context_2d, new_canvas};
 
 pub fn files_of(list: Option<FileList>) -> Vec<File> {
     let Some(list) = list else { return Vec::new() };
@@ -31,20 +32,8 @@ async fn rgba(file: &File) -> Result<Rgba, String> {
         .dyn_into()
         .map_err(|_| fail("not a bitmap"))?;
     let (width, height) = (bitmap.width(), bitmap.height());
-    let document = window.document().ok_or_else(|| fail("no document"))?;
-    let canvas: web_sys::HtmlCanvasElement = document
-        .create_element("canvas")
-        .ok()
-        .and_then(|c| c.dyn_into().ok())
-        .ok_or_else(|| fail("no canvas"))?;
-    canvas.set_width(width);
-    canvas.set_height(height);
-    let context: web_sys::CanvasRenderingContext2d = canvas
-        .get_context("2d")
-        .ok()
-        .flatten()
-        .and_then(|c| c.dyn_into().ok())
-        .ok_or_else(|| fail("no 2d context"))?;
+    let canvas = new_canvas(width, height).map_err(|_| fail("no canvas"))?;
+    let context = context_2d(&canvas, true).map_err(|_| fail("no 2d context"))?;
     context
         .draw_image_with_image_bitmap(&bitmap, 0.0, 0.0)
         .map_err(|_| fail("cannot draw"))?;

@@ -18,11 +18,37 @@ use super::renderer::{ColorBy, Renderer};
 use super::scene;
 use crate::live::{Rate, TofView};
 
+/// Where the view's cloud comes from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum CloudSource {
+    /// The live camera frames' gray level (seed 004).
+    #[default]
+    Pseudo,
+    /// Depth files dropped on the view.
+    Depth,
+}
+
+impl CloudSource {
+    /// The test hook's word.
+    pub fn name(self) -> &'static str {
+        match self {
+            CloudSource::Pseudo => "pseudo",
+            CloudSource::Depth => "depth",
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            CloudSource::Pseudo => "live pseudo-depth",
+            CloudSource::Depth => "depth image",
+        }
+    }
+}
+
 /// What the panel and `window.cobotsense.state().cloud` report.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CloudStats {
-    /// "pseudo" (the live camera frames) or "depth" (dropped depth files).
-    pub source: &'static str,
+    pub source: CloudSource,
     pub points: usize,
     /// "webgpu" | "webgl" once the renderer is up.
     pub backend: Option<&'static str>,
@@ -320,7 +346,7 @@ pub fn CloudPanel(
             let note = match built {
                 Ok(Some(what)) => {
                     live.set(false);
-                    stats.update(|s| s.source = "depth");
+                    stats.update(|s| s.source = CloudSource::Depth);
                     (problems.is_empty(), [vec![what], problems].concat().join("; "))
                 }
                 Ok(None) => (
@@ -371,7 +397,7 @@ pub fn CloudPanel(
         <div class="controls">
             <button class="live" on:click=move |_| {
                 live.update(|l| *l = !*l);
-                stats.update(|s| s.source = "pseudo");
+                stats.update(|s| s.source = CloudSource::Pseudo);
             }>
                 {move || if live.get() { "stop live cloud" } else { "start live cloud" }}
             </button>
@@ -406,7 +432,7 @@ pub fn CloudPanel(
             {move || drop_note.get().map(|(ok, note)| view! { <span class="flag" class:bad=!ok>{note}</span> })}
         </p>
         <table class="values stats">
-            <tr><th>"source"</th><td data-field="source">{move || stats.with(|s| if s.source == "depth" { "depth image" } else { "live pseudo-depth" })}</td>
+            <tr><th>"source"</th><td data-field="source">{move || stats.with(|s| s.source.describe())}</td>
                 <th></th><td></td></tr>
             <tr><th>"backend"</th><td data-field="backend">{move || stats.with(|s| s.backend.unwrap_or("starting…"))}</td>
                 <th>"points"</th><td>{move || stats.with(|s| s.points.to_string())}</td></tr>

@@ -48,15 +48,9 @@ pub fn camera_axes(out: &mut Vec<LineVertex>) {
     );
 }
 
-/// "Nice" grid spacing for a span: 1, 2 or 5 times a power of ten, about 10 cells.
+/// Grid spacing for a span: about 10 cells, never below 1 mm.
 pub fn grid_step(span: f32) -> f32 {
-    let raw = (span / 10.0).max(1e-3);
-    let power = 10f32.powf(raw.log10().floor());
-    [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|m| m * power)
-        .find(|step| *step >= raw)
-        .unwrap_or(10.0 * power)
+    cobotsense_core::chart::nice_step(f64::from(span).max(0.01), 10.0) as f32
 }
 
 /// A grid in the x-z plane at the bottom of the bounds (y down: the largest y), covering them.

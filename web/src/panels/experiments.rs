@@ -53,14 +53,7 @@ pub fn ExperimentsPanel(live: Live, link: StoredValue<BridgeLink, LocalStorage>)
                 kind.get().hardware_instructions().unwrap_or("needs the simulator").to_owned()
             }}</span>
         </div>
-        <div class="lab-state" data-phase=move || match phase() {
-            Phase::Idle => "idle",
-            Phase::WaitingForScenario => "waiting",
-            Phase::WaitingForUser { .. } => "guided",
-            Phase::Running => "running",
-            Phase::Done => "done",
-            Phase::Failed(_) => "failed",
-        }>
+        <div class="lab-state" data-phase=move || lab.with(|lab| lab.phase.name())>
             {move || match phase() {
                 Phase::Idle => view! { <p>"Pick an experiment and press run."</p> }.into_any(),
                 Phase::WaitingForScenario => view! { <p>"waiting for the simulator's scenario to start…"</p> }.into_any(),

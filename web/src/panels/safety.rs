@@ -111,12 +111,8 @@ pub fn SafetyPanel(safety: RwSignal<SafetyState>) -> impl IntoView {
         <div class="zone" data-zone=move || zone().name()>
             <div class="zone-name">{move || headline(zone())}</div>
             <div class="zone-distance">
-                {move || decision().and_then(|d| Some(format!(
-                    "{:.2} m by the {}", d.distance_m?, match d.input? {
-                        cobotsense_core::safety::InputKind::Sonar => "sonar",
-                        cobotsense_core::safety::InputKind::Camera => "camera",
-                    }
-                ))).unwrap_or_else(|| "no distance".into())}
+                {move || decision().and_then(|d| Some(format!("{:.2} m by the {}", d.distance_m?, d.input?.name())))
+                    .unwrap_or_else(|| "no distance".into())}
             </div>
         </div>
         <p class="reason" data-field="reason">{move || decision().map(|d| d.reason).unwrap_or_default()}</p>
