@@ -4,7 +4,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
 import { deflateSync } from "node:zlib";
-import { startBridge, openPage } from "./harness.mjs";
+import { startBridge, openPage, pixelStats } from "./harness.mjs";
 
 const SHARED = new URL("../../../shared/testdata/", import.meta.url);
 
@@ -88,24 +88,9 @@ test("a synthetic depth image draws its silhouette in the middle of the view", a
     await page.waitForFunction(() => window.cobotsense.state().cloud.points === 32 * 24, null, { timeout: 20_000 });
     await new Promise((r) => setTimeout(r, 500));
     const shot = await page.locator("canvas.cloud").screenshot({ path: "artifacts/cloud_silhouette.png" });
-    // The drawn (non-background) pixels' bounding box, in the page.
-    const found = await page.evaluate(async (b64) => {
-      const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
-      const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-      const ctx = canvas.getContext("2d");
-      ctx.drawImage(bitmap, 0, 0);
-      const [w, h] = [bitmap.width, bitmap.height];
-      const px = ctx.getImageData(0, 0, w, h).data;
-      let [x0, y0, x1, y1, n] = [w, h, -1, -1, 0];
-      // One pixel of border: the canvas's CSS outline.
-      for (let y = 2; y < h - 2; y++) for (let x = 2; x < w - 2; x++) {
-        const i = 4 * (y * w + x);
-        if (Math.abs(px[i] - 15) + Math.abs(px[i + 1] - 18) + Math.abs(px[i + 2] - 23) > 30) {
-          [x0, y0, x1, y1, n] = [Math.min(x0, x), Math.min(y0, y), Math.max(x1, x), Math.max(y1, y), n + 1];
-        }
-      }
-      return { w, h, x0, y0, x1, y1, n };
-    }, shot.toString("base64"));
+    // The drawn (non-background) pixels' bounding box; one pixel of border is the canvas's CSS outline.
+    const stats = await pixelStats(page, shot, { background: [15, 18, 23], inset: 2 });
+    const found = { w: stats.w, h: stats.h, ...stats.drawn };
     const { w, h, x0, y0, x1, y1 } = found;
     // Centred (the view frames the cloud), 32 x 24 points keep their 4:3 shape, nothing near the edges.
     assert.ok(Math.abs((x0 + x1) / 2 - w / 2) < 0.03 * w && Math.abs((y0 + y1) / 2 - h / 2) < 0.03 * h, JSON.stringify(found));

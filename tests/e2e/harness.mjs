@@ -70,3 +70,40 @@ export async function openPage(url, { args = CHROMIUM_ARGS } = {}) {
   await page.goto(url);
   return { browser, page, errors };
 }
+
+/** Waits (polling every 100 ms) until `predicate(arg)` is true in the page. */
+export const waitFor = async (page, predicate, arg, timeout = 30_000) =>
+  page.waitForFunction(predicate, arg, { timeout, polling: 100 });
+
+/**
+ * Pixel statistics of a PNG screenshot, decoded in the page: how many pixels lie within `tolerance` (sum of
+ * |difference|) of each colour in `colours`, and the count and bounding box of the pixels that are not the
+ * `background` colour, ignoring an `inset`-pixel border.
+ */
+export async function pixelStats(page, shot, { colours = [], background, tolerance = 30, inset = 0 }) {
+  return page.evaluate(async ([b64, colours, background, tolerance, inset]) => {
+    const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
+    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+    const ctx = canvas.getContext("2d");
+    ctx.drawImage(bitmap, 0, 0);
+    const [w, h] = [bitmap.width, bitmap.height];
+    const px = ctx.getImageData(0, 0, w, h).data;
+    const near = (i, rgb, tol) =>
+      Math.abs(px[i] - rgb[0]) + Math.abs(px[i + 1] - rgb[1]) + Math.abs(px[i + 2] - rgb[2]) <= tol;
+    const counts = colours.map(() => 0);
+    const drawn = { n: 0, x0: w, y0: h, x1: -1, y1: -1 };
+    for (let y = inset; y < h - inset; y++) {
+      for (let x = inset; x < w - inset; x++) {
+        const i = 4 * (y * w + x);
+        colours.forEach(([rgb, tol], k) => { if (near(i, rgb, tol)) counts[k]++; });
+        if (background && !near(i, background, tolerance)) {
+          Object.assign(drawn, {
+            n: drawn.n + 1, x0: Math.min(drawn.x0, x), y0: Math.min(drawn.y0, y),
+            x1: Math.max(drawn.x1, x), y1: Math.max(drawn.y1, y),
+          });
+        }
+      }
+    }
+    return { w, h, total: (w - 2 * inset) * (h - 2 * inset), counts, drawn };
+  }, [shot.toString("base64"), colours, background, tolerance, inset]);
+}

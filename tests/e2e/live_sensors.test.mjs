@@ -2,16 +2,13 @@
 // close to the simulator's ground truth at the boards' rates, and the scenario picker drives the simulator.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { startBridge, openPage } from "./harness.mjs";
-
-const waitFor = async (page, predicate, arg, timeout = 20_000) =>
-  page.waitForFunction(predicate, arg, { timeout, polling: 100 });
+import { startBridge, openPage, waitFor } from "./harness.mjs";
 
 test("simulated sonar and TOF samples are shown live and match the ground truth", async () => {
   const bridge = await startBridge(["--simulate", "--seed", "7"]);
   const { browser, page, errors } = await openPage(bridge.url);
   try {
-    await waitFor(page, () => window.cobotsense?.state().sonar.samples >= 40 && window.cobotsense.state().tof.samples >= 150);
+    await waitFor(page, () => window.cobotsense?.state().sonar.samples >= 40 && window.cobotsense.state().tof.samples >= 150, undefined, 20_000);
     const state = await page.evaluate(() => window.cobotsense.state());
     assert.equal(state.bridge.source, "simulator");
     assert.ok(state.sonar.rate_hz > 12 && state.sonar.rate_hz < 20, `sonar ${state.sonar.rate_hz} Hz`);
@@ -40,7 +37,7 @@ test("the scenario picker switches the simulator (sweep starts at 10 cm)", async
     await waitFor(page, () => {
       const latest = window.cobotsense.state().sonar.latest;
       return latest && Math.abs(latest.truth.D_m - 0.1) < 1e-9;
-    });
+    }, undefined, 20_000);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -5,10 +5,8 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFile } from "node:fs/promises";
-import { startBridge, openPage } from "./harness.mjs";
+import { startBridge, openPage, waitFor } from "./harness.mjs";
 
-const waitFor = async (page, predicate, arg, timeout = 30_000) =>
-  page.waitForFunction(predicate, arg, { timeout, polling: 100 });
 const state = (page) => page.evaluate(() => window.cobotsense.state());
 
 test("step 50 -> 100 cm: sensors match the bridge, the zone follows, disconnect fails safe, restart reconnects", async () => {
