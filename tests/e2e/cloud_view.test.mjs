@@ -4,26 +4,10 @@
 // (not a blank clear colour).
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { startBridge, openPage, CHROMIUM_ARGS } from "./harness.mjs";
+import { startBridge, openPage, pixelStats, CHROMIUM_ARGS } from "./harness.mjs";
 
 // Without the WebGPU flags Chromium has no WebGPU adapter and wgpu falls back to WebGL2.
 const WEBGL_ONLY = CHROMIUM_ARGS.filter((a) => !/webgpu|Vulkan|use-vulkan/.test(a));
-
-/** Pixels of a PNG screenshot within `tolerance` (sum of |difference|) of `rgb`, decoded in the page. */
-async function pixelsNear(page, shot, rgb, tolerance) {
-  return page.evaluate(async ([b64, rgb, tolerance]) => {
-    const bitmap = await createImageBitmap(await (await fetch(`data:image/png;base64,${b64}`)).blob());
-    const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
-    const ctx = canvas.getContext("2d");
-    ctx.drawImage(bitmap, 0, 0);
-    const px = ctx.getImageData(0, 0, bitmap.width, bitmap.height).data;
-    let n = 0;
-    for (let i = 0; i < px.length; i += 4) {
-      if (Math.abs(px[i] - rgb[0]) + Math.abs(px[i + 1] - rgb[1]) + Math.abs(px[i + 2] - rgb[2]) <= tolerance) n++;
-    }
-    return [n, px.length / 4];
-  }, [shot.toString("base64"), rgb, tolerance]);
-}
 
 for (const [backend, args] of [["webgpu", CHROMIUM_ARGS], ["webgl", WEBGL_ONLY]]) test(`the live pseudo-depth cloud is drawn with ${backend}`, async () => {
   const bridge = await startBridge(["--simulate"]);
@@ -43,8 +27,7 @@ for (const [backend, args] of [["webgpu", CHROMIUM_ARGS], ["webgl", WEBGL_ONLY]]
     await new Promise((r) => setTimeout(r, 500));
     const shot = await page.locator("canvas.cloud").screenshot({ path: `artifacts/cloud_view_${backend}.png` });
     // The clear colour is (15, 18, 23), the points have the video's colours.
-    const [background, total] = await pixelsNear(page, shot, [15, 18, 23], 30);
-    const drawn = total - background;
+    const { drawn: { n: drawn }, total } = await pixelStats(page, shot, { background: [15, 18, 23] });
     assert.ok(drawn > total / 50, `only ${drawn} of ${total} pixels differ from the background`);
     assert.deepEqual(errors, []);
   } finally {
@@ -61,18 +44,24 @@ test("the grid, the axes and the TOF board at the bridge's pose are drawn in the
     const cloud = (await page.evaluate(() => window.cobotsense.state())).cloud;
     // 3 camera axes, grid lines, 6 triangle edges and 3 receiver axes.
     assert.ok(cloud.scene_lines > 12 + 9, `${cloud.scene_lines} lines`);
-    await new Promise((r) => setTimeout(r, 300));
+    // The 48 mm board is small from the default view (~20 px of cyan): zoom in with the wheel, as a user
+    // would, so the count does not hang on a few pixels of rasterisation.
     const canvas = page.locator("canvas.cloud");
+    await canvas.scrollIntoViewIfNeeded();
+    const box = await canvas.boundingBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.wheel(0, -300);
+    await new Promise((r) => setTimeout(r, 300));
     const shot = await canvas.screenshot({ path: "artifacts/cloud_scene.png" });
     // The receiver triangle is cyan (90, 220, 230), the emitter triangle yellow (240, 190, 60).
-    const [cyan] = await pixelsNear(page, shot, [90, 220, 230], 60);
-    const [yellow] = await pixelsNear(page, shot, [240, 190, 60], 60);
+    const board = { colours: [[[90, 220, 230], 60], [[240, 190, 60], 60]] };
+    const [cyan, yellow] = (await pixelStats(page, shot, board)).counts;
     assert.ok(cyan > 20 && yellow > 20, `cyan ${cyan}, yellow ${yellow} pixels`);
     // Switched off, the board goes.
     await page.locator("#cloud label", { hasText: "TOF board" }).locator("input").uncheck();
     await page.waitForFunction(() => !window.cobotsense.state().cloud.tof_drawn, null, { timeout: 5_000 });
     await new Promise((r) => setTimeout(r, 300));
-    const [cyanAfter] = await pixelsNear(page, await canvas.screenshot(), [90, 220, 230], 60);
+    const [cyanAfter] = (await pixelStats(page, await canvas.screenshot(), board)).counts;
     assert.ok(cyanAfter < cyan / 5, `cyan ${cyanAfter} pixels left`);
     assert.deepEqual(errors, []);
   } finally {
