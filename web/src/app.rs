@@ -61,7 +61,7 @@ pub fn App() -> impl IntoView {
                 <TofPanel tof=live.tof />
             </Panel>
             <Panel id="cloud" title="Point cloud">
-                <CloudPanel feed=cloud_feed stats=cloud_stats tof=live.tof />
+                <CloudPanel feed=cloud_feed stats=cloud_stats tof=live.tof lab=live.lab />
             </Panel>
             <Panel id="experiments" title="Experiments (seeds 000, 003)">
                 <ExperimentsPanel live=live link=link />

@@ -1,11 +1,12 @@
-//! The page's experiments (seeds 000 and 003) as one-click runs: which experiment, whether it runs
-//! unattended on the simulator or guided on real hardware, feeding each sample to `core`'s
-//! accumulators, and the report at the end. Plain state, tested natively; the panel draws it.
+//! The page's experiments (seeds 000, 003 and 004) as one-click runs: which experiment, whether it runs
+//! unattended on the simulator or guided on real hardware, feeding each sample (or, for seed 004's
+//! Table 1, each frame the 3D view draws) to `core`'s accumulators, and the report at the end. Plain
+//! state, tested natively; the panels draw it.
 
 pub use cobotsense_core::experiments::Kind;
 use cobotsense_core::experiments::{
-    DISTANCES_M, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep, TofSawtooth,
-    TofStaticNoise,
+    CloudRateRun, DISTANCES_M, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep,
+    TofSawtooth, TofStaticNoise,
 };
 use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
 
@@ -24,6 +25,7 @@ enum Accumulator {
     Step(SonarStep),
     Noise(TofStaticNoise),
     Sawtooth(TofSawtooth),
+    Rates(CloudRateRun),
 }
 
 /// Where a run is.
@@ -71,6 +73,8 @@ pub struct Lab {
     previous_truth_m: Option<f64>,
     pub report: Option<Report>,
     pub samples: usize,
+    /// The 3D view's clock at its last poll (the Table 1 run's progress).
+    view_now_ms: f64,
 }
 
 impl Default for Lab {
@@ -96,6 +100,7 @@ impl Lab {
             previous_truth_m: None,
             report: None,
             samples: 0,
+            view_now_ms: 0.0,
         }
     }
 
@@ -106,6 +111,7 @@ impl Lab {
             Kind::SonarStep => Accumulator::Step(SonarStep::new(step_to_m)),
             Kind::TofStaticNoise => Accumulator::Noise(TofStaticNoise::default()),
             Kind::TofSawtooth => Accumulator::Sawtooth(TofSawtooth::default()),
+            Kind::CloudRates => Accumulator::Rates(CloudRateRun::default()),
         }
     }
 
@@ -124,6 +130,8 @@ impl Lab {
             lab.accumulator = Self::accumulator(kind, step_to_m);
         }
         lab.phase = match (kind.hardware_instructions(), simulated) {
+            // Table 1 needs frames, not the simulator: it runs as soon as the 3D view polls.
+            _ if kind.scenario().is_none() => Phase::Running,
             (_, true) => Phase::WaitingForScenario,
             (None, false) => Phase::Failed(format!(
                 "{} needs the simulator's ground truth: start the bridge with --simulate",
@@ -180,6 +188,51 @@ impl Lab {
             },
             Accumulator::Noise(_) => elapsed(STATIC_NOISE_S),
             Accumulator::Sawtooth(_) => elapsed(SAWTOOTH_S),
+            Accumulator::Rates(run) => run.progress(self.view_now_ms),
+        }
+    }
+
+    /// The 3D view is being driven by a Table 1 run (it builds its own clouds from the newest frame).
+    pub fn drives_cloud(&self) -> bool {
+        self.phase == Phase::Running && matches!(self.accumulator, Accumulator::Rates(_))
+    }
+
+    /// Table 1: the 3D view polls at `now_ms`; the arrival time of the frame it should build and draw now,
+    /// if one is due. Ends the run after its last rate.
+    pub fn take_cloud_frame(&mut self, now_ms: f64) -> Option<f64> {
+        let Accumulator::Rates(run) = &mut self.accumulator else {
+            return None;
+        };
+        if self.phase != Phase::Running {
+            return None;
+        }
+        self.view_now_ms = now_ms;
+        let frame = run.take_frame(now_ms);
+        if run.is_done() {
+            self.complete();
+        }
+        frame
+    }
+
+    /// Table 1: the frame that arrived at `arrival_ms` was drawn at `drawn_ms`.
+    pub fn cloud_drawn(
+        &mut self,
+        arrival_ms: f64,
+        drawn_ms: f64,
+        build_ms: f64,
+        render_ms: f64,
+        points: usize,
+    ) {
+        if let Accumulator::Rates(run) = &mut self.accumulator {
+            run.drawn(arrival_ms, drawn_ms, build_ms, render_ms, points);
+            self.samples += 1;
+        }
+    }
+
+    /// Ends a running experiment with a reason the panel shows.
+    pub fn fail(&mut self, why: String) {
+        if self.is_active() {
+            self.phase = Phase::Failed(why);
         }
     }
 
@@ -292,6 +345,7 @@ impl Lab {
             Accumulator::Step(step) => step.report(),
             Accumulator::Noise(noise) => noise.report(),
             Accumulator::Sawtooth(sawtooth) => sawtooth.report(),
+            Accumulator::Rates(run) => run.rates().report(),
         });
         self.phase = Phase::Done;
     }
@@ -317,8 +371,10 @@ mod tests {
         let mut simulator = Simulator::new(config, Default::default(), layout());
         let mut pipeline = pipeline();
         for n in 0..lines {
-            if n == switch_after {
-                simulator.set_scenario(lab.kind.scenario());
+            if n == switch_after
+                && let Some(scenario) = lab.kind.scenario()
+            {
+                simulator.set_scenario(scenario);
             }
             let line = simulator.next_line();
             let parsed = parse_line(line.text.as_bytes()).unwrap();
@@ -419,5 +475,29 @@ mod tests {
         let lab = Lab::start(Kind::TofSawtooth, false, 1.0);
         assert!(matches!(lab.phase, Phase::Failed(ref why) if why.contains("--simulate")));
         assert_eq!(Kind::from_name("sonar-step"), Some(Kind::SonarStep));
+    }
+
+    #[test]
+    fn table_1_runs_on_the_views_frames_with_or_without_the_simulator() {
+        for simulated in [true, false] {
+            let mut lab = Lab::start(Kind::CloudRates, simulated, 1.0);
+            assert!(lab.drives_cloud(), "{simulated}");
+            // Sensor samples do not move it.
+            lab.on_sonar(&hardware_sample());
+            assert_eq!(lab.samples, 0);
+            let mut now = 1000.0;
+            while lab.drives_cloud() {
+                if let Some(arrival) = lab.take_cloud_frame(now) {
+                    lab.cloud_drawn(arrival, now + 4.0, 1.0, 3.0, 19_200);
+                }
+                now += 1e3 / 60.0;
+            }
+            assert_eq!(lab.phase, Phase::Done);
+            assert_eq!(lab.progress(), 1.0);
+            let csv = lab.report.as_ref().unwrap().table.to_csv();
+            assert_eq!(csv.lines().count(), 8, "{csv}");
+            assert!(csv.lines().nth(1).unwrap().starts_with("15,"), "{csv}");
+            assert!(lab.samples > 500, "{}", lab.samples);
+        }
     }
 }

@@ -71,18 +71,22 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         .map(|v| v.get_name().to_owned())
         .unwrap_or_default();
     let path = |extension: &str| args.out.join(format!("{name}.{extension}"));
-    let simulate = |scenario: Scenario| Run {
-        simulator: Simulator::new(
-            SimConfig {
-                seed: args.seed,
-                sonar_scenario: scenario,
-                tof_scenario: scenario,
-                ..SimConfig::default()
-            },
-            sensors.sonar,
-            sensors.tof.clone(),
-        ),
-        pipeline: sensors.pipeline(),
+    // Every kind the CLI runs is a sensor experiment with a scenario.
+    let simulate = |kind: Kind| {
+        let scenario = kind.scenario().unwrap_or(Scenario::Static);
+        Run {
+            simulator: Simulator::new(
+                SimConfig {
+                    seed: args.seed,
+                    sonar_scenario: scenario,
+                    tof_scenario: scenario,
+                    ..SimConfig::default()
+                },
+                sensors.sonar,
+                sensors.tof.clone(),
+            ),
+            pipeline: sensors.pipeline(),
+        }
     };
     let report = match args.name {
         Experiment::Lighting => {
@@ -93,17 +97,17 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             let (chart, summary) = super::lighting::run(images, &args.out, args.seed)?;
             return finish(&chart, &summary, &path);
         }
-        Experiment::SonarAccuracy => sonar_accuracy(&mut simulate(Kind::SonarAccuracy.scenario()))?,
-        Experiment::SonarStep => sonar_step(&mut simulate(Kind::SonarStep.scenario()))?,
+        Experiment::SonarAccuracy => sonar_accuracy(&mut simulate(Kind::SonarAccuracy))?,
+        Experiment::SonarStep => sonar_step(&mut simulate(Kind::SonarStep))?,
         Experiment::TofStaticNoise => {
             let mut noise = TofStaticNoise::default();
-            let mut run = simulate(Kind::TofStaticNoise.scenario());
+            let mut run = simulate(Kind::TofStaticNoise);
             tof_samples(&mut run, STATIC_NOISE_S, |t_s, _, sample| noise.push(t_s, sample))?;
             noise.report()
         }
         Experiment::TofSawtooth => {
             let mut sawtooth = TofSawtooth::default();
-            let mut run = simulate(Kind::TofSawtooth.scenario());
+            let mut run = simulate(Kind::TofSawtooth);
             tof_samples(&mut run, SAWTOOTH_S, |t_s, truth, sample| {
                 sawtooth.push(t_s, truth.xyz_mm[2], sample)
             })?;

@@ -104,13 +104,215 @@ impl CloudRates {
             .iter()
             .map(|r| r.build_ms + r.render_ms)
             .fold(0.0, f64::max);
+        let range = |value: fn(&CloudRateRow) -> f64| {
+            let values = self.rows.iter().map(value);
+            let low = values.clone().fold(f64::INFINITY, f64::min);
+            (
+                if low.is_finite() { low } else { 0.0 },
+                values.fold(0.0, f64::max),
+            )
+        };
+        let (slowest, fastest) = range(|r| r.fps);
+        let (_, longest_delay) = range(|r| r.refresh_delay_ms);
         Report {
             table,
             chart,
             summary: format!(
-                "cloud-rates: {} rates, processing at most {worst:.2} ms per frame (seed 004: 53-176 ms at 15-50 FPS)",
+                "cloud-rates: {} rates, processing at most {worst:.2} ms per frame (seed 004: 53-176 ms at \
+                 15-50 FPS); the cloud refreshed at {slowest:.1}-{fastest:.1} FPS with a refresh delay of at \
+                 most {longest_delay:.0} ms (seed: 72-203 ms)",
                 self.rows.len()
             ),
         }
+    }
+}
+
+/// The input frame rates of seed 004 Table 1, FPS.
+pub const RATES_FPS: [f64; 7] = [15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0];
+/// Seconds the view is driven at each rate.
+pub const PER_RATE_S: f64 = 3.0;
+
+/// One rate's running sums.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct RateSums {
+    started_ms: f64,
+    /// The next frame's arrival on this rate's clock.
+    next_slot_ms: f64,
+    drawn: usize,
+    build_ms: f64,
+    render_ms: f64,
+    delay_ms: f64,
+    points: usize,
+}
+
+/// Drives a view through [`RATES_FPS`], [`PER_RATE_S`] each: a frame "arrives" every 1/FPS s (a camera
+/// stream at that rate); the view takes the newest arrival when it is ready, builds and draws its cloud
+/// and reports the times. Arrivals the view was too busy to take are dropped, as a live view drops stale
+/// frames, so the achieved FPS falls below the input rate when processing cannot keep up (the seed's
+/// point cloud refresh rate). Refresh delay = drawn - arrival. Clock: `performance.now()` ms.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CloudRateRun {
+    rate_index: usize,
+    sums: Option<RateSums>,
+    rates: CloudRates,
+}
+
+impl CloudRateRun {
+    /// The input rate being driven (`None`: the run is over).
+    pub fn target_fps(&self) -> Option<f64> {
+        RATES_FPS.get(self.rate_index).copied()
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.target_fps().is_none()
+    }
+
+    /// Is a frame waiting at `now_ms`? If so, the arrival time of the newest one, taken: the view builds
+    /// and draws it, then calls [`CloudRateRun::drawn`]. Also closes a rate whose time is up.
+    pub fn take_frame(&mut self, now_ms: f64) -> Option<f64> {
+        let fps = self.target_fps()?;
+        let period_ms = 1e3 / fps;
+        let sums = self.sums.get_or_insert(RateSums {
+            started_ms: now_ms,
+            next_slot_ms: now_ms,
+            ..RateSums::default()
+        });
+        if now_ms - sums.started_ms >= PER_RATE_S * 1e3 {
+            self.close_rate();
+            return self.take_frame(now_ms);
+        }
+        if now_ms < sums.next_slot_ms {
+            return None;
+        }
+        let behind = ((now_ms - sums.next_slot_ms) / period_ms).floor();
+        let arrival_ms = sums.next_slot_ms + behind * period_ms;
+        sums.next_slot_ms = arrival_ms + period_ms;
+        Some(arrival_ms)
+    }
+
+    /// The frame that arrived at `arrival_ms` is on screen at `drawn_ms`.
+    pub fn drawn(&mut self, arrival_ms: f64, drawn_ms: f64, build_ms: f64, render_ms: f64, points: usize) {
+        if let Some(sums) = &mut self.sums {
+            sums.drawn += 1;
+            sums.build_ms += build_ms;
+            sums.render_ms += render_ms;
+            sums.delay_ms += (drawn_ms - arrival_ms).max(0.0);
+            sums.points = points;
+        }
+    }
+
+    /// 0..1 for a progress bar.
+    pub fn progress(&self, now_ms: f64) -> f64 {
+        let within = self.sums.map_or(0.0, |s| {
+            ((now_ms - s.started_ms) / (PER_RATE_S * 1e3)).clamp(0.0, 1.0)
+        });
+        ((self.rate_index as f64 + within) / RATES_FPS.len() as f64).min(1.0)
+    }
+
+    /// The rows measured so far.
+    pub fn rates(&self) -> &CloudRates {
+        &self.rates
+    }
+
+    fn close_rate(&mut self) {
+        if let (Some(fps), Some(sums)) = (self.target_fps(), self.sums.take()) {
+            let per = |total: f64| {
+                if sums.drawn == 0 {
+                    0.0
+                } else {
+                    total / sums.drawn as f64
+                }
+            };
+            self.rates.push(CloudRateRow {
+                target_fps: fps,
+                fps: sums.drawn as f64 / PER_RATE_S,
+                build_ms: per(sums.build_ms),
+                render_ms: per(sums.render_ms),
+                refresh_delay_ms: per(sums.delay_ms),
+                points: sums.points,
+            });
+        }
+        self.rate_index += 1;
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    /// Runs the schedule against a view that polls every `poll_ms` (requestAnimationFrame) and takes
+    /// `busy_ms` to build and draw a frame.
+    fn drive(poll_ms: f64, busy_ms: f64) -> CloudRates {
+        let mut run = CloudRateRun::default();
+        let mut now = 0.0;
+        while !run.is_done() {
+            if let Some(arrival) = run.take_frame(now) {
+                now += busy_ms;
+                run.drawn(arrival, now, busy_ms * 0.25, busy_ms * 0.75, 100);
+            }
+            now += poll_ms;
+            assert!(now < 60e3, "the run must end");
+        }
+        run.rates().clone()
+    }
+
+    #[test]
+    fn a_fast_view_keeps_up_with_every_rate() {
+        let rates = drive(1.0, 2.0);
+        assert_eq!(rates.rows().len(), RATES_FPS.len());
+        for row in rates.rows() {
+            assert!(
+                (row.fps - row.target_fps).abs() <= 1.0 / PER_RATE_S + 1e-9,
+                "{row:?}"
+            );
+            assert!((row.build_ms - 0.5).abs() < 1e-9 && (row.render_ms - 1.5).abs() < 1e-9);
+            assert!(
+                row.refresh_delay_ms >= 2.0 && row.refresh_delay_ms < 3.5,
+                "{row:?}"
+            );
+            assert_eq!(row.points, 100);
+        }
+    }
+
+    #[test]
+    fn a_slow_view_drops_frames_and_never_exceeds_its_own_rate() {
+        // 40 ms per frame: at most 25 FPS whatever arrives.
+        let rates = drive(1.0, 40.0);
+        for row in rates.rows() {
+            let ceiling = row.target_fps.min(25.0);
+            assert!(row.fps <= ceiling + 1.0 / PER_RATE_S + 1e-9, "{row:?}");
+            assert!(row.fps >= ceiling * 0.8, "{row:?}");
+        }
+        let fifty = rates.rows().last().map(|r| r.fps).unwrap_or_default();
+        assert!(fifty < 27.0, "{fifty}");
+    }
+
+    #[test]
+    fn a_view_polling_at_60_hz_waits_for_its_next_frame() {
+        // requestAnimationFrame at 60 Hz: the delay includes the wait for the next poll.
+        let rates = drive(1e3 / 60.0, 1.0);
+        for row in rates.rows() {
+            assert!(
+                row.refresh_delay_ms >= 1.0 && row.refresh_delay_ms <= 1.0 + 1e3 / 60.0,
+                "{row:?}"
+            );
+            assert!(row.fps <= row.target_fps + 1.0 / PER_RATE_S + 1e-9, "{row:?}");
+        }
+        let report = rates.report();
+        assert_eq!(report.table.to_csv().lines().count(), 1 + RATES_FPS.len());
+    }
+
+    #[test]
+    fn progress_runs_from_zero_to_one() {
+        let mut run = CloudRateRun::default();
+        assert_eq!(run.progress(0.0), 0.0);
+        run.take_frame(0.0);
+        assert!((run.progress(1.5e3) - 0.5 / RATES_FPS.len() as f64).abs() < 1e-9);
+        let mut now = 0.0;
+        while !run.is_done() {
+            run.take_frame(now);
+            now += 10.0;
+        }
+        assert_eq!(run.progress(now), 1.0);
     }
 }

@@ -1,5 +1,6 @@
-//! Which of the seeds' sensor experiments: its name (files, `cobotsense experiment`, the page), the
-//! simulator scenario it runs on, how long the timed ones take, and what a user does on real hardware.
+//! Which of the seeds' experiments: its name (files, `cobotsense experiment`, the page), the simulator
+//! scenario a sensor experiment runs on, how long the timed ones take, and what a user does on real
+//! hardware.
 
 use crate::sim::Scenario;
 
@@ -14,14 +15,18 @@ pub enum Kind {
     SonarStep,
     TofStaticNoise,
     TofSawtooth,
+    /// Seed 004 Table 1: the 3D view driven at several input frame rates (the page only: it needs the
+    /// renderer).
+    CloudRates,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 4] = [
+    pub const ALL: [Kind; 5] = [
         Kind::SonarAccuracy,
         Kind::SonarStep,
         Kind::TofStaticNoise,
         Kind::TofSawtooth,
+        Kind::CloudRates,
     ];
 
     /// The name used for files, by `cobotsense experiment` and by the page.
@@ -31,6 +36,7 @@ impl Kind {
             Kind::SonarStep => "sonar-step",
             Kind::TofStaticNoise => "tof-static-noise",
             Kind::TofSawtooth => "tof-sawtooth",
+            Kind::CloudRates => "cloud-rates",
         }
     }
 
@@ -40,6 +46,9 @@ impl Kind {
             Kind::SonarStep => "Seed 000 exp. 2: step response and update time (Fig. 4)",
             Kind::TofStaticNoise => "Seed 003: static noise of X, Y, Z (Fig. 8)",
             Kind::TofSawtooth => "Seed 003: triangle motion, measured vs true z (Fig. 6)",
+            Kind::CloudRates => {
+                "Seed 004 Table 1: point cloud FPS, processing time, refresh delay at 15-50 FPS"
+            }
         }
     }
 
@@ -47,13 +56,14 @@ impl Kind {
         Kind::ALL.into_iter().find(|k| k.name() == name)
     }
 
-    /// The simulator scenario the unattended run switches to.
-    pub fn scenario(self) -> Scenario {
+    /// The simulator scenario the unattended run switches to (`None`: the run uses no sensor).
+    pub fn scenario(self) -> Option<Scenario> {
         match self {
-            Kind::SonarAccuracy => Scenario::Sweep,
-            Kind::SonarStep => Scenario::Step,
-            Kind::TofStaticNoise => Scenario::Static,
-            Kind::TofSawtooth => Scenario::Triangle,
+            Kind::SonarAccuracy => Some(Scenario::Sweep),
+            Kind::SonarStep => Some(Scenario::Step),
+            Kind::TofStaticNoise => Some(Scenario::Static),
+            Kind::TofSawtooth => Some(Scenario::Triangle),
+            Kind::CloudRates => None,
         }
     }
 
@@ -70,6 +80,10 @@ impl Kind {
             ),
             Kind::TofStaticNoise => Some("Keep the receiver board still for 10 s."),
             Kind::TofSawtooth => None,
+            Kind::CloudRates => Some(
+                "Needs camera frames (the webcam or the demo video) and the 3D view: the view is driven with \
+                 the newest frame at 15, 20, 25, 30, 35, 40 and 50 FPS, 3 s each.",
+            ),
         }
     }
 }

@@ -10,7 +10,7 @@ mod table;
 mod tof_noise;
 mod tof_sawtooth;
 
-pub use cloud_rates::{CloudRateRow, CloudRates};
+pub use cloud_rates::{CloudRateRow, CloudRateRun, CloudRates, PER_RATE_S, RATES_FPS};
 pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S};
 pub use sonar_accuracy::{AccuracyStep, DISTANCES_M, PER_STEP, SonarAccuracy};
 pub use sonar_step::SonarStep;

@@ -242,6 +242,11 @@ impl LoopState {
         {
             // The 3D view's cloud, when it has drawn the last one (never more than it can show).
             let mut feed = self.cloud.borrow_mut();
+            if feed.keep_frame {
+                feed.frame_rgba.clear();
+                feed.frame_rgba.extend_from_slice(&rgba);
+                feed.frame_size = (width as usize, height as usize);
+            }
             if feed.wanted && !feed.fresh {
                 let built = now_ms();
                 let CloudFeed { cloud, stride, .. } = &mut *feed;

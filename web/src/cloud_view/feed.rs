@@ -1,5 +1,6 @@
 //! The hand-over from the camera's frame loop to the 3D view: the newest pseudo-depth cloud (seed 004),
-//! built on the page's thread from the frame the tracker just used, and when it was captured.
+//! built on the page's thread from the frame the tracker just used, and when it was captured; during a
+//! seed 004 Table 1 run, the newest frame itself (the view builds its clouds at the run's rates).
 
 use cobotsense_core::cloud::PointCloud;
 
@@ -20,6 +21,11 @@ pub struct CloudFeed {
     pub captured_ms: f64,
     /// The view should frame this cloud afresh (a dropped depth image, not the next live frame).
     pub reframe: bool,
+    /// The view wants the frames' pixels (a Table 1 run).
+    pub keep_frame: bool,
+    /// The newest frame's RGBA pixels and size, while `keep_frame` (empty until one arrives).
+    pub frame_rgba: Vec<u8>,
+    pub frame_size: (usize, usize),
 }
 
 impl Default for CloudFeed {
@@ -32,6 +38,16 @@ impl Default for CloudFeed {
             build_ms: 0.0,
             captured_ms: 0.0,
             reframe: false,
+            keep_frame: false,
+            frame_rgba: Vec::new(),
+            frame_size: (0, 0),
         }
+    }
+}
+
+impl CloudFeed {
+    /// The last cloud's build time and size.
+    pub fn build_ms_and_points(&self) -> (f64, usize) {
+        (self.build_ms, self.cloud.len())
     }
 }

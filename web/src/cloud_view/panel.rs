@@ -16,7 +16,10 @@ use super::file_drop::{files_of, read_into};
 use super::orbit::Orbit;
 use super::renderer::{ColorBy, Renderer};
 use super::scene;
+use crate::lab::Lab;
 use crate::live::{Rate, TofView};
+use cobotsense_core::cloud::pseudo_depth;
+use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
 /// Where the view's cloud comes from.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -133,6 +136,66 @@ impl ViewState {
     }
 }
 
+/// A Table 1 run's side of the loop: builds the due frame's cloud from the newest camera frame.
+#[derive(Default)]
+struct TableOneDriver {
+    /// When the run first polled.
+    since_ms: Option<f64>,
+    /// The arrival time of the frame built and not drawn yet.
+    pending: Option<f64>,
+    /// The frame drawn in the last callback (arrival, build ms, render ms, points): on screen by the next
+    /// callback, which is when it counts as refreshed (the GPU's work and the page's compositing
+    /// included, not only the draw call's CPU time).
+    drawn: Option<(f64, f64, f64, usize)>,
+}
+
+/// A run with no camera frame this long fails with a message instead of waiting for ever, ms.
+const NO_FRAME_TIMEOUT_MS: f64 = 5000.0;
+
+impl TableOneDriver {
+    fn poll(&mut self, feed: &mut CloudFeed, lab: RwSignal<Lab>, now: f64) {
+        let since = *self.since_ms.get_or_insert(now);
+        if let Some((arrival, build_ms, render_ms, points)) = self.drawn.take() {
+            lab.update(|l| l.cloud_drawn(arrival, now, build_ms, render_ms, points));
+        }
+        let taken = lab.try_update_untracked(|l| (l.take_cloud_frame(now), l.drives_cloud()));
+        let Some((due, still_running)) = taken else {
+            return;
+        };
+        if !still_running {
+            lab.notify();
+        }
+        let Some(arrival) = due else {
+            return;
+        };
+        let (width, height) = feed.frame_size;
+        let CloudFeed {
+            frame_rgba,
+            cloud,
+            stride,
+            ..
+        } = &mut *feed;
+        let started = now_ms();
+        let built = PackedFrame::new(width, height, PixelFormat::Rgba, frame_rgba)
+            .map_err(|e| e.to_string())
+            .and_then(|frame| pseudo_depth(&frame, *stride, cloud).map_err(|e| e.to_string()));
+        match built {
+            Ok(_) => {
+                feed.build_ms = now_ms() - started;
+                feed.captured_ms = arrival;
+                feed.fresh = true;
+                self.pending = Some(arrival);
+            }
+            Err(_) if frame_rgba.is_empty() && now - since < NO_FRAME_TIMEOUT_MS => {}
+            Err(why) => lab.update(|l| {
+                l.fail(format!(
+                    "no camera frames for the 3D view ({why}): start the webcam or the demo video"
+                ))
+            }),
+        }
+    }
+}
+
 /// The view's settings the loop reads.
 #[derive(Clone, Copy)]
 struct Controls {
@@ -143,6 +206,8 @@ struct Controls {
     grid: RwSignal<bool>,
     board: RwSignal<bool>,
     tof: RwSignal<TofView>,
+    /// The experiments; a Table 1 run drives the view.
+    lab: RwSignal<Lab>,
 }
 
 fn run_loop(
@@ -160,7 +225,9 @@ fn run_loop(
         grid,
         board,
         tof,
+        lab,
     } = controls;
+    let mut table_1 = TableOneDriver::default();
     let layout = cobotsense_core::ultrasonic::tof::TofGeometry::default()
         .layout()
         .ok();
@@ -188,8 +255,15 @@ fn run_loop(
             let mut delay = None;
             {
                 let mut feed = feed.borrow_mut();
-                feed.wanted = live.get_untracked();
+                let driving = lab.with_untracked(Lab::drives_cloud);
+                feed.keep_frame = driving;
+                feed.wanted = live.get_untracked() && !driving;
                 feed.stride = stride.get_untracked();
+                if driving {
+                    table_1.poll(&mut feed, lab, now_ms());
+                } else {
+                    table_1 = TableOneDriver::default();
+                }
                 if feed.fresh {
                     let ViewState { renderer, packed, .. } = &mut *view;
                     renderer.upload(&feed.cloud, packed);
@@ -250,6 +324,10 @@ fn run_loop(
                 }
                 s.problem = drawn.err();
             });
+            if let Some(arrival) = table_1.pending.take() {
+                let (build_ms, points) = feed.borrow().build_ms_and_points();
+                table_1.drawn = Some((arrival, build_ms, finished - started, points));
+            }
         }
         if let (Some(window), Some(callback)) = (web_sys::window(), again.borrow().as_ref()) {
             let _ = window.request_animation_frame(callback.as_ref().unchecked_ref());
@@ -267,6 +345,7 @@ pub fn CloudPanel(
     feed: StoredValue<Rc<RefCell<CloudFeed>>, LocalStorage>,
     stats: RwSignal<CloudStats>,
     tof: RwSignal<TofView>,
+    lab: RwSignal<Lab>,
 ) -> impl IntoView {
     let feed = feed.get_value();
     let feed_for_files = feed.clone();
@@ -285,6 +364,7 @@ pub fn CloudPanel(
         grid,
         board,
         tof,
+        lab,
     };
     let view_state: Rc<RefCell<Option<Rc<RefCell<ViewState>>>>> = Rc::default();
     let for_start = view_state.clone();

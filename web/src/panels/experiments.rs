@@ -26,7 +26,10 @@ pub fn ExperimentsPanel(live: Live, link: StoredValue<BridgeLink, LocalStorage>)
     let run = move |_| {
         let (kind, simulated) = (kind.get_untracked(), simulated());
         lab.set(Lab::start(kind, simulated, step_to_cm.get_untracked() / 100.0));
-        if simulated && !link.with_value(|link| link.send_scenario(kind.scenario())) {
+        let scenario = kind.scenario().filter(|_| simulated);
+        if let Some(scenario) = scenario
+            && !link.with_value(|link| link.send_scenario(scenario))
+        {
             lab.update(|lab| lab.phase = Phase::Failed("not connected to the bridge".into()));
         }
     };
@@ -47,7 +50,7 @@ pub fn ExperimentsPanel(live: Live, link: StoredValue<BridgeLink, LocalStorage>)
                     " cm"</label>
             </Show>
             <button class="run" on:click=run prop:disabled=active>"run"</button>
-            <span class="mode">{move || if simulated() {
+            <span class="mode">{move || if simulated() && kind.get().scenario().is_some() {
                 "unattended: the simulator moves the object".to_owned()
             } else {
                 kind.get().hardware_instructions().unwrap_or("needs the simulator").to_owned()
