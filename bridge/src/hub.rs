@@ -13,8 +13,16 @@ use crate::record::Recorder;
 /// Messages buffered per client: ~3 s of both boards at full rate.
 pub const CLIENT_QUEUE: usize = 256;
 
+/// One published message, as every connection needs it: the message (Foxglove derives its channels
+/// from it) and its `/ws` JSON, made once.
+#[derive(Debug)]
+pub struct Published {
+    pub message: Message,
+    pub json: Arc<str>,
+}
+
 pub struct Hub {
-    sender: broadcast::Sender<Arc<str>>,
+    sender: broadcast::Sender<Arc<Published>>,
     pub source: Source,
     lines_ok: AtomicU64,
     lines_bad: AtomicU64,
@@ -80,7 +88,7 @@ impl Hub {
         self.record(Recorder::finish);
     }
 
-    pub fn subscribe(&self) -> broadcast::Receiver<Arc<str>> {
+    pub fn subscribe(&self) -> broadcast::Receiver<Arc<Published>> {
         self.sender.subscribe()
     }
 
@@ -94,7 +102,10 @@ impl Hub {
         {
             states.insert(port.clone(), json.clone());
         }
-        let _ = self.sender.send(json);
+        let _ = self.sender.send(Arc::new(Published {
+            message: message.clone(),
+            json,
+        }));
     }
 
     /// The last status of every port (connected, disconnected, silent), for a page that just connected.

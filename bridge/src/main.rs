@@ -1,7 +1,9 @@
 //! `cobotsense`: the sensor bridge and the offline tools, one binary.
 
+mod channels;
 mod cli;
 mod config;
+mod foxglove;
 mod hub;
 mod ingest;
 mod offline;

@@ -31,6 +31,17 @@ pub enum Source {
     Replay,
 }
 
+impl Source {
+    /// Its word on the wire.
+    pub fn name(self) -> &'static str {
+        match self {
+            Source::Serial => "serial",
+            Source::Simulator => "simulator",
+            Source::Replay => "replay",
+        }
+    }
+}
+
 /// First message on every connection: who is talking and what it will send.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Hello {
@@ -191,6 +202,13 @@ impl Message {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    #[test]
+    fn source_names_are_the_wire_words() {
+        for source in [Source::Serial, Source::Simulator, Source::Replay] {
+            assert_eq!(serde_json::to_string(&source).unwrap(), format!("\"{}\"", source.name()));
+        }
+    }
 
     fn hello() -> Message {
         Message::Hello(Hello {

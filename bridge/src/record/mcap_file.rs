@@ -1,5 +1,5 @@
-//! The MCAP file of `--record`: `/serial/<port>` raw lines and the derived `/hcsr04`, `/tof`, `/status`
-//! channels, each with its JSON Schema.
+//! The MCAP file of `--record`: `/serial/<port>` raw lines and the derived channels of
+//! [`crate::channels`] (the ones Foxglove gets live), each with its JSON Schema.
 
 use std::collections::{BTreeMap, HashMap};
 use std::fs::File;
@@ -9,12 +9,15 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use cobotsense_core::protocol::Message;
 
-use super::{raw_topic, schemas};
+use super::raw_topic;
+use crate::channels::{self, Topic};
 
 pub struct McapRecording {
     writer: mcap::Writer<BufWriter<File>>,
     raw_schema: u16,
-    channels: HashMap<String, u16>,
+    /// Raw `/serial/<port>` channels, added as ports appear.
+    raw_channels: HashMap<String, u16>,
+    derived: HashMap<Topic, u16>,
     sequence: u32,
 }
 
@@ -26,20 +29,22 @@ impl McapRecording {
         let raw_schema = writer.add_schema(
             "cobotsense.SerialLine",
             "jsonschema",
-            schemas::SERIAL_LINE.as_bytes(),
+            channels::SERIAL_LINE.as_bytes(),
         )?;
-        let mut channels = HashMap::new();
-        for (topic, name, schema) in schemas::DERIVED {
-            let schema_id = writer.add_schema(name, "jsonschema", schema.as_bytes())?;
-            channels.insert(
-                topic.to_owned(),
-                writer.add_channel(schema_id, topic, "json", &BTreeMap::new())?,
+        let mut derived = HashMap::new();
+        for topic in Topic::ALL {
+            let schema_id =
+                writer.add_schema(topic.schema_name(), "jsonschema", topic.schema().as_bytes())?;
+            derived.insert(
+                topic,
+                writer.add_channel(schema_id, topic.name(), "json", &BTreeMap::new())?,
             );
         }
         Ok(Self {
             writer,
             raw_schema,
-            channels,
+            raw_channels: HashMap::new(),
+            derived,
             sequence: 0,
         })
     }
@@ -58,13 +63,13 @@ impl McapRecording {
     /// One raw line from `source` as received at `t_ns`.
     pub fn raw_line(&mut self, source: &str, line: &[u8], t_ns: u64) -> Result<()> {
         let topic = raw_topic(source);
-        let channel_id = match self.channels.get(&topic) {
+        let channel_id = match self.raw_channels.get(&topic) {
             Some(id) => *id,
             None => {
                 let id = self
                     .writer
                     .add_channel(self.raw_schema, &topic, "json", &BTreeMap::new())?;
-                self.channels.insert(topic, id);
+                self.raw_channels.insert(topic, id);
                 id
             }
         };
@@ -72,18 +77,14 @@ impl McapRecording {
         self.write(channel_id, t_ns, json.as_bytes())
     }
 
-    /// A derived message (sample or status) as sent on `/ws`.
+    /// A derived message (sample or status) as sent on `/ws`, on its channels.
     pub fn message(&mut self, message: &Message, json: &str) -> Result<()> {
-        let (topic, t_ns) = match message {
-            Message::Hcsr04(sample) => ("/hcsr04", sample.t_ns),
-            Message::Tof(sample) => ("/tof", sample.t_ns),
-            Message::Status(status) => ("/status", status.t_ns),
-            Message::Hello(_) | Message::Control(_) => return Ok(()),
-        };
-        let Some(&channel_id) = self.channels.get(topic) else {
-            return Ok(());
-        };
-        self.write(channel_id, t_ns, json.as_bytes())
+        for on_channel in channels::channel_messages(message, json) {
+            if let Some(&channel_id) = self.derived.get(&on_channel.topic) {
+                self.write(channel_id, on_channel.t_ns, on_channel.payload.as_bytes())?;
+            }
+        }
+        Ok(())
     }
 
     /// Writes the summary and footer; the file is complete after this.

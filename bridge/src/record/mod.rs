@@ -2,13 +2,13 @@
 //! live pipeline.
 //!
 //! Channels (INTERFACES.md): `/serial/<port>` carries every raw line as received (`{"line","t_ns"}`);
-//! `/hcsr04`, `/tof`, `/status` carry the `/ws` JSON. Each has a JSON Schema. Replay re-parses the raw
+//! `/hcsr04`, `/tof`, `/status` carry the `/ws` JSON, `/sonar/position` and `/tof/transform` the
+//! Foxglove views of them ([`crate::channels`]). Each has a JSON Schema. Replay re-parses the raw
 //! channels, so a replay is computed exactly as the live run was.
 
 mod mcap_file;
 mod raw_log;
 mod replay;
-mod schemas;
 
 pub use replay::{read_raw_lines, run as replay};
 

@@ -1,5 +1,5 @@
-//! The bridge's server: the built web app as static files and the `/ws` WebSocket, on one port, fed by
-//! the sample sources (for now the simulator).
+//! The bridge's server: the built web app as static files, the `/ws` WebSocket and the Foxglove
+//! WebSocket protocol, on one port, fed by the sample sources (serial ports, simulator or replay).
 
 mod origin;
 mod ws;
@@ -38,6 +38,8 @@ pub struct ServerState {
     pub simulator_control: Option<mpsc::Sender<Scenario>>,
     /// Said to each page right after hello.
     pub greeting: String,
+    /// The app's page, served at `/` (where Foxglove clients also connect).
+    pub index_html: std::path::PathBuf,
 }
 
 pub fn run(args: BridgeArgs) -> Result<()> {
@@ -84,9 +86,11 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             hub: hub.clone(),
             simulator_control: sources.simulator_control,
             greeting: sources.greeting,
+            index_html: index.clone(),
         });
         let app = Router::new()
             .route("/ws", get(ws::upgrade))
+            .route("/", get(ws::root))
             // Missing files are 404s (the app has no client-side routes): a missing model then reads as
             // "not found" in the page, not as a model card made of HTML.
             .fallback_service(ServeDir::new(&args.static_dir))

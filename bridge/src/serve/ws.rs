@@ -1,10 +1,12 @@
 //! One `/ws` connection: origin check, `hello`, a status line, then the sample stream; control
-//! messages from the page; keep-alive pings; a slow page loses its oldest samples and is told.
+//! messages from the page; keep-alive pings; a slow page loses its oldest samples and is told. An
+//! upgrade offering `foxglove.websocket.v1` (on `/ws` or `/`) goes to [`crate::foxglove`] instead.
 
 use std::sync::Arc;
 use std::time::Duration;
 
 use axum::extract::State;
+use axum::extract::ws::rejection::WebSocketUpgradeRejection;
 use axum::extract::ws::{Message as WsMessage, WebSocket, WebSocketUpgrade};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{IntoResponse, Response};
@@ -29,7 +31,31 @@ pub async fn upgrade(
         )
             .into_response();
     }
+    let ws = ws.protocols([crate::foxglove::SUBPROTOCOL]);
+    if ws.selected_protocol().is_some() {
+        return ws.on_upgrade(move |socket| crate::foxglove::serve(socket, state));
+    }
     ws.on_upgrade(move |socket| serve(socket, state))
+}
+
+/// `/`: a Foxglove client's WebSocket upgrade (Foxglove and Lichtblick connect to `ws://HOST:PORT`),
+/// otherwise the app's page.
+pub async fn root(
+    State(state): State<Arc<ServerState>>,
+    headers: HeaderMap,
+    ws: Result<WebSocketUpgrade, WebSocketUpgradeRejection>,
+) -> Response {
+    if let Ok(ws) = ws {
+        return upgrade(State(state), headers, ws).await;
+    }
+    match tokio::fs::read(&state.index_html).await {
+        Ok(page) => ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], page).into_response(),
+        Err(error) => (
+            StatusCode::NOT_FOUND,
+            format!("cannot read {}: {error}", state.index_html.display()),
+        )
+            .into_response(),
+    }
 }
 
 async fn send(socket: &mut WebSocket, message: &Message) -> bool {
@@ -64,8 +90,8 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     loop {
         tokio::select! {
             sample = samples.recv() => match sample {
-                Ok(text) => {
-                    if socket.send(WsMessage::Text(text.as_ref().into())).await.is_err() {
+                Ok(published) => {
+                    if socket.send(WsMessage::Text(published.json.as_ref().into())).await.is_err() {
                         break;
                     }
                 }
