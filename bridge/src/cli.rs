@@ -20,7 +20,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Serve the web app and stream sensor samples to browsers over WebSocket (`/ws`).
-    Bridge(BridgeArgs),
+    Bridge(Box<BridgeArgs>),
     /// HC-SR04 pair samples from a serial log -> CSV (positions, D, ΔD).
     Sonar(crate::offline::sonar::SonarArgs),
     /// TOF board samples from a serial log -> CSV (poses).
@@ -37,6 +37,10 @@ pub enum Command {
     Detect(crate::offline::detect::DetectArgs),
     /// Depth image (or a photo as seed 004's pseudo-depth) -> binary PLY point cloud.
     Cloud(crate::offline::cloud::CloudArgs),
+    /// Serve the web app and `/ws` for many cells: every bridge started with `--zenoh --cell NAME`.
+    Hub(crate::plant::HubArgs),
+    /// A Zenoh router (the same runtime as `zenohd`) for cells and hubs that do not see each other.
+    Router(crate::plant::RouterArgs),
 }
 
 /// How the HC-SR04 pair is wired.
@@ -62,8 +66,9 @@ pub struct SensorArgs {
     pub geometry: Option<PathBuf>,
 }
 
+/// Where and to whom the web app and `/ws` are served (the bridge and the hub).
 #[derive(Debug, Args)]
-pub struct BridgeArgs {
+pub struct ServeArgs {
     /// Address to serve the app and `/ws` on.
     #[arg(long, default_value = "127.0.0.1:8080")]
     pub listen: SocketAddr,
@@ -76,6 +81,12 @@ pub struct BridgeArgs {
     /// Folder with the built web app (index.html, pkg/, models/); `make web` builds it into dist/.
     #[arg(long = "static", value_name = "DIR", default_value = "dist")]
     pub static_dir: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct BridgeArgs {
+    #[command(flatten)]
+    pub serve: ServeArgs,
     /// Serial port of the HC-SR04 pair's board (e.g. /dev/ttyUSB0 or /dev/serial/by-id/...).
     #[arg(long, value_name = "PORT")]
     pub hcsr04: Option<String>,
@@ -120,8 +131,27 @@ pub struct BridgeArgs {
     pub speed_mm_s: f64,
     #[command(flatten)]
     pub sensors: SensorArgs,
+    /// Publish every sample on Zenoh as `cobotsense/<cell>/<stream>` (for `cobotsense hub`).
+    #[arg(long, requires = "cell")]
+    pub zenoh: bool,
+    /// This cell's name on Zenoh (letters, digits, `-`, `_`, `.`).
+    #[arg(long, value_name = "NAME", requires = "zenoh")]
+    pub cell: Option<crate::bus::CellName>,
+    #[command(flatten)]
+    pub zenoh_link: crate::bus::ZenohArgs,
 }
 
 fn parse_scenario(text: &str) -> Result<Scenario, String> {
     text.parse()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_subcommands_arguments_are_consistent() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
 }

@@ -28,8 +28,9 @@ pub struct Hub {
     lines_bad: AtomicU64,
     /// `--record`: every raw line and every published message also go to the MCAP file.
     recorder: Mutex<Option<Recorder>>,
-    /// The last status of each serial port, told to every page that connects later.
-    port_states: Mutex<std::collections::BTreeMap<String, Arc<str>>>,
+    /// The latest of each standing fact — a serial port's status (per cell), the hub's cell list —
+    /// told to every page that connects later.
+    standing: Mutex<std::collections::BTreeMap<String, Arc<str>>>,
     /// Signalled when a page connects (a replay waits for its first viewer).
     client_connected: tokio::sync::Notify,
 }
@@ -51,7 +52,7 @@ impl Hub {
             lines_bad: AtomicU64::new(0),
             recorder: Mutex::new(recorder),
             client_connected: tokio::sync::Notify::new(),
-            port_states: Mutex::default(),
+            standing: Mutex::default(),
         }
     }
 
@@ -96,11 +97,10 @@ impl Hub {
     pub fn publish(&self, message: &Message) {
         let json: Arc<str> = Arc::from(message.to_json());
         self.record(|recorder| recorder.message(message, &json));
-        if let Message::Status(status) = message
-            && let Some(port) = &status.port
-            && let Ok(mut states) = self.port_states.lock()
+        if let Some(key) = standing_key(message)
+            && let Ok(mut standing) = self.standing.lock()
         {
-            states.insert(port.clone(), json.clone());
+            standing.insert(key, json.clone());
         }
         let _ = self.sender.send(Arc::new(Published {
             message: message.clone(),
@@ -108,11 +108,11 @@ impl Hub {
         }));
     }
 
-    /// The last status of every port (connected, disconnected, silent), for a page that just connected.
-    pub fn port_states(&self) -> Vec<Arc<str>> {
-        self.port_states
+    /// The standing facts (each port's last status, the cell list), for a page that just connected.
+    pub fn standing(&self) -> Vec<Arc<str>> {
+        self.standing
             .lock()
-            .map(|states| states.values().cloned().collect())
+            .map(|standing| standing.values().cloned().collect())
             .unwrap_or_default()
     }
 
@@ -140,6 +140,19 @@ impl Hub {
             lines_ok: self.lines_ok.load(Ordering::Relaxed),
             lines_bad: self.lines_bad.load(Ordering::Relaxed),
             dropped,
+            cell: None,
         })
+    }
+}
+
+/// Which standing fact a message updates, if any.
+fn standing_key(message: &Message) -> Option<String> {
+    match message {
+        Message::Status(status) => status
+            .port
+            .as_ref()
+            .map(|port| format!("port {} {port}", status.cell.as_deref().unwrap_or(""))),
+        Message::Cells(_) => Some("cells".into()),
+        _ => None,
     }
 }

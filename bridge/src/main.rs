@@ -1,5 +1,6 @@
-//! `cobotsense`: the sensor bridge and the offline tools, one binary.
+//! `cobotsense`: the sensor bridge, the many-cell hub and the offline tools, one binary.
 
+mod bus;
 mod channels;
 mod cli;
 mod config;
@@ -7,6 +8,7 @@ mod foxglove;
 mod hub;
 mod ingest;
 mod offline;
+mod plant;
 mod record;
 mod serial;
 mod serve;
@@ -25,7 +27,7 @@ fn main() -> Result<()> {
         .with_writer(std::io::stderr)
         .init();
     match cli.command {
-        cli::Command::Bridge(args) => serve::run(args),
+        cli::Command::Bridge(args) => serve::run(*args),
         cli::Command::Sonar(args) => offline::sonar::run(&args),
         cli::Command::Pose(args) => offline::pose::run(&args),
         cli::Command::Experiment(args) => offline::experiment::run(&args),
@@ -34,5 +36,7 @@ fn main() -> Result<()> {
         cli::Command::Classify(args) => offline::classify::run(&args),
         cli::Command::Detect(args) => offline::detect::run(&args),
         cli::Command::Cloud(args) => offline::cloud::run(&args),
+        cli::Command::Hub(args) => plant::run(args),
+        cli::Command::Router(args) => plant::run_router(args),
     }
 }

@@ -86,6 +86,7 @@ impl Pipeline {
             valid: fix.valid(),
             problem: fix.problem.map(|problem| problem.to_string()),
             truth: None,
+            cell: None,
         }
     }
 }
@@ -129,6 +130,7 @@ fn sonar_sample(
         in_beam: fix.in_beam,
         problem: fix.problem.map(|problem| problem.to_string()),
         truth: None,
+        cell: None,
     }
 }
 

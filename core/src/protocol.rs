@@ -29,6 +29,8 @@ pub enum Source {
     Simulator,
     /// A recording played back.
     Replay,
+    /// `cobotsense hub`: many cells' bridges over Zenoh; each sample names its cell.
+    Hub,
 }
 
 impl Source {
@@ -38,6 +40,7 @@ impl Source {
             Source::Serial => "serial",
             Source::Simulator => "simulator",
             Source::Replay => "replay",
+            Source::Hub => "hub",
         }
     }
 }
@@ -82,6 +85,9 @@ pub struct Hcsr04Sample {
     pub problem: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<SonarTruth>,
+    /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<String>,
 }
 
 /// The simulator's ground truth for a sonar sample.
@@ -116,6 +122,9 @@ pub struct TofSample {
     pub problem: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<TofTruth>,
+    /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<String>,
 }
 
 /// The simulator's ground truth for a TOF sample.
@@ -148,6 +157,26 @@ pub struct Status {
     pub lines_bad: u64,
     /// Messages this connection lost because it read too slowly.
     pub dropped: u64,
+    /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<String>,
+}
+
+/// `cobotsense hub` -> page: the cells it knows, sent when a page connects and whenever one comes or goes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Cells {
+    pub cells: Vec<Cell>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Cell {
+    pub name: String,
+    /// Its bridge's Zenoh liveliness token is present.
+    pub online: bool,
+    /// Where its samples come from, once a status from it was seen.
+    pub source: Option<Source>,
+    /// Host time of its last sample, ns since the Unix epoch.
+    pub last_t_ns: Option<u64>,
 }
 
 /// Page -> bridge: change the simulator's scenario (answered with a `status` error outside `--simulate`).
@@ -166,6 +195,7 @@ pub enum Message {
     Tof(Box<TofSample>),
     Status(Status),
     Control(Control),
+    Cells(Cells),
 }
 
 /// Why a text frame is not a message of this protocol.
@@ -184,6 +214,29 @@ impl Message {
     pub fn to_json(&self) -> String {
         // Serialising these plain structs cannot fail: no maps with non-string keys, no foreign types.
         serde_json::to_string(self).unwrap_or_default()
+    }
+
+    /// The same message named as from `cell` (what the hub forwards); hello, control and cell lists
+    /// are about no cell and come back as they are.
+    pub fn with_cell(mut self, cell: &str) -> Message {
+        let slot = match &mut self {
+            Message::Hcsr04(sample) => &mut sample.cell,
+            Message::Tof(sample) => &mut sample.cell,
+            Message::Status(status) => &mut status.cell,
+            Message::Hello(_) | Message::Control(_) | Message::Cells(_) => return self,
+        };
+        *slot = Some(cell.to_owned());
+        self
+    }
+
+    /// The cell a hub forwarded this from.
+    pub fn cell(&self) -> Option<&str> {
+        match self {
+            Message::Hcsr04(sample) => sample.cell.as_deref(),
+            Message::Tof(sample) => sample.cell.as_deref(),
+            Message::Status(status) => status.cell.as_deref(),
+            Message::Hello(_) | Message::Control(_) | Message::Cells(_) => None,
+        }
     }
 
     /// Parses one text frame; a `hello` from another protocol version is an error, not a message.
@@ -205,8 +258,11 @@ mod tests {
 
     #[test]
     fn source_names_are_the_wire_words() {
-        for source in [Source::Serial, Source::Simulator, Source::Replay] {
-            assert_eq!(serde_json::to_string(&source).unwrap(), format!("\"{}\"", source.name()));
+        for source in [Source::Serial, Source::Simulator, Source::Replay, Source::Hub] {
+            assert_eq!(
+                serde_json::to_string(&source).unwrap(),
+                format!("\"{}\"", source.name())
+            );
         }
     }
 
@@ -218,6 +274,36 @@ mod tests {
             source: Source::Simulator,
             sensors: vec![Stream::Hcsr04, Stream::Tof],
         })
+    }
+
+    #[test]
+    fn a_hubs_cell_list_and_cell_field_are_pinned() {
+        let cells = Message::Cells(Cells {
+            cells: vec![
+                Cell {
+                    name: "a".into(),
+                    online: true,
+                    source: Some(Source::Simulator),
+                    last_t_ns: Some(5),
+                },
+                Cell {
+                    name: "b".into(),
+                    online: false,
+                    source: None,
+                    last_t_ns: None,
+                },
+            ],
+        });
+        assert_eq!(
+            cells.to_json(),
+            r#"{"type":"cells","cells":[{"name":"a","online":true,"source":"simulator","last_t_ns":5},{"name":"b","online":false,"source":null,"last_t_ns":null}]}"#
+        );
+        assert_eq!(Message::from_json(&cells.to_json()).unwrap(), cells);
+        // A bridge's status has no cell; the hub's copy names it and reads back.
+        let status = r#"{"type":"status","cell":"b","t_ns":1,"source":"serial","level":"info","message":"m","stream":null,"port":null,"lines_ok":0,"lines_bad":0,"dropped":0}"#;
+        let message = Message::from_json(status).unwrap();
+        assert_eq!(message.cell(), Some("b"));
+        assert!(message.to_json().ends_with(r#""dropped":0,"cell":"b"}"#));
     }
 
     #[test]

@@ -41,6 +41,9 @@ pub fn App() -> impl IntoView {
         <header class="topbar">
             <h1>"cobotsense"</h1>
             <ConnectionBadge connection=live.connection />
+            <Show when=move || live.cells.with(|c| !c.cells.is_empty())>
+                <CellPicker live=live />
+            </Show>
             <Show when=simulated>
                 <ScenarioPicker link=link />
             </Show>
@@ -149,6 +152,37 @@ fn BridgeAddress(link: StoredValue<BridgeLink, LocalStorage>) -> impl IntoView {
             <button type="submit">"connect"</button>
             {move || problem.get().map(|p| view! { <span class="flag bad">{p}</span> })}
         </form>
+    }
+}
+
+/// A hub's cells: which one the panels show, each with its state (only shown for a hub).
+#[component]
+fn CellPicker(live: Live) -> impl IntoView {
+    let label = |cell: &cobotsense_core::protocol::Cell| {
+        let source = cell.source.map_or("", |s| s.name());
+        match cell.online {
+            true => format!("{} · {source}", cell.name),
+            false => format!("{} (offline)", cell.name),
+        }
+    };
+    view! {
+        <label class="cell-picker">
+            "cell "
+            <select on:change=move |e| live.pick_cell(&event_target_value(&e))>
+                {move || live.cells.with(|choice| {
+                    let shown = choice.shown().map(str::to_owned);
+                    choice.cells.iter().map(|cell| {
+                        let selected = shown.as_deref() == Some(cell.name.as_str());
+                        view! {
+                            <option value=cell.name.clone() selected=selected data-online=cell.online.to_string()>
+                                {label(cell)}
+                            </option>
+                        }
+                    }).collect::<Vec<_>>()
+                })}
+            </select>
+            {move || live.cells.with(|c| c.warning()).map(|w| view! { <span class="flag bad">{w}</span> })}
+        </label>
     }
 }
 

@@ -11,6 +11,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{CloseEvent, MessageEvent, WebSocket};
 
+use crate::cells::CellChoice;
 use crate::connection::{Connection, backoff_ms};
 use crate::lab::Lab;
 use crate::live::{SonarView, TofView};
@@ -24,6 +25,8 @@ pub struct Live {
     pub status: RwSignal<Option<cobotsense_core::protocol::Status>>,
     /// The experiment being run on the samples (fed every sample while it is active).
     pub lab: RwSignal<Lab>,
+    /// A hub's cells and the one shown (empty for a plain bridge).
+    pub cells: RwSignal<CellChoice>,
 }
 
 impl Live {
@@ -34,14 +37,41 @@ impl Live {
             tof: RwSignal::new(TofView::default()),
             status: RwSignal::new(None),
             lab: RwSignal::new(Lab::default()),
+            cells: RwSignal::new(CellChoice::default()),
         }
+    }
+
+    /// Shows another of a hub's cells: the panels start afresh (no mixing of two cells' samples).
+    pub fn pick_cell(&self, name: &str) {
+        let changed = self.cells.try_update(|cells| cells.pick(name)).unwrap_or(false);
+        if changed {
+            self.clear_views();
+        }
+    }
+
+    fn clear_views(&self) {
+        self.sonar.set(SonarView::default());
+        self.tof.set(TofView::default());
+        self.status.set(None);
     }
 
     fn on_text(&self, text: &str) {
         let decoded = Message::from_json(text);
         self.connection
             .update(|connection| *connection = connection.after(&decoded));
+        if let Ok(message) = &decoded
+            && !self.cells.with_untracked(|cells| cells.accepts(message))
+        {
+            return;
+        }
         match decoded {
+            Ok(Message::Cells(list)) => {
+                let before = self.cells.with_untracked(|c| c.shown().map(str::to_owned));
+                self.cells.update(|cells| cells.update(list.cells));
+                if self.cells.with_untracked(|c| c.shown().map(str::to_owned)) != before && before.is_some() {
+                    self.clear_views();
+                }
+            }
             Ok(Message::Hcsr04(sample)) => {
                 if self.lab.with_untracked(Lab::is_active) {
                     self.lab.update(|lab| lab.on_sonar(&sample));

@@ -64,6 +64,7 @@ pub fn source_label(source: Source) -> &'static str {
         Source::Serial => "live sensors",
         Source::Simulator => "SIMULATED sensors",
         Source::Replay => "REPLAYED recording",
+        Source::Hub => "ZENOH HUB (many cells)",
     }
 }
 

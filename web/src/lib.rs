@@ -3,6 +3,7 @@
 //! `connection`, `live` and `plot` are plain state and maths (native-testable); the UI and browser glue
 //! only exist on wasm32.
 
+pub mod cells;
 pub mod cloud_view;
 pub mod connection;
 pub mod lab;

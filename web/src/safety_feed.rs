@@ -169,6 +169,7 @@ mod tests {
             in_beam,
             problem: None,
             truth: None,
+            cell: None,
         }
     }
 

@@ -43,12 +43,15 @@ pub fn snapshot(
         .collect();
     let decision = safety.decision.as_ref();
     let lab = live.lab.get_untracked();
+    let cells = live.cells.get_untracked();
     serde_json::json!({
         "sensors": {
             "connected": matches!(connection, Connection::Open(_)),
             "hcsr04": sonar.latest,
             "tof": tof.latest,
             "rates_hz": { "hcsr04": sonar.rate.hz(), "tof": tof.rate.hz() },
+            "cell": cells.shown(),
+            "cells": cells.cells,
         },
         "safety": {
             "zone": decision.map(|d| d.zone.name()),

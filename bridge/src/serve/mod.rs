@@ -19,15 +19,18 @@ use std::time::Duration;
 
 use cobotsense_core::ultrasonic::sonar::Mode;
 
-use crate::cli::BridgeArgs;
+use crate::cli::{BridgeArgs, ServeArgs};
 use crate::config::SensorConfig;
 use crate::hub::Hub;
 use crate::ingest::Ingest;
 use crate::serial::{PortReader, ReaderSettings};
-use origin::OriginPolicy;
+pub use origin::OriginPolicy;
 
 /// Kernel send buffer per connection (Linux doubles it): about a second of both boards' samples.
 const SEND_BUFFER_BYTES: usize = 32 * 1024;
+
+/// How long open connections get to close after Ctrl-C or SIGTERM.
+const SHUTDOWN_GRACE: Duration = Duration::from_millis(500);
 
 /// What every connection handler shares.
 pub struct ServerState {
@@ -40,12 +43,49 @@ pub struct ServerState {
     pub greeting: String,
     /// The app's page, served at `/` (where Foxglove clients also connect).
     pub index_html: std::path::PathBuf,
+    /// Foxglove clients are served (a bridge; not the hub, whose cells would mix on one channel).
+    pub foxglove: bool,
 }
 
 pub fn run(args: BridgeArgs) -> Result<()> {
     if args.list_ports {
         return crate::serial::list_ports();
     }
+    let index = check_serve_args(&args.serve)?;
+    let sensors = SensorConfig::from_args(&args.sensors)?;
+    let session_id = session_id()?;
+    let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
+    runtime.block_on(async move {
+        let listener = bind(&args.serve).await?;
+        let sources = start_sources(&args, &sensors)?;
+        let hub = sources.hub.clone();
+        if let Some(cell) = args.cell.as_ref().filter(|_| args.zenoh) {
+            let session = args.zenoh_link.open().await?;
+            tokio::spawn(crate::bus::publish(hub.clone(), session, cell.clone()));
+        }
+        let state = Arc::new(ServerState {
+            origins: OriginPolicy::new(listener.local_addr()?, &args.serve.allow_origins)?,
+            hello: Hello {
+                version: PROTOCOL_VERSION,
+                session_id,
+                bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
+                source: sources.hub.source,
+                sensors: sources.streams,
+            },
+            hub: hub.clone(),
+            simulator_control: sources.simulator_control,
+            greeting: sources.greeting,
+            index_html: index,
+            foxglove: true,
+        });
+        let served = serve(listener, state, &args.serve).await;
+        hub.finish_recording();
+        served
+    })
+}
+
+/// Refuses what must not be served; the app's `index.html`.
+pub fn check_serve_args(args: &ServeArgs) -> Result<std::path::PathBuf> {
     if !args.listen.ip().is_loopback() && !args.allow_remote {
         bail!(
             "refusing to listen on {} (not loopback): anyone on that network could read the sensors; \
@@ -60,55 +100,59 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             index.display()
         );
     }
-    let sensors = SensorConfig::from_args(&args.sensors)?;
-    let session_id = session_id()?;
-    let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
-    runtime.block_on(async move {
-        let listener = tokio::net::TcpListener::bind(args.listen)
-            .await
-            .with_context(|| format!("cannot listen on {}", args.listen))?;
-        // The bound address, not the requested one: with port 0 the OS picks the port.
-        let address = listener.local_addr()?;
-        if !address.ip().is_loopback() {
-            tracing::warn!(%address, "listening beyond loopback: anyone who can reach this address can read the sensors");
-        }
-        let sources = start_sources(&args, &sensors)?;
-        let hub = sources.hub.clone();
-        let state = Arc::new(ServerState {
-            origins: OriginPolicy::new(address, &args.allow_origins)?,
-            hello: Hello {
-                version: PROTOCOL_VERSION,
-                session_id,
-                bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
-                source: sources.hub.source,
-                sensors: sources.streams,
-            },
-            hub: hub.clone(),
-            simulator_control: sources.simulator_control,
-            greeting: sources.greeting,
-            index_html: index.clone(),
-        });
-        let app = Router::new()
-            .route("/ws", get(ws::upgrade))
-            .route("/", get(ws::root))
-            // Missing files are 404s (the app has no client-side routes): a missing model then reads as
-            // "not found" in the page, not as a model card made of HTML.
-            .fallback_service(ServeDir::new(&args.static_dir))
-            .with_state(state);
-        tracing::info!(static_dir = %args.static_dir.display(), "serving the web app");
-        // The one line a user looks for: stdout, so scripts can read the URL.
-        println!("cobotsense: open http://{address}/");
-        let listener = listener.tap_io(|tcp| {
-            // Samples are small and latency matters: no Nagle delay. A small kernel send buffer keeps
-            // a stalled page's backlog in our bounded queue (where it is dropped and reported) instead of
-            // megabytes of kernel memory per page.
-            let _ = tcp.set_nodelay(true);
-            let _ = socket2::SockRef::from(&*tcp).set_send_buffer_size(SEND_BUFFER_BYTES);
-        });
-        let served = axum::serve(listener, app).with_graceful_shutdown(shutdown_signal()).await;
-        hub.finish_recording();
-        served.context("server stopped")
-    })
+    Ok(index)
+}
+
+pub async fn bind(args: &ServeArgs) -> Result<tokio::net::TcpListener> {
+    let listener = tokio::net::TcpListener::bind(args.listen)
+        .await
+        .with_context(|| format!("cannot listen on {}", args.listen))?;
+    // The bound address, not the requested one: with port 0 the OS picks the port.
+    let address = listener.local_addr()?;
+    if !address.ip().is_loopback() {
+        tracing::warn!(%address, "listening beyond loopback: anyone who can reach this address can read the sensors");
+    }
+    Ok(listener)
+}
+
+/// Serves the app, `/ws` and (where `state.foxglove`) the Foxglove protocol until Ctrl-C or SIGTERM.
+pub async fn serve(
+    listener: tokio::net::TcpListener,
+    state: Arc<ServerState>,
+    args: &ServeArgs,
+) -> Result<()> {
+    let address = listener.local_addr()?;
+    let app = Router::new()
+        .route("/ws", get(ws::upgrade))
+        .route("/", get(ws::root))
+        // Missing files are 404s (the app has no client-side routes): a missing model then reads as
+        // "not found" in the page, not as a model card made of HTML.
+        .fallback_service(ServeDir::new(&args.static_dir))
+        .with_state(state);
+    tracing::info!(static_dir = %args.static_dir.display(), "serving the web app");
+    // The one line a user looks for: stdout, so scripts can read the URL.
+    println!("cobotsense: open http://{address}/");
+    let listener = listener.tap_io(|tcp| {
+        // Samples are small and latency matters: no Nagle delay. A small kernel send buffer keeps
+        // a stalled page's backlog in our bounded queue (where it is dropped and reported) instead of
+        // megabytes of kernel memory per page.
+        let _ = tcp.set_nodelay(true);
+        let _ = socket2::SockRef::from(&*tcp).set_send_buffer_size(SEND_BUFFER_BYTES);
+    });
+    // Ctrl-C or SIGTERM stops accepting; open WebSockets (pages, Foxglove) would hold a graceful
+    // shutdown for ever, so they get `SHUTDOWN_GRACE` to go before the server returns anyway.
+    let (stopping, mut stopped) = tokio::sync::watch::channel(false);
+    let server = axum::serve(listener, app).with_graceful_shutdown(async move {
+        shutdown_signal().await;
+        let _ = stopping.send(true);
+    });
+    tokio::select! {
+        served = server => served.context("server stopped"),
+        _ = async {
+            let _ = stopped.wait_for(|stop| *stop).await;
+            tokio::time::sleep(SHUTDOWN_GRACE).await;
+        } => Ok(()),
+    }
 }
 
 /// The running sample sources and what the pages are told about them.
@@ -258,7 +302,7 @@ async fn shutdown_signal() {
 }
 
 /// A random hex id per bridge run.
-fn session_id() -> Result<String> {
+pub fn session_id() -> Result<String> {
     let mut bytes = [0u8; 8];
     getrandom::fill(&mut bytes)
         .map_err(|error| anyhow::anyhow!("no randomness for the session id: {error}"))?;

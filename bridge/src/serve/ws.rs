@@ -32,6 +32,13 @@ pub async fn upgrade(
             .into_response();
     }
     let ws = ws.protocols([crate::foxglove::SUBPROTOCOL]);
+    if ws.selected_protocol().is_some() && !state.foxglove {
+        return (
+            StatusCode::BAD_REQUEST,
+            "the hub does not speak the Foxglove protocol: connect Foxglove to a cell's bridge",
+        )
+            .into_response();
+    }
     if ws.selected_protocol().is_some() {
         return ws.on_upgrade(move |socket| crate::foxglove::serve(socket, state));
     }
@@ -75,7 +82,7 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
         return;
     }
     // Subscribed first, then the snapshot: a port change in between is told twice, never missed.
-    for port_state in state.hub.port_states() {
+    for port_state in state.hub.standing() {
         if socket
             .send(WsMessage::Text(port_state.as_ref().into()))
             .await

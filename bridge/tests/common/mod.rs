@@ -47,8 +47,18 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<OsStr>,
 {
+    start_server(dir, "bridge", args)
+}
+
+/// Starts `cobotsense SUBCOMMAND --listen 127.0.0.1:0 --static DIR/static ARGS...` (`bridge` or `hub`)
+/// and returns once it has printed the URL it serves.
+pub fn start_server<I, S>(dir: &Path, subcommand: &str, args: I) -> Bridge
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
     let mut child = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["bridge", "--listen", "127.0.0.1:0", "--static"])
+        .args([subcommand, "--listen", "127.0.0.1:0", "--static"])
         .arg(dir.join("static"))
         .args(args)
         .stdout(Stdio::piped())

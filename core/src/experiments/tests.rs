@@ -21,6 +21,7 @@ fn sonar(distance_m: f64, valid: bool) -> Hcsr04Sample {
         in_beam: true,
         problem: None,
         truth: None,
+        cell: None,
     }
 }
 
@@ -113,6 +114,7 @@ fn tof(z: f64, valid: bool) -> TofSample {
         valid,
         problem: None,
         truth: None,
+        cell: None,
     }
 }
 

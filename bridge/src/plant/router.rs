@@ -1,0 +1,36 @@
+//! `cobotsense router`: a Zenoh session in router mode — the same routing runtime `zenohd` runs, without
+//! its plugins — for cells and hubs on networks where they cannot be each other's peers.
+
+use anyhow::{Context, Result, anyhow};
+use clap::Args;
+
+#[derive(Debug, Args)]
+pub struct RouterArgs {
+    /// Endpoint to listen on for cells and hubs.
+    #[arg(
+        long = "zenoh-listen",
+        value_name = "ENDPOINT",
+        default_value = "tcp/127.0.0.1:7447"
+    )]
+    pub listen: Vec<String>,
+    /// Another router to connect to (routers form a mesh); repeatable.
+    #[arg(long = "zenoh-connect", value_name = "ENDPOINT")]
+    pub connect: Vec<String>,
+}
+
+pub fn run(args: RouterArgs) -> Result<()> {
+    let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
+    runtime.block_on(async move {
+        let text = format!(
+            r#"{{ mode: "router", listen: {{ endpoints: {} }}, connect: {{ endpoints: {} }}, scouting: {{ multicast: {{ enabled: false }} }} }}"#,
+            serde_json::to_string(&args.listen)?,
+            serde_json::to_string(&args.connect)?,
+        );
+        let config = zenoh::Config::from_json5(&text).map_err(|error| anyhow!("Zenoh configuration: {error}"))?;
+        let session = crate::bus::open_with(config, &args.connect).await?;
+        println!("cobotsense: Zenoh router on {}", args.listen.join(", "));
+        tokio::signal::ctrl_c().await.context("waiting for Ctrl-C")?;
+        drop(session);
+        Ok(())
+    })
+}
