@@ -17,13 +17,13 @@ function required(name) {
   return value;
 }
 
-/** Starts `cobotsense bridge` and resolves once it prints the URL it serves. */
+/** Starts `cobotsense bridge` (or `subcommand`, e.g. `hub`) and resolves once it prints the URL it serves. */
 export async function startBridge(
   extraArgs = [],
-  { staticDir = required("COBOTSENSE_DIST"), listen = "127.0.0.1:0" } = {},
+  { staticDir = required("COBOTSENSE_DIST"), listen = "127.0.0.1:0", subcommand = "bridge" } = {},
 ) {
   const bin = required("COBOTSENSE_BIN");
-  const child = spawn(bin, ["bridge", "--listen", listen, "--static", staticDir, ...extraArgs], {
+  const child = spawn(bin, [subcommand, "--listen", listen, "--static", staticDir, ...extraArgs], {
     stdio: ["ignore", "pipe", "pipe"],
   });
   const stderr = [];
