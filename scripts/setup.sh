@@ -10,7 +10,8 @@ case "$PURPOSE" in demo|test) ;; *) echo "usage: scripts/setup.sh [demo|test]" >
 WASM_BINDGEN_VERSION=0.2.130
 WASM_PACK_VERSION=0.15.1
 APT_PACKAGES=(pkg-config libudev-dev ffmpeg)
-[ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat)
+# Tests: the browser, virtual serial ports, and the Arduino toolchain the firmware is compiled with.
+[ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat arduino-mk arduino-core-avr gcc-avr avr-libc)
 
 SCRIPT_PREFIX=setup
 # shellcheck source=scripts/lib.sh

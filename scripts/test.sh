@@ -46,6 +46,7 @@ step clippy cargo clippy --quiet --workspace --all-targets -- -D warnings
 step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web -p cobotsense-worker --target wasm32-unknown-unknown \
   --all-targets -- -D warnings
 step native-tests cargo test --workspace
+step firmware scripts/firmware.sh
 step wasm-core-tests "${WASM_TEST[@]}" core --test browser
 step wasm-vision-tests "${WASM_TEST[@]}" core --test vision_browser
 step wasm-models-tests "${WASM_TEST[@]}" core --test models_browser

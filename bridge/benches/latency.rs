@@ -2,29 +2,21 @@
 //! fan-out to 100 pages with zero loss. A socat pty pair stands in for the board.
 //! `cargo bench -p cobotsense-bridge --bench latency` (needs socat and the debug or release binary).
 
-use std::io::{BufRead, BufReader, Write};
+use std::io::Write;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use futures_util::StreamExt;
+
+#[path = "common/process.rs"]
+mod process;
+
+use process::{cpu_seconds, percentile, start_server};
 use tokio_tungstenite::tungstenite::Message;
 
 const LINES: u32 = 600;
 /// The TOF board's rate: one line every 1/60 s.
 const PERIOD: Duration = Duration::from_micros(16_667);
-
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
-}
-
-/// User + system CPU seconds the process `pid` has used (Linux /proc).
-fn cpu_seconds(pid: u32) -> Option<f64> {
-    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
-    // Fields after the command name (which is in parentheses and may hold spaces); utime, stime are 14, 15.
-    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
-    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
-    Some(ticks / 100.0)
-}
 
 async fn run(clients: usize, dir: &std::path::Path, address: &str, bridge_pid: u32) {
     let mut sockets = Vec::new();
@@ -107,34 +99,22 @@ fn main() {
     while !dir.join("host").exists() {
         std::thread::sleep(Duration::from_millis(20));
     }
-    let binary = std::env::var("COBOTSENSE_BIN").unwrap_or_else(|_| {
-        let target = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into());
-        format!("{target}/release/cobotsense")
-    });
-    let mut bridge = Command::new(&binary)
-        .args(["bridge", "--listen", "127.0.0.1:0", "--hcsr04"])
-        .arg(dir.join("board"))
-        .arg("--static")
-        .arg(dir.join("static"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap_or_else(|error| panic!("{binary}: {error} (cargo build --release -p cobotsense-bridge)"));
-    let mut line = String::new();
-    BufReader::new(bridge.stdout.take().expect("stdout"))
-        .read_line(&mut line)
-        .expect("url");
-    let address = line
-        .trim()
-        .trim_start_matches("cobotsense: open http://")
-        .trim_end_matches('/')
-        .to_owned();
+    let board = dir.join("board").to_string_lossy().into_owned();
+    let static_dir = dir.join("static").to_string_lossy().into_owned();
+    let (bridge, address) = start_server(&[
+        "bridge",
+        "--listen",
+        "127.0.0.1:0",
+        "--hcsr04",
+        &board,
+        "--static",
+        &static_dir,
+    ]);
     let runtime = tokio::runtime::Runtime::new().expect("runtime");
     for clients in [1, 10, 100] {
-        runtime.block_on(run(clients, &dir, &address, bridge.id()));
+        runtime.block_on(run(clients, &dir, &address, bridge.0.id()));
     }
-    for child in [&mut bridge, &mut socat] {
-        let _ = child.kill();
-        let _ = child.wait();
-    }
+    drop(bridge);
+    let _ = socat.kill();
+    let _ = socat.wait();
 }

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use cobotsense_core::protocol::{Message, Source};
 use common::{Bridge, start_bridge, start_server, temp_dir};
-use futures_util::StreamExt;
+use futures_util::{SinkExt, StreamExt};
 use tokio_tungstenite::tungstenite::Message as WsMessage;
 
 type Socket = tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>;
@@ -147,6 +147,30 @@ async fn a_hub_serves_two_cells_shows_one_offline_and_gets_it_back() {
         matched * 10 >= connected_at * 8,
         "{matched} of {connected_at} matched"
     );
+
+    // A page that watches one cell gets only that cell's samples.
+    let mut watcher = ws(&hub.address).await;
+    watcher
+        .send(WsMessage::Text(r#"{"type":"watch","cell":"b"}"#.into()))
+        .await
+        .unwrap();
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    while next(&mut watcher, Duration::from_millis(1)).await.is_some() {}
+    let mut watched = 0;
+    while watched < 30 {
+        let message = next(&mut watcher, Duration::from_secs(5))
+            .await
+            .expect("b's samples");
+        if identity(&message).is_some() {
+            assert_eq!(
+                message.cell(),
+                Some("b"),
+                "a watcher of b got another cell's sample"
+            );
+            watched += 1;
+        }
+    }
+    drop(watcher);
 
     // Stop b: the hub says it is offline; a goes on.
     stop(b);

@@ -162,6 +162,13 @@ pub struct Status {
     pub cell: Option<String>,
 }
 
+/// Page -> hub: send this connection only `cell`'s samples (and messages about no cell). A plain bridge,
+/// whose messages name no cell, accepts it and sends as before.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Watch {
+    pub cell: String,
+}
+
 /// `cobotsense hub` -> page: the cells it knows, sent when a page connects and whenever one comes or goes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cells {
@@ -196,6 +203,7 @@ pub enum Message {
     Status(Status),
     Control(Control),
     Cells(Cells),
+    Watch(Watch),
 }
 
 /// Why a text frame is not a message of this protocol.
@@ -223,7 +231,7 @@ impl Message {
             Message::Hcsr04(sample) => &mut sample.cell,
             Message::Tof(sample) => &mut sample.cell,
             Message::Status(status) => &mut status.cell,
-            Message::Hello(_) | Message::Control(_) | Message::Cells(_) => return self,
+            Message::Hello(_) | Message::Control(_) | Message::Cells(_) | Message::Watch(_) => return self,
         };
         *slot = Some(cell.to_owned());
         self
@@ -235,7 +243,7 @@ impl Message {
             Message::Hcsr04(sample) => sample.cell.as_deref(),
             Message::Tof(sample) => sample.cell.as_deref(),
             Message::Status(status) => status.cell.as_deref(),
-            Message::Hello(_) | Message::Control(_) | Message::Cells(_) => None,
+            Message::Hello(_) | Message::Control(_) | Message::Cells(_) | Message::Watch(_) => None,
         }
     }
 
@@ -304,6 +312,8 @@ mod tests {
         let message = Message::from_json(status).unwrap();
         assert_eq!(message.cell(), Some("b"));
         assert!(message.to_json().ends_with(r#""dropped":0,"cell":"b"}"#));
+        let watch = Message::Watch(Watch { cell: "a".into() });
+        assert_eq!(watch.to_json(), r#"{"type":"watch","cell":"a"}"#);
     }
 
     #[test]

@@ -2,12 +2,14 @@
 // (docs/serial-protocol.md):  HC,<seq>,<t1_us>,<t2_us>
 // Wiring: sensor 1 TRIG -> D2, ECHO -> D3; sensor 2 TRIG -> D4, ECHO -> D5; both VCC 5 V, GND.
 // Monostatic (default): each sensor pings in turn and times its own echo.
-// Bistatic (#define BISTATIC 1): sensor 2's TRIG is tied low (not driven); sensor 1 pings once and both
+// Bistatic (#define BISTATIC 1, or `make BISTATIC=1`): sensor 2's TRIG is tied low (not driven); sensor 1 pings once and both
 // echo pins are timed from the same burst, so t2 is the path sensor 1 -> object -> sensor 2.
 
 #ifndef BISTATIC
 #define BISTATIC 0
 #endif
+
+#include "hc_line.h"
 
 const uint8_t TRIG1 = 2, ECHO1 = 3, TRIG2 = 4, ECHO2 = 5;
 // 4 m round trip at 343 m/s is ~23.3 ms; wait no longer for an echo.
@@ -51,12 +53,10 @@ void loop() {
   delay(CYCLE_MS / 2);
   trigger(second_trigger);
   t2 = echo_us(ECHO2);
-  Serial.print(F("HC,"));
-  Serial.print(seq++);
-  Serial.print(',');
-  Serial.print(t1);
-  Serial.print(',');
-  Serial.println(t2);
+  char line[40];
+  if (format_hc_line(line, sizeof line, seq++, t1, t2) > 0) {
+    Serial.println(line);
+  }
   while (millis() - started < CYCLE_MS) {
   }
 }

@@ -5,7 +5,10 @@
 // times in µs with two decimals, raw (the bridge subtracts the configured dead times), 0 = no edge seen.
 // Arduino Uno (16 MHz). Emitters (via drivers) on D2, D3, D4; receivers' digital outputs on D8, D9, D10
 // (PORTB 0..2, pin-change interrupt PCINT0..2). Timer1 runs free at 16 MHz: 1 tick = 62.5 ns.
-// This sketch has not been compiled in CI yet (the interop issue adds arduino-mk to the test suite).
+// The test suite compiles it for an Uno with Debian's arduino-mk (scripts/firmware.sh) and checks the
+// line formatting (tof_line.h) on the host.
+
+#include "tof_line.h"
 
 const uint8_t EMITTER_PINS[3] = {2, 3, 4};
 const uint8_t RECEIVER_MASK = 0b00000111;       // PB0..PB2 = D8..D10
@@ -51,7 +54,7 @@ void setup() {
 }
 
 uint32_t seq = 0;
-float times_us[9];
+uint16_t ticks[9];
 
 void loop() {
   unsigned long frame_start = micros();
@@ -64,16 +67,13 @@ void loop() {
     while ((uint16_t)(TCNT1 - start_tick) < LISTEN_TICKS && seen != RECEIVER_MASK) {
     }
     for (uint8_t j = 0; j < 3; j++) {
-      times_us[i * 3 + j] = (seen & (1 << j)) ? edge_tick[j] / 16.0 : 0.0;
+      ticks[i * 3 + j] = (seen & (1 << j)) ? edge_tick[j] : 0;
     }
   }
-  Serial.print(F("TOF,"));
-  Serial.print(seq++);
-  for (uint8_t k = 0; k < 9; k++) {
-    Serial.print(',');
-    Serial.print(times_us[k], 2);
+  char line[96];
+  if (format_tof_line(line, sizeof line, seq++, ticks) > 0) {
+    Serial.println(line);
   }
-  Serial.println();
   while (micros() - frame_start < FRAME_US) {
   }
 }

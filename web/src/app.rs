@@ -42,7 +42,7 @@ pub fn App() -> impl IntoView {
             <h1>"cobotsense"</h1>
             <ConnectionBadge connection=live.connection />
             <Show when=move || live.cells.with(|c| !c.cells.is_empty())>
-                <CellPicker live=live />
+                <CellPicker live=live link=link />
             </Show>
             <Show when=simulated>
                 <ScenarioPicker link=link />
@@ -157,7 +157,7 @@ fn BridgeAddress(link: StoredValue<BridgeLink, LocalStorage>) -> impl IntoView {
 
 /// A hub's cells: which one the panels show, each with its state (only shown for a hub).
 #[component]
-fn CellPicker(live: Live) -> impl IntoView {
+fn CellPicker(live: Live, link: StoredValue<BridgeLink, LocalStorage>) -> impl IntoView {
     let label = |cell: &cobotsense_core::protocol::Cell| {
         let source = cell.source.map_or("", |s| s.name());
         match cell.online {
@@ -168,7 +168,7 @@ fn CellPicker(live: Live) -> impl IntoView {
     view! {
         <label class="cell-picker">
             "cell "
-            <select on:change=move |e| live.pick_cell(&event_target_value(&e))>
+            <select on:change=move |e| link.with_value(|link| link.watch_cell(&event_target_value(&e)))>
                 {move || live.cells.with(|choice| {
                     let shown = choice.shown().map(str::to_owned);
                     choice.cells.iter().map(|cell| {

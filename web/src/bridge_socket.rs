@@ -4,7 +4,7 @@
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
-use cobotsense_core::protocol::{Control, Message};
+use cobotsense_core::protocol::{Control, Message, Watch};
 use cobotsense_core::sim::Scenario;
 use leptos::prelude::*;
 use wasm_bindgen::JsCast;
@@ -55,21 +55,26 @@ impl Live {
         self.status.set(None);
     }
 
-    fn on_text(&self, text: &str) {
+    /// Routes one frame; the text to send back, if any (a hub's page watches the cell it shows).
+    fn on_text(&self, text: &str) -> Option<String> {
         let decoded = Message::from_json(text);
         self.connection
             .update(|connection| *connection = connection.after(&decoded));
         if let Ok(message) = &decoded
             && !self.cells.with_untracked(|cells| cells.accepts(message))
         {
-            return;
+            return None;
         }
         match decoded {
             Ok(Message::Cells(list)) => {
                 let before = self.cells.with_untracked(|c| c.shown().map(str::to_owned));
                 self.cells.update(|cells| cells.update(list.cells));
-                if self.cells.with_untracked(|c| c.shown().map(str::to_owned)) != before && before.is_some() {
+                let now = self.cells.with_untracked(|c| c.shown().map(str::to_owned));
+                if now != before && before.is_some() {
                     self.clear_views();
+                }
+                if now != before {
+                    return now.map(|cell| Message::Watch(Watch { cell }).to_json());
                 }
             }
             Ok(Message::Hcsr04(sample)) => {
@@ -85,8 +90,9 @@ impl Live {
                 self.tof.update(|view| view.push(*sample));
             }
             Ok(Message::Status(status)) => self.status.set(Some(status)),
-            Ok(Message::Hello(_) | Message::Control(_)) | Err(_) => {}
+            Ok(Message::Hello(_) | Message::Control(_) | Message::Watch(_)) | Err(_) => {}
         }
+        None
     }
 }
 
@@ -142,6 +148,18 @@ impl BridgeLink {
         self.open(1);
     }
 
+    /// Shows another of a hub's cells, and asks the hub for only its samples.
+    pub fn watch_cell(&self, cell: &str) {
+        self.live.pick_cell(cell);
+        let text = Message::Watch(Watch {
+            cell: cell.to_owned(),
+        })
+        .to_json();
+        if let Some(live) = self.slot.borrow().as_ref() {
+            let _ = live.socket.send_with_str(&text);
+        }
+    }
+
     /// Asks the bridge's simulator to switch scenario; false when not connected.
     pub fn send_scenario(&self, scenario: Scenario) -> bool {
         let text = Message::Control(Control { scenario }).to_json();
@@ -165,9 +183,12 @@ impl BridgeLink {
                 return self.retry(attempt, reason);
             }
         };
+        let replies = socket.clone();
         let on_message = Closure::<dyn FnMut(MessageEvent)>::new(move |event: MessageEvent| {
-            if let Some(text) = event.data().as_string() {
-                live.on_text(&text);
+            if let Some(text) = event.data().as_string()
+                && let Some(reply) = live.on_text(&text)
+            {
+                let _ = replies.send_with_str(&reply);
             }
         });
         let link = self.clone();

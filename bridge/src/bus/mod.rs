@@ -58,7 +58,7 @@ pub fn key_for(cell: &CellName, message: &Message) -> Option<String> {
         Message::Hcsr04(_) => "hcsr04",
         Message::Tof(_) => "tof",
         Message::Status(_) => "status",
-        Message::Hello(_) | Message::Control(_) | Message::Cells(_) => return None,
+        Message::Hello(_) | Message::Control(_) | Message::Cells(_) | Message::Watch(_) => return None,
     };
     Some(format!("{ROOT}/{cell}/{stream}"))
 }

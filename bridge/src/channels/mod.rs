@@ -115,7 +115,7 @@ pub fn channel_messages(message: &Message, json: &str) -> Vec<ChannelMessage> {
             out
         }
         Message::Status(status) => vec![own(Topic::Status, status.t_ns)],
-        Message::Hello(_) | Message::Control(_) | Message::Cells(_) => Vec::new(),
+        Message::Hello(_) | Message::Control(_) | Message::Cells(_) | Message::Watch(_) => Vec::new(),
     }
 }
 

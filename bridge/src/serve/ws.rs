@@ -92,12 +92,19 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
         }
     }
     let mut dropped = 0u64;
+    // A hub page's `watch`: only that cell's messages (and those about no cell) are sent.
+    let mut watching: Option<String> = None;
     let mut ping = tokio::time::interval(PING_EVERY);
     ping.tick().await;
     loop {
         tokio::select! {
             sample = samples.recv() => match sample {
                 Ok(published) => {
+                    if let (Some(watched), Some(cell)) = (&watching, published.message.cell())
+                        && watched != cell
+                    {
+                        continue;
+                    }
                     if socket.send(WsMessage::Text(published.json.as_ref().into())).await.is_err() {
                         break;
                     }
@@ -117,6 +124,10 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
             },
             frame = socket.recv() => match frame {
                 Some(Ok(WsMessage::Text(text))) => {
+                    if let Ok(Message::Watch(watch)) = Message::from_json(&text) {
+                        watching = Some(watch.cell);
+                        continue;
+                    }
                     if let Some(reply) = control(&state, &text).await && !send(&mut socket, &reply).await {
                         break;
                     }
