@@ -290,3 +290,54 @@ async fn a_foxglove_client_subscribes_and_gets_schema_valid_frames_and_the_recor
         .id;
     assert!(counts.get(&transform_id).copied().unwrap_or(0) > 5, "{counts:?}");
 }
+
+#[tokio::test]
+async fn a_slow_foxglove_client_loses_old_messages_and_is_told() {
+    let dir = temp_dir("foxglove-slow");
+    let bridge = start_bridge(&dir, ["--simulate"]);
+    // A tiny receive buffer, and it reads nothing for a while after subscribing.
+    let socket = tokio::net::TcpSocket::new_v4().unwrap();
+    socket.set_recv_buffer_size(2048).unwrap();
+    let stream = socket.connect(bridge.address.parse().unwrap()).await.unwrap();
+    let mut request = format!("ws://{}/", bridge.address).into_client_request().unwrap();
+    request
+        .headers_mut()
+        .insert("Sec-WebSocket-Protocol", SUBPROTOCOL.parse().unwrap());
+    let stream = tokio_tungstenite::MaybeTlsStream::Plain(stream);
+    let (mut slow, _) = tokio_tungstenite::client_async(request, stream).await.unwrap();
+    let channels = advertised(&loop {
+        let message = next_json(&mut slow).await;
+        if message["op"] == "advertise" {
+            break message;
+        }
+    });
+    let subscriptions: Vec<Value> = channels
+        .values()
+        .enumerate()
+        .map(|(n, (channel_id, _, _))| json!({ "id": n, "channelId": channel_id }))
+        .collect();
+    send(
+        &mut slow,
+        json!({ "op": "subscribe", "subscriptions": subscriptions }),
+    )
+    .await;
+    tokio::time::sleep(Duration::from_secs(8)).await;
+    let deadline = Instant::now() + Duration::from_secs(20);
+    loop {
+        assert!(
+            Instant::now() < deadline,
+            "the slow client was never told about dropped messages"
+        );
+        if let Frame::Json(message) = next_frame(&mut slow).await
+            && message["op"] == "status"
+            && message["level"] == 1
+        {
+            let said = message["message"].as_str().unwrap();
+            assert!(
+                said.contains("reads too slowly") && said.contains("dropped"),
+                "{said}"
+            );
+            break;
+        }
+    }
+}
