@@ -51,6 +51,7 @@ step wasm-core-tests "${WASM_TEST[@]}" core --test browser
 step wasm-vision-tests "${WASM_TEST[@]}" core --test vision_browser
 step wasm-models-tests "${WASM_TEST[@]}" core --test models_browser
 step wasm-web-tests "${WASM_TEST[@]}" web --test web
+step wasm-offscreen-tests "${WASM_TEST[@]}" web --test offscreen
 step build-web scripts/build-web.sh
 mkdir -p tests/artifacts
 step e2e-tests env COBOTSENSE_BIN="$CARGO_TARGET_DIR/debug/cobotsense" COBOTSENSE_DIST="$ROOT/dist" \

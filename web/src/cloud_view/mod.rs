@@ -13,7 +13,7 @@ mod file_drop;
 #[cfg(target_arch = "wasm32")]
 mod panel;
 #[cfg(target_arch = "wasm32")]
-mod renderer;
+pub mod renderer;
 
 #[cfg(target_arch = "wasm32")]
 pub use panel::{CloudPanel, CloudStats};

@@ -90,6 +90,27 @@ pub struct Renderer {
     pub backend: &'static str,
 }
 
+/// Waits of ~1 ms for a readback before giving up (5 s).
+const MAP_WAIT_TICKS: usize = 5000;
+
+/// Resolves after the browser's next timer tick (the thread stays free meanwhile).
+async fn next_tick() {
+    let promise = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(window) = web_sys::window() {
+            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 1);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+}
+
+/// The view's background (the e2e and offscreen tests look for it).
+pub const BACKGROUND: wgpu::Color = wgpu::Color {
+    r: 0.06,
+    g: 0.07,
+    b: 0.09,
+    a: 1.0,
+};
+
 fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureView {
     device
         .create_texture(&wgpu::TextureDescriptor {
@@ -110,12 +131,24 @@ fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureVi
 }
 
 impl Renderer {
+    /// A renderer on `canvas` with WebGPU where the browser has it, else WebGL2.
     pub async fn new(canvas: HtmlCanvasElement) -> Result<Self, String> {
-        let (width, height) = (canvas.width().max(1), canvas.height().max(1));
         let instance = wgpu::util::new_instance_with_webgpu_detection(
             wgpu::InstanceDescriptor::new_without_display_handle(),
         )
         .await;
+        Self::with_instance(instance, canvas).await
+    }
+
+    /// A renderer on `canvas` with only `backends` (`BROWSER_WEBGPU` or `GL`): the tests of each.
+    pub async fn with_backends(canvas: HtmlCanvasElement, backends: wgpu::Backends) -> Result<Self, String> {
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = backends;
+        Self::with_instance(wgpu::Instance::new(descriptor), canvas).await
+    }
+
+    async fn with_instance(instance: wgpu::Instance, canvas: HtmlCanvasElement) -> Result<Self, String> {
+        let (width, height) = (canvas.width().max(1), canvas.height().max(1));
         let surface = instance
             .create_surface(wgpu::SurfaceTarget::Canvas(canvas))
             .map_err(|e| format!("no drawing surface: {e}"))?;
@@ -283,13 +316,8 @@ impl Renderer {
         self.depth_view = depth_view(&self.device, width, height);
     }
 
-    /// Draws the cloud as seen through `view_proj`.
-    pub fn render(
-        &mut self,
-        view_proj: &[f32; 16],
-        point_size_px: f32,
-        color_by: ColorBy,
-    ) -> Result<(), String> {
+    /// The frame's uniforms: the view, the target size, point size, colouring, depth range.
+    fn write_uniforms(&self, view_proj: &[f32; 16], point_size_px: f32, color_by: ColorBy) {
         let mut uniforms = Vec::with_capacity(96);
         let values = view_proj.iter().copied().chain([
             self.config.width as f32,
@@ -305,6 +333,54 @@ impl Renderer {
             uniforms.extend_from_slice(&v.to_le_bytes());
         }
         self.queue.write_buffer(&self.uniforms, 0, &uniforms);
+    }
+
+    /// The points and lines drawn into `target` (the canvas' frame, or an offscreen texture).
+    fn encode(&self, encoder: &mut wgpu::CommandEncoder, target: &wgpu::TextureView) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("cloud"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(BACKGROUND),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        if self.points.count > 0 {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_vertex_buffer(0, self.points.slice());
+            pass.draw(0..6, 0..self.points.count);
+        }
+        if self.lines.count > 0 {
+            pass.set_pipeline(&self.line_pipeline);
+            pass.set_vertex_buffer(0, self.lines.slice());
+            pass.draw(0..self.lines.count, 0..1);
+        }
+    }
+
+    /// Draws the cloud as seen through `view_proj` on the canvas.
+    pub fn render(
+        &mut self,
+        view_proj: &[f32; 16],
+        point_size_px: f32,
+        color_by: ColorBy,
+    ) -> Result<(), String> {
+        self.write_uniforms(view_proj, point_size_px, color_by);
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(frame) | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => {
                 frame
@@ -318,49 +394,112 @@ impl Renderer {
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("cloud"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: 0.06,
-                            g: 0.07,
-                            b: 0.09,
-                            a: 1.0,
-                        }),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            if self.points.count > 0 {
-                pass.set_pipeline(&self.pipeline);
-                pass.set_vertex_buffer(0, self.points.slice());
-                pass.draw(0..6, 0..self.points.count);
-            }
-            if self.lines.count > 0 {
-                pass.set_pipeline(&self.line_pipeline);
-                pass.set_vertex_buffer(0, self.lines.slice());
-                pass.draw(0..self.lines.count, 0..1);
-            }
-        }
+        self.encode(&mut encoder, &view);
         self.queue.submit([encoder.finish()]);
         self.queue.present(frame);
         Ok(())
+    }
+
+    /// Draws the same picture into an offscreen texture of the canvas' size and reads it back: RGBA
+    /// rows, top to bottom (tests check the pipeline's output pixel by pixel).
+    pub async fn render_to_rgba(
+        &mut self,
+        view_proj: &[f32; 16],
+        point_size_px: f32,
+        color_by: ColorBy,
+    ) -> Result<Vec<u8>, String> {
+        self.write_uniforms(view_proj, point_size_px, color_by);
+        let (width, height) = (self.config.width, self.config.height);
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("offscreen cloud"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.config.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        // Rows of the copy are padded to 256 bytes.
+        let row_bytes = width * 4;
+        let padded_row =
+            row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("offscreen readback"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+        self.encode(
+            &mut encoder,
+            &texture.create_view(&wgpu::TextureViewDescriptor::default()),
+        );
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            size,
+        );
+        self.queue.submit([encoder.finish()]);
+        let slice = readback.slice(..);
+        let mapped: std::rc::Rc<std::cell::RefCell<Option<Result<(), String>>>> = std::rc::Rc::default();
+        let done = mapped.clone();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            *done.borrow_mut() = Some(result.map_err(|error| error.to_string()));
+        });
+        // WebGPU maps from the browser's event loop; WebGL2 when the device is polled. Either way the
+        // page's thread must not block: poll, then yield to the event loop, until the mapping is done.
+        for _ in 0..MAP_WAIT_TICKS {
+            let _ = self.device.poll(wgpu::PollType::Poll);
+            if mapped.borrow().is_some() {
+                break;
+            }
+            next_tick().await;
+        }
+        match mapped.borrow_mut().take() {
+            Some(Ok(())) => {}
+            Some(Err(error)) => return Err(format!("cannot read the offscreen image back: {error}")),
+            None => return Err("the offscreen image was not read back within 5 s".into()),
+        }
+        let bgra = matches!(
+            self.config.format,
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        );
+        let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|error| format!("the readback buffer is not mapped: {error:?}"))?;
+            for row in data.chunks(padded_row as usize) {
+                for px in row[..row_bytes as usize].chunks_exact(4) {
+                    rgba.extend_from_slice(&if bgra {
+                        [px[2], px[1], px[0], px[3]]
+                    } else {
+                        [px[0], px[1], px[2], px[3]]
+                    });
+                }
+            }
+        }
+        readback.unmap();
+        Ok(rgba)
     }
 }
