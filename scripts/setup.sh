@@ -11,7 +11,7 @@ WASM_BINDGEN_VERSION=0.2.130
 WASM_PACK_VERSION=0.15.1
 APT_PACKAGES=(pkg-config libudev-dev ffmpeg)
 # Tests: the browser, virtual serial ports, and the Arduino toolchain the firmware is compiled with.
-[ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat arduino-mk arduino-core-avr gcc-avr avr-libc)
+[ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat g++ arduino-mk arduino-core-avr gcc-avr avr-libc)
 
 SCRIPT_PREFIX=setup
 # shellcheck source=scripts/lib.sh
