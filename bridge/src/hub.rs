@@ -94,18 +94,15 @@ impl Hub {
     }
 
     /// Sends to every page (no page connected is fine) and to the recording.
-    pub fn publish(&self, message: &Message) {
+    pub fn publish(&self, message: Message) {
         let json: Arc<str> = Arc::from(message.to_json());
-        self.record(|recorder| recorder.message(message, &json));
-        if let Some(key) = standing_key(message)
+        self.record(|recorder| recorder.message(&message, &json));
+        if let Some(key) = standing_key(&message)
             && let Ok(mut standing) = self.standing.lock()
         {
             standing.insert(key, json.clone());
         }
-        let _ = self.sender.send(Arc::new(Published {
-            message: message.clone(),
-            json,
-        }));
+        let _ = self.sender.send(Arc::new(Published { message, json }));
     }
 
     /// The standing facts (each port's last status, the cell list), for a page that just connected.

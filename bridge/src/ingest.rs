@@ -75,6 +75,6 @@ impl Ingest {
             Some(self.name.clone()),
             0,
         );
-        self.hub.publish(&status);
+        self.hub.publish(status);
     }
 }

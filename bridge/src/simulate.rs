@@ -39,7 +39,7 @@ pub async fn run(
                 (Message::Tof(sample), Truth::Tof(t)) => sample.truth = Some(t),
                 _ => {}
             }
-            hub.publish(&message);
+            hub.publish(message);
         });
     }
 }

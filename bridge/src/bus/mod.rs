@@ -99,15 +99,8 @@ impl ZenohArgs {
     /// scouting is off (a test or a plant with a fixed topology never picks up strangers); with none, a
     /// peer finds others on the LAN by Zenoh's multicast scouting.
     pub fn config(&self, mode: &str) -> Result<zenoh::Config> {
-        let endpoints = |list: &[String]| serde_json::to_string(list).unwrap_or_else(|_| "[]".into());
         let fixed = !self.connect.is_empty() || !self.listen.is_empty();
-        let text = format!(
-            r#"{{ mode: "{mode}", connect: {{ endpoints: {} }}, listen: {{ endpoints: {} }}, scouting: {{ multicast: {{ enabled: {} }} }} }}"#,
-            endpoints(&self.connect),
-            endpoints(&self.listen),
-            !fixed
-        );
-        zenoh::Config::from_json5(&text).map_err(|error| anyhow!("Zenoh configuration: {error}"))
+        session_config(mode, &self.connect, &self.listen, !fixed)
     }
 
     pub async fn open(&self) -> Result<zenoh::Session> {
@@ -117,6 +110,22 @@ impl ZenohArgs {
         };
         open_with(self.config(mode)?, &self.connect).await
     }
+}
+
+/// A Zenoh configuration: `mode` (peer, client, router), exactly these endpoints, multicast scouting on
+/// or off.
+pub fn session_config(
+    mode: &str,
+    connect: &[String],
+    listen: &[String],
+    multicast: bool,
+) -> Result<zenoh::Config> {
+    let text = format!(
+        r#"{{ mode: "{mode}", connect: {{ endpoints: {} }}, listen: {{ endpoints: {} }}, scouting: {{ multicast: {{ enabled: {multicast} }} }} }}"#,
+        serde_json::to_string(connect)?,
+        serde_json::to_string(listen)?,
+    );
+    zenoh::Config::from_json5(&text).map_err(|error| anyhow!("Zenoh configuration: {error}"))
 }
 
 /// Opens a Zenoh session; the error names the endpoints it could not use.

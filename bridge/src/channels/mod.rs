@@ -16,6 +16,8 @@ mod schemas;
 
 pub use schemas::SERIAL_LINE;
 
+use std::borrow::Cow;
+
 use cobotsense_core::protocol::{Hcsr04Sample, Message, TofSample};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
 use serde_json::json;
@@ -86,22 +88,22 @@ impl Topic {
     }
 }
 
-/// One message on one channel.
+/// One message on one channel; a sample's own channel borrows its `/ws` JSON.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ChannelMessage {
+pub struct ChannelMessage<'a> {
     pub topic: Topic,
     /// The sample's host time, ns since the Unix epoch.
     pub t_ns: u64,
-    pub payload: String,
+    pub payload: Cow<'a, str>,
 }
 
 /// What a `/ws` message (and its JSON) becomes on the channels: its own channel, plus the derived
 /// position or transform when the sample has one. Hello and control messages are on none.
-pub fn channel_messages(message: &Message, json: &str) -> Vec<ChannelMessage> {
+pub fn channel_messages<'a>(message: &Message, json: &'a str) -> Vec<ChannelMessage<'a>> {
     let own = |topic, t_ns| ChannelMessage {
         topic,
         t_ns,
-        payload: json.to_owned(),
+        payload: Cow::Borrowed(json),
     };
     match message {
         Message::Hcsr04(sample) => {
@@ -124,7 +126,7 @@ fn timestamp(t_ns: u64) -> serde_json::Value {
     json!({ "sec": t_ns / 1_000_000_000, "nsec": t_ns % 1_000_000_000 })
 }
 
-fn sonar_position(sample: &Hcsr04Sample) -> Option<ChannelMessage> {
+fn sonar_position(sample: &Hcsr04Sample) -> Option<ChannelMessage<'static>> {
     let (x, y) = (sample.x_m?, sample.y_m?);
     let payload = json!({
         "timestamp": timestamp(sample.t_ns),
@@ -141,7 +143,7 @@ fn sonar_position(sample: &Hcsr04Sample) -> Option<ChannelMessage> {
     Some(ChannelMessage {
         topic: Topic::SonarPosition,
         t_ns: sample.t_ns,
-        payload: payload.to_string(),
+        payload: Cow::Owned(payload.to_string()),
     })
 }
 
@@ -155,7 +157,7 @@ pub fn transform_parts(emitter_from_receiver: &[f64; 16]) -> ([f64; 3], [f64; 4]
     ([m[3] / 1e3, m[7] / 1e3, m[11] / 1e3], [q.i, q.j, q.k, q.w])
 }
 
-fn tof_transform(sample: &TofSample) -> Option<ChannelMessage> {
+fn tof_transform(sample: &TofSample) -> Option<ChannelMessage<'static>> {
     let pose = sample.emitter_from_receiver.as_ref().filter(|_| sample.valid)?;
     let ([tx, ty, tz], [qx, qy, qz, qw]) = transform_parts(pose);
     let payload = json!({
@@ -168,7 +170,7 @@ fn tof_transform(sample: &TofSample) -> Option<ChannelMessage> {
     Some(ChannelMessage {
         topic: Topic::TofTransform,
         t_ns: sample.t_ns,
-        payload: payload.to_string(),
+        payload: Cow::Owned(payload.to_string()),
     })
 }
 

@@ -3,7 +3,6 @@
 //! samples and gets a `status` warning saying how many.
 
 use std::sync::Arc;
-use std::time::Duration;
 
 use axum::extract::ws::{Message as WsMessage, WebSocket};
 use tokio::sync::broadcast::error::RecvError;
@@ -11,9 +10,7 @@ use tokio::sync::broadcast::error::RecvError;
 use super::protocol::{self, StatusLevel};
 use super::subscriptions::Subscriptions;
 use crate::channels::channel_messages;
-use crate::serve::ServerState;
-
-const PING_EVERY: Duration = Duration::from_secs(15);
+use crate::serve::{PING_EVERY, ServerState};
 
 async fn text(socket: &mut WebSocket, text: String) -> bool {
     socket.send(WsMessage::Text(text.into())).await.is_ok()

@@ -12,11 +12,11 @@ use std::sync::Arc;
 
 use anyhow::{Context, Result, anyhow};
 use clap::Args;
-use cobotsense_core::protocol::{Hello, Level, Message, PROTOCOL_VERSION, Source, Status, Stream};
+use cobotsense_core::protocol::{Hello, Level, Message, PROTOCOL_VERSION, Source, Stream};
 use tokio::sync::Mutex;
 use zenoh::sample::SampleKind;
 
-use crate::bus::{self, CellName, ZenohArgs};
+use crate::bus::{self, ZenohArgs};
 use crate::cli::ServeArgs;
 use crate::hub::Hub;
 use crate::serve::{self, ServerState};
@@ -39,7 +39,7 @@ pub fn run(args: HubArgs) -> Result<()> {
         let session = args.zenoh.open().await?;
         let hub = Arc::new(Hub::new(Source::Hub, None));
         let table = Arc::new(Mutex::new(CellTable::default()));
-        hub.publish(&table.lock().await.message());
+        hub.publish(table.lock().await.message());
         let samples = session
             .declare_subscriber(format!("{}/**", bus::ROOT))
             .await
@@ -72,7 +72,7 @@ pub fn run(args: HubArgs) -> Result<()> {
                 let mut table = alive_table.lock().await;
                 if table.set_online(&cell, online) {
                     tracing::info!(%cell, online, "cell liveliness");
-                    alive_hub.publish(&table.message());
+                    alive_hub.publish(table.message());
                     let (level, said) = if online {
                         (Level::Info, format!("cell {cell} is online"))
                     } else {
@@ -81,7 +81,11 @@ pub fn run(args: HubArgs) -> Result<()> {
                             format!("cell {cell} went offline (its bridge stopped or the link is down)"),
                         )
                     };
-                    alive_hub.publish(&hub_status(&alive_hub, level, said, &cell));
+                    alive_hub.publish(
+                        alive_hub
+                            .status(level, said, None, None, 0)
+                            .with_cell(cell.as_str()),
+                    );
                 }
             }
         });
@@ -111,17 +115,6 @@ pub fn run(args: HubArgs) -> Result<()> {
     })
 }
 
-/// A status from the hub itself about `cell`.
-fn hub_status(hub: &Hub, level: Level, message: String, cell: &CellName) -> Message {
-    let Message::Status(status) = hub.status(level, message, None, None, 0) else {
-        return hub.status(level, String::new(), None, None, 0);
-    };
-    Message::Status(Status {
-        cell: Some(cell.to_string()),
-        ..status
-    })
-}
-
 /// One sample from Zenoh: parsed (a payload that is not ours is logged and dropped), named as from its
 /// cell, and sent to every page.
 async fn forward(hub: &Hub, table: &Mutex<CellTable>, key: &str, payload: &[u8]) {
@@ -145,8 +138,8 @@ async fn forward(hub: &Hub, table: &Mutex<CellTable>, key: &str, payload: &[u8])
     {
         let mut table = table.lock().await;
         if table.heard(&cell, &message) {
-            hub.publish(&table.message());
+            hub.publish(table.message());
         }
     }
-    hub.publish(&message);
+    hub.publish(message);
 }

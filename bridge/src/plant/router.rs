@@ -1,7 +1,7 @@
 //! `cobotsense router`: a Zenoh session in router mode — the same routing runtime `zenohd` runs, without
 //! its plugins — for cells and hubs on networks where they cannot be each other's peers.
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Context, Result};
 use clap::Args;
 
 #[derive(Debug, Args)]
@@ -21,12 +21,7 @@ pub struct RouterArgs {
 pub fn run(args: RouterArgs) -> Result<()> {
     let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
     runtime.block_on(async move {
-        let text = format!(
-            r#"{{ mode: "router", listen: {{ endpoints: {} }}, connect: {{ endpoints: {} }}, scouting: {{ multicast: {{ enabled: false }} }} }}"#,
-            serde_json::to_string(&args.listen)?,
-            serde_json::to_string(&args.connect)?,
-        );
-        let config = zenoh::Config::from_json5(&text).map_err(|error| anyhow!("Zenoh configuration: {error}"))?;
+        let config = crate::bus::session_config("router", &args.connect, &args.listen, false)?;
         let session = crate::bus::open_with(config, &args.connect).await?;
         println!("cobotsense: Zenoh router on {}", args.listen.join(", "));
         tokio::signal::ctrl_c().await.context("waiting for Ctrl-C")?;

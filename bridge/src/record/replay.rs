@@ -78,8 +78,8 @@ pub async fn run(hub: Arc<Hub>, lines: Vec<RecordedLine>, pipeline: Pipeline, sp
             .or_insert_with(|| Ingest::new(recorded.topic.clone(), pipeline.clone(), hub.clone()));
         let mut bytes = recorded.line.into_bytes();
         bytes.push(b'\n');
-        ingest.feed(&bytes, recorded.t_ns, |message| hub.publish(&message));
+        ingest.feed(&bytes, recorded.t_ns, |message| hub.publish(message));
     }
     let done = hub.status(Level::Info, "replay finished".to_owned(), None, None, 0);
-    hub.publish(&done);
+    hub.publish(done);
 }

@@ -48,7 +48,7 @@ impl PortReader {
         let status = self
             .hub
             .status(level, message, Some(self.stream), Some(port.to_owned()), 0);
-        self.hub.publish(&status);
+        self.hub.publish(status);
     }
 
     fn run(mut self) {
@@ -115,7 +115,7 @@ impl PortReader {
                     }
                     let hub = self.hub.clone();
                     self.ingest
-                        .feed(&buffer[..n], now_ns(), |message| hub.publish(&message));
+                        .feed(&buffer[..n], now_ns(), |message| hub.publish(message));
                 }
                 Err(error) if error.kind() == std::io::ErrorKind::TimedOut => {
                     if !reported_silent && last_data.elapsed() >= self.settings.silent_after {

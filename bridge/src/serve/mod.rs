@@ -29,6 +29,9 @@ pub use origin::OriginPolicy;
 /// Kernel send buffer per connection (Linux doubles it): about a second of both boards' samples.
 const SEND_BUFFER_BYTES: usize = 32 * 1024;
 
+/// Keep-alive pings on every WebSocket (pages and Foxglove clients).
+pub const PING_EVERY: Duration = Duration::from_secs(15);
+
 /// How long open connections get to close after Ctrl-C or SIGTERM.
 const SHUTDOWN_GRACE: Duration = Duration::from_millis(500);
 

@@ -3,19 +3,16 @@
 //! upgrade offering `foxglove.websocket.v1` (on `/ws` or `/`) goes to [`crate::foxglove`] instead.
 
 use std::sync::Arc;
-use std::time::Duration;
 
 use axum::extract::State;
 use axum::extract::ws::rejection::WebSocketUpgradeRejection;
 use axum::extract::ws::{Message as WsMessage, WebSocket, WebSocketUpgrade};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::response::{IntoResponse, Response};
-use cobotsense_core::protocol::{Level, Message};
+use cobotsense_core::protocol::{DecodeError, Level, Message};
 use tokio::sync::broadcast::error::RecvError;
 
-use super::ServerState;
-
-const PING_EVERY: Duration = Duration::from_secs(15);
+use super::{PING_EVERY, ServerState};
 
 pub async fn upgrade(
     State(state): State<Arc<ServerState>>,
@@ -124,11 +121,14 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
             },
             frame = socket.recv() => match frame {
                 Some(Ok(WsMessage::Text(text))) => {
-                    if let Ok(Message::Watch(watch)) = Message::from_json(&text) {
-                        watching = Some(watch.cell);
-                        continue;
-                    }
-                    if let Some(reply) = control(&state, &text).await && !send(&mut socket, &reply).await {
+                    let parsed = match Message::from_json(&text) {
+                        Ok(Message::Watch(watch)) => {
+                            watching = Some(watch.cell);
+                            continue;
+                        }
+                        parsed => parsed,
+                    };
+                    if let Some(reply) = control(&state, parsed).await && !send(&mut socket, &reply).await {
                         break;
                     }
                 }
@@ -144,10 +144,10 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     }
 }
 
-/// Handles a page -> bridge text frame; the reply for the page, if any.
-async fn control(state: &ServerState, text: &str) -> Option<Message> {
+/// Handles a page -> bridge text frame (parsed); the reply for the page, if any.
+async fn control(state: &ServerState, parsed: Result<Message, DecodeError>) -> Option<Message> {
     let error = |message: String| Some(state.hub.status(Level::Error, message, None, None, 0));
-    match Message::from_json(text) {
+    match parsed {
         Ok(Message::Control(control)) => match &state.simulator_control {
             Some(sender) => {
                 if sender.send(control.scenario).await.is_err() {
