@@ -79,9 +79,16 @@ pub fn from_depth(
         check_color(frame.size(), intrinsics)?;
     }
     let scale = 1.0 / intrinsics.depth_scale;
+    let is_point = |raw: u16| {
+        let z = f64::from(raw) * scale;
+        z > 0.0 && z < intrinsics.depth_trunc_m
+    };
+    // `is_point` holds exactly for 1..=last_point (z grows with the raw value): one integer
+    // comparison per pixel instead of two float ones.
+    let last_point = last_raw_where(is_point);
     back_project(intrinsics, stride, cloud, color, |u, v, _| {
-        let z = f64::from(depth.values[v * depth.width + u]) * scale;
-        (z > 0.0 && z < intrinsics.depth_trunc_m).then_some(z)
+        let raw = depth.values[v * depth.width + u];
+        (f64::from(raw) * scale, raw.wrapping_sub(1) < last_point)
     });
     Ok(())
 }
@@ -98,9 +105,25 @@ pub fn pseudo_depth(
     check(frame.width(), frame.height(), &intrinsics, stride)?;
     // The depth is the gray level of the colour the point gets: the frame is read once per row.
     back_project(&intrinsics, stride, cloud, Some(frame), |_, _, [r, g, b]| {
-        Some(f64::from(gray_of(r, g, b)) / 255.0)
+        (f64::from(gray_of(r, g, b)) / 255.0, true)
     });
     Ok(intrinsics)
+}
+
+/// The number of raw depth values `1..=n` that are points, for a predicate that holds on a (possibly empty)
+/// run starting at 1 (z = raw / scale is positive and grows with raw; the truncation cuts the run).
+fn last_raw_where(is_point: impl Fn(u16) -> bool) -> u16 {
+    // Binary search for the first raw value past the run.
+    let (mut lo, mut hi) = (1u32, u32::from(u16::MAX) + 1);
+    while lo < hi {
+        let mid = (lo + hi) / 2;
+        if is_point(mid as u16) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo - 1) as u16
 }
 
 /// OpenCV's `COLOR_BGR2GRAY` / `RGB2GRAY` for 8 bits: (R·4899 + G·9617 + B·1868 + 2^13) >> 14.
@@ -108,33 +131,46 @@ pub fn gray_of(r: u8, g: u8, b: u8) -> u8 {
     ((u32::from(r) * 4899 + u32::from(g) * 9617 + u32::from(b) * 1868 + (1 << 13)) >> 14) as u8
 }
 
+/// The pinhole loop. `depth_at(u, v, rgb)` gives the pixel's z in metres and whether it is a point.
+///
+/// Every pixel is written at the next free slot of buffers sized for the whole image, and the slot is
+/// kept only when the pixel is a point (`count += valid`): no branch and no `push` per point, which is
+/// what holds a 640x480 frame near a millisecond. The buffers are resized only when a bigger image
+/// comes (they keep their length between calls, so nothing is zeroed again per frame).
 fn back_project(
     intrinsics: &Intrinsics,
     stride: usize,
     cloud: &mut PointCloud,
     color: Option<&dyn ColorFrameDyn>,
-    depth_at: impl Fn(usize, usize, [u8; 3]) -> Option<f64>,
+    depth_at: impl Fn(usize, usize, [u8; 3]) -> (f64, bool),
 ) {
-    cloud.clear();
     let (columns, rows) = rays(intrinsics, stride);
-    cloud.positions.reserve(columns.len() * rows.len());
-    cloud.colors.reserve(columns.len() * rows.len());
+    let slots = columns.len() * rows.len();
+    cloud.positions.resize(slots, [0.0; 3]);
+    cloud.colors.resize(slots, [0; 3]);
     // White where there is no colour image.
     let mut row_colors = vec![[255u8; 3]; intrinsics.width];
+    let mut count = 0;
     for &(v, ray_y) in &rows {
         if let Some(frame) = color {
             frame.rgb_row(v, &mut row_colors);
         }
+        let positions = &mut cloud.positions[count..count + columns.len()];
+        let colors = &mut cloud.colors[count..count + columns.len()];
+        let mut in_row = 0;
         for (i, &ray_x) in columns.iter().enumerate() {
             let u = i * stride;
-            if let Some(z) = depth_at(u, v, row_colors[u]) {
-                cloud
-                    .positions
-                    .push([(ray_x * z) as f32, (ray_y * z) as f32, z as f32]);
-                cloud.colors.push(row_colors[u]);
-            }
+            let rgb = row_colors[u];
+            let (z, valid) = depth_at(u, v, rgb);
+            // `in_row <= i < columns.len()`: the slot always exists.
+            positions[in_row] = [(ray_x * z) as f32, (ray_y * z) as f32, z as f32];
+            colors[in_row] = rgb;
+            in_row += usize::from(valid);
         }
+        count += in_row;
     }
+    cloud.positions.truncate(count);
+    cloud.colors.truncate(count);
 }
 
 fn check(width: usize, height: usize, intrinsics: &Intrinsics, stride: usize) -> Result<(), CloudError> {
@@ -168,6 +204,6 @@ impl<F: ColorFrame> ColorFrameDyn for F {
     }
 
     fn rgb_row(&self, v: usize, row: &mut [[u8; 3]]) {
-        self.map_row(v, 0, row, |r, g, b| [r, g, b]);
+        ColorFrame::rgb_row(self, v, 0, row);
     }
 }

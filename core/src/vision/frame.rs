@@ -55,6 +55,12 @@ pub trait ColorFrame {
         }
     }
 
+    /// Pixels `(x0 + i, y)` as `[r, g, b]` into `out[i]`; outside the frame `out` stays as it is. Packed
+    /// frames copy their bytes straight across (no planar round trip).
+    fn rgb_row(&self, y: usize, x0: usize, out: &mut [[u8; 3]]) {
+        self.map_row(y, x0, out, |r, g, b| [r, g, b]);
+    }
+
     /// The whole frame as packed pixels of `format` in `out` (resized; I420 in gives OpenCV's
     /// `COLOR_YUV2BGR_I420` / `RGB_I420` / `RGBA_I420` bytes).
     fn to_packed(&self, format: PixelFormat, out: &mut Vec<u8>)
@@ -177,6 +183,29 @@ impl ColorFrame for PackedFrame<'_> {
             PixelFormat::Bgr => deinterleave::<3, 2, 0>(row, r, g, b),
             PixelFormat::Rgba => deinterleave::<4, 0, 2>(row, r, g, b),
         }
+    }
+
+    fn rgb_row(&self, y: usize, x0: usize, out: &mut [[u8; 3]]) {
+        let (n, channels) = (out.len(), self.format.channels());
+        let start = (y * self.width + x0) * channels;
+        let in_frame = y < self.height && x0 + n <= self.width;
+        let Some(row) = self.pixels.get(start..start + n * channels).filter(|_| in_frame) else {
+            return;
+        };
+        match self.format {
+            PixelFormat::Rgb => out.as_flattened_mut().copy_from_slice(row),
+            PixelFormat::Bgr => repack::<3, 2, 0>(row, out),
+            PixelFormat::Rgba => repack::<4, 0, 2>(row, out),
+        }
+    }
+}
+
+/// Packed pixels of `C` channels (red at `R`, blue at `B`) to `[r, g, b]`.
+#[inline(always)]
+fn repack<const C: usize, const R: usize, const B: usize>(row: &[u8], out: &mut [[u8; 3]]) {
+    let (pixels, _) = row.as_chunks::<C>();
+    for (px, o) in pixels.iter().zip(out) {
+        *o = [px[R], px[1], px[B]];
     }
 }
 
@@ -362,6 +391,11 @@ mod tests {
                     frame.map_row(y, 0, &mut got, |r, g, b| [r, g, b]);
                     i420.map_row(y, 0, &mut want, |r, g, b| [r, g, b]);
                     prop_assert_eq!(&got, &want);
+                    // The packed fast path reads the same pixels as the planar one, any span.
+                    let x0 = rng.next_u64() as usize % width;
+                    let mut span = vec![[0u8; 3]; width - x0];
+                    frame.rgb_row(y, x0, &mut span);
+                    prop_assert_eq!(&span[..], &want[x0..]);
                 }
             }
         }
@@ -377,6 +411,9 @@ mod tests {
         // Outside the frame: left as it was.
         let mut out = [[9u8; 3]; 2];
         frame.map_row(1, 0, &mut out, |r, g, b| [r, g, b]);
+        assert_eq!(out, [[9; 3]; 2]);
+        frame.rgb_row(1, 0, &mut out);
+        frame.rgb_row(0, 1, &mut out);
         assert_eq!(out, [[9; 3]; 2]);
         let error = PackedFrame::new(2, 1, PixelFormat::Rgb, &rgba).unwrap_err();
         assert_eq!(
