@@ -1,0 +1,73 @@
+// Browser benchmark of the three models (issue 4): the app's inference worker (tract-onnx, wasm32 +
+// SIMD128) against onnxruntime-web (npm, wasm backend, one thread) on the same ONNX files, in one headless
+// Chromium run. Serves a throw-away folder with the real bridge: the built app's worker, wasm and models
+// from dist/, onnxruntime-web's files, tests/bench/page/, and one real photo plus onnxruntime's input and
+// logits for it from ../shared/testdata (so onnxruntime-web's answer is checked against onnxruntime's).
+// Prints medians, p95 and the ratio ours/onnxruntime-web; writes tests/artifacts/models_browser.json.
+//
+// Run through scripts/bench_models_browser.sh (it builds and installs what this needs).
+import { mkdtempSync, mkdirSync, rmSync, symlinkSync, writeFileSync, existsSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { dirname, join, resolve } from "node:path";
+import { fileURLToPath } from "node:url";
+import { CHROMIUM_ARGS, openPage, startBridge } from "../e2e/harness.mjs";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const dist = process.env.COBOTSENSE_DIST ?? resolve(here, "../../dist");
+const ortDist = join(here, "node_modules/onnxruntime-web/dist");
+const testdata = resolve(here, "../../../shared/testdata");
+const IMAGE = "skimage_astronaut";
+for (const needed of [join(dist, "worker.js"), ortDist, join(testdata, "images", `${IMAGE}.png`)]) {
+  if (!existsSync(needed)) throw new Error(`${needed} is missing: run scripts/bench_models_browser.sh`);
+}
+
+const site = mkdtempSync(join(tmpdir(), "cobotsense-bench-"));
+const links = {
+  "worker.js": join(dist, "worker.js"),
+  pkg: join(dist, "pkg"),
+  models: join(dist, "models"),
+  ort: ortDist,
+  "index.html": join(here, "page/index.html"),
+  "bench.mjs": join(here, "page/bench.mjs"),
+  "ort_worker.mjs": join(here, "page/ort_worker.mjs"),
+  "frame.png": join(testdata, "images", `${IMAGE}.png`),
+  "cls_in.npy": join(testdata, "refs/models", `${IMAGE}.cls_in.npy`),
+  "cls_logits.npy": join(testdata, "refs/models", `${IMAGE}.cls_logits.npy`),
+};
+for (const [name, target] of Object.entries(links)) symlinkSync(target, join(site, name));
+
+const bridge = await startBridge([], { staticDir: site });
+const { browser, page, errors } = await openPage(bridge.url, { args: [...CHROMIUM_ARGS, "--disable-gpu"] });
+try {
+  await page.waitForFunction(() => window.benchResult, null, { timeout: 600_000, polling: 500 });
+  const result = await page.evaluate(() => window.benchResult);
+  if (result.error) throw new Error(`benchmark page: ${result.error}\n${errors.join("\n")}`);
+  const stats = (ms) => {
+    const sorted = [...ms].sort((a, b) => a - b);
+    return { median: sorted[Math.floor(sorted.length / 2)], p95: sorted[Math.ceil(sorted.length * 0.95) - 1] };
+  };
+  console.log(`${result.user_agent}\n${result.frame.join("x")} frame, ${result.warmup} warm-ups, medians of ${result.runs} runs (p95)`);
+  console.log(`${"model".padEnd(46)} ${"ours (tract, worker)".padStart(22)} ${"onnxruntime-web".padStart(18)} ${"ours/ort-web".padStart(12)}`);
+  for (const model of result.models) {
+    model.ours.stats = stats(model.ours.ms);
+    model.ort_web.stats = stats(model.ort_web.ms);
+    const cell = ({ median, p95 }) => `${median.toFixed(1)} (${p95.toFixed(1)}) ms`;
+    const ratio = model.ours.stats.median / model.ort_web.stats.median;
+    model.ratio = ratio;
+    console.log(`${model.name.padEnd(46)} ${cell(model.ours.stats).padStart(22)} ${cell(model.ort_web.stats).padStart(18)} ${ratio.toFixed(2).padStart(12)}`);
+  }
+  for (const model of result.models) {
+    console.log(`${model.name}: compile ours ${model.ours.compile_ms.toFixed(0)} ms, onnxruntime-web session ${model.ort_web.create_ms.toFixed(0)} ms; checks ${JSON.stringify(model.checks)}`);
+  }
+  const classify = result.models.find((m) => m.role === "classify");
+  if (classify.checks.ort_web_vs_onnxruntime_max_abs_diff > 1e-3 || classify.checks.ort_web_top1_id !== classify.checks.ours_top1_id) {
+    throw new Error(`the two runtimes disagree on ${IMAGE}: ${JSON.stringify(classify.checks)}`);
+  }
+  const artifacts = resolve(here, "../artifacts");
+  mkdirSync(artifacts, { recursive: true });
+  writeFileSync(join(artifacts, "models_browser.json"), JSON.stringify(result, null, 1));
+} finally {
+  await browser.close();
+  await bridge.stop();
+  rmSync(site, { recursive: true, force: true });
+}

@@ -1,0 +1,114 @@
+// The benchmark itself, in the page: for each model, the app's worker (tract) then onnxruntime-web, each
+// WARMUP runs then RUNS timed runs, one at a time. Ours is timed inside the worker per role, so its figure
+// includes the frame's resize + normalisation and the detectors' decoding + NMS; onnxruntime-web's is
+// `session.run` alone on a tensor of the model's input shape (the conservative way round for ours).
+const WARMUP = 3;
+const RUNS = 30;
+const MODELS = [
+  { role: "classify", card: "models/efficientnet_lite0.json" },
+  { role: "person", card: "models/person_ssdlite_mbv2.json" },
+  { role: "objects", card: "models/ssd_mbv2_oidv4.json" },
+];
+
+const log = (line) => { document.getElementById("log").textContent += "\n" + line; };
+
+/** Messages of `worker`, awaited one at a time. */
+function inbox(worker, unpack = (data) => data) {
+  const waiting = [];
+  const queued = [];
+  worker.onmessage = ({ data }) => {
+    const message = unpack(data);
+    if (waiting.length) waiting.shift()(message); else queued.push(message);
+  };
+  worker.onerror = (event) => { throw new Error(`worker error: ${event.message}`); };
+  return () => (queued.length ? Promise.resolve(queued.shift()) : new Promise((r) => waiting.push(r)));
+}
+
+/** A little-endian float32 `.npy` file's values. */
+async function npy(url) {
+  const bytes = await (await fetch(url)).arrayBuffer();
+  const view = new DataView(bytes);
+  const major = view.getUint8(6);
+  const headerLength = major === 1 ? view.getUint16(8, true) : view.getUint32(8, true);
+  const start = (major === 1 ? 10 : 12) + headerLength;
+  const header = new TextDecoder().decode(bytes.slice(major === 1 ? 10 : 12, start));
+  if (!header.includes("'<f4'")) throw new Error(`${url}: not little-endian float32: ${header}`);
+  return new Float32Array(bytes.slice(start));
+}
+
+async function frameRgba(url) {
+  const bitmap = await createImageBitmap(await (await fetch(url)).blob());
+  const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
+  const context = canvas.getContext("2d");
+  context.drawImage(bitmap, 0, 0);
+  return context.getImageData(0, 0, bitmap.width, bitmap.height);
+}
+
+const argmax = (values) => values.reduce((best, v, i) => (v > values[best] ? i : best), 0);
+
+async function main() {
+  const frame = await frameRgba("frame.png");
+  const ours = new Worker("worker.js", { type: "module" });
+  const fromOurs = inbox(ours, (data) => JSON.parse(data.json));
+  const ortWorker = new Worker("ort_worker.mjs", { type: "module" });
+  const fromOrt = inbox(ortWorker);
+  const ready = await fromOurs();
+  if (ready.kind !== "ready") throw new Error(`our worker: ${JSON.stringify(ready)}`);
+  const results = [];
+  for (const model of MODELS) {
+    const card = await (await fetch(model.card)).json();
+    // Ours: load (download + compile), then frames.
+    ours.postMessage({ json: JSON.stringify({ kind: "load", role: model.role, card_url: model.card }) });
+    let state;
+    do state = (await fromOurs()).state; while (state.state === "downloading" || state.state === "compiling");
+    if (state.state !== "ready") throw new Error(`${model.card}: ${JSON.stringify(state)}`);
+    const oursMs = [];
+    let lastOutcome;
+    for (let i = 0; i < WARMUP + RUNS; i++) {
+      const pixels = frame.data.slice().buffer;
+      const json = JSON.stringify({
+        kind: "frame", id: i, width: frame.width, height: frame.height, roles: [model.role], threshold: 0.5,
+      });
+      ours.postMessage({ json, pixels }, [pixels]);
+      const result = await fromOurs();
+      const [, outcome, ms] = result.outcomes[0];
+      if (outcome.output === "failed") throw new Error(`${model.role}: ${outcome.message}`);
+      lastOutcome = outcome;
+      if (i >= WARMUP) oursMs.push(ms);
+    }
+    log(`${card.name}: ours done`);
+    // onnxruntime-web: the same file.
+    const { width, height, layout, name: inputName } = card.input;
+    const shape = layout === "NCHW" ? [1, 3, height, width] : [1, height, width, 3];
+    const input = model.role === "classify" ? await npy("cls_in.npy") : undefined;
+    const file = model.card.replace(/[^/]*$/, card.file);
+    ortWorker.postMessage({ url: file, inputName, shape, input, warmup: WARMUP, runs: RUNS });
+    const ort = await fromOrt();
+    if (ort.error) throw new Error(`onnxruntime-web, ${file}: ${ort.error}`);
+    log(`${card.name}: onnxruntime-web done`);
+    const checks = {};
+    if (model.role === "classify") {
+      // onnxruntime-web ran the model right: its logits for onnxruntime's own input tensor.
+      const reference = await npy("cls_logits.npy");
+      checks.ort_web_vs_onnxruntime_max_abs_diff = Math.max(...ort.firstOutput.map((v, i) => Math.abs(v - reference[i])));
+      checks.ort_web_top1_id = argmax(ort.firstOutput);
+      checks.ours_top1_id = lastOutcome.labels[0].id;
+    } else {
+      checks.ours_detections = lastOutcome.detections.length;
+    }
+    results.push({
+      role: model.role, name: card.name, file: card.file, shape,
+      ours: { ms: oursMs, compile_ms: state.compile_ms },
+      ort_web: { ms: ort.ms, create_ms: ort.createMs },
+      checks,
+    });
+  }
+  ours.terminate();
+  ortWorker.terminate();
+  return { user_agent: navigator.userAgent, frame: [frame.width, frame.height], warmup: WARMUP, runs: RUNS, models: results };
+}
+
+main().then(
+  (result) => { window.benchResult = result; log("done"); },
+  (error) => { window.benchResult = { error: String(error?.stack ?? error) }; log(String(error)); },
+);
