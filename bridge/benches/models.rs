@@ -3,12 +3,15 @@
 //! one thread) on the same tensors and prints the ratio. Inputs: the classifier gets the onnxruntime
 //! reference tensor of `skimage_astronaut` (`refs/models/*.cls_in.npy`); the detectors get that photo
 //! through our Pillow-exact preprocessing, written to `$CARGO_TARGET_DIR/bench-models/` for the other side.
-//! Prints medians and p95 over 30 runs (after 3 warm-up runs), then one JSON line.
+//! Prints medians and p95 over 30 runs (after 3 warm-up runs), then one JSON line. The detectors' figures
+//! include their decoding and NMS; the preprocessing (not in the figures) is timed on its own.
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use cobotsense_core::models::card::LabelSource;
+use cobotsense_core::models::network::Network;
 use cobotsense_core::models::tensor::ModelInput;
 use cobotsense_core::models::{Detector, ImageClassifier, Labels, ModelCard, Pick};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
@@ -49,6 +52,25 @@ fn timed(run: impl FnMut()) -> (f64, f64) {
     timing::median_p95_ms(RUNS, 3, run)
 }
 
+/// Where tract's time goes: each node timed over 10 runs, summed per operator kind (top 8 printed).
+fn profile(name: &str, network: &Network, tensor: &[f32], median_ms: f64) {
+    let clock = Instant::now();
+    let kinds = network
+        .profile(tensor, 10, || clock.elapsed().as_secs_f64() * 1e3)
+        .unwrap();
+    let total: f64 = kinds.iter().map(|k| k.ms_per_run).sum();
+    println!("{name}: nodes sum to {total:.1} ms per run (the whole run: {median_ms:.1} ms)");
+    for kind in kinds.iter().take(8) {
+        println!(
+            "  {:28} {:3} nodes {:6.2} ms {:5.1} %",
+            kind.kind,
+            kind.nodes,
+            kind.ms_per_run,
+            100.0 * kind.ms_per_run / total
+        );
+    }
+}
+
 fn main() {
     let out = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -72,6 +94,7 @@ fn main() {
     let (median, p95) = timed(|| {
         black_box(classifier.scores(black_box(&tensor)).unwrap());
     });
+    profile(&card.name, classifier.network(), &tensor, median);
     let input = out.join("efficientnet_lite0.f32");
     std::fs::write(
         &input,
@@ -85,6 +108,13 @@ fn main() {
         let detector = Detector::new(&card, &onnx, labels).unwrap();
         let mut input = ModelInput::default();
         let tensor = input.prepare(&frame, &card.input).to_vec();
+        let (prepare_ms, _) = timed(|| {
+            black_box(input.prepare(black_box(&frame), &card.input));
+        });
+        println!(
+            "{}: the photo's resize + normalisation to the input tensor {prepare_ms:.2} ms",
+            card.name
+        );
         let (median, p95) = timed(|| {
             black_box(
                 detector
@@ -92,6 +122,7 @@ fn main() {
                     .unwrap(),
             );
         });
+        profile(&card.name, detector.network(), &tensor, median);
         let input = out.join(format!("{stem}.f32"));
         std::fs::write(
             &input,

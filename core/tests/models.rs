@@ -132,6 +132,28 @@ fn classifier_logits_match_onnxruntime_on_the_reference_tensors() {
     }
 }
 
+/// The profile runs the same plan node by node: a fake clock ticking 1 ms per reading gives every node
+/// exactly 1 ms, so the kinds' node counts and times add up to the plan's nodes.
+#[test]
+fn a_profile_accounts_for_every_node_of_the_plan() {
+    let (card, onnx, labels) = model("efficientnet_lite0");
+    let classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
+    let tensor = vec![0.0f32; 224 * 224 * 3];
+    let ticks = std::cell::Cell::new(0.0);
+    let clock = || {
+        ticks.set(ticks.get() + 1.0);
+        ticks.get()
+    };
+    let kinds = classifier.network().profile(&tensor, 2, clock).unwrap();
+    let nodes: usize = kinds.iter().map(|k| k.nodes).sum();
+    assert!(kinds.iter().any(|k| k.kind == "DepthWiseConv" && k.nodes == 16), "{kinds:?}");
+    for kind in &kinds {
+        assert_eq!(kind.ms_per_run, kind.nodes as f64, "{kind:?}");
+    }
+    assert!(kinds.windows(2).all(|w| w[0].ms_per_run >= w[1].ms_per_run));
+    assert!(nodes > 50, "{nodes} nodes");
+}
+
 #[test]
 fn our_resize_gives_pillows_input_tensor() {
     let (card, ..) = model("efficientnet_lite0");

@@ -38,6 +38,11 @@ impl ImageClassifier {
         })
     }
 
+    /// The model itself (e.g. to profile it).
+    pub fn network(&self) -> &Network {
+        &self.network
+    }
+
     pub fn card(&self) -> &ModelCard {
         &self.card
     }

@@ -77,6 +77,11 @@ impl Detector {
         })
     }
 
+    /// The model itself (e.g. to profile it).
+    pub fn network(&self) -> &Network {
+        &self.network
+    }
+
     pub fn card(&self) -> &ModelCard {
         &self.card
     }
@@ -123,7 +128,7 @@ impl Detector {
             .zip(outputs[1].chunks_exact(classes))
             .enumerate()
             .filter_map(|(i, (encoded, scores))| {
-                let (class_id, score) = self.score(scores, pick)?;
+                let (class_id, score) = self.score(scores, pick, threshold)?;
                 let corners = match (&self.anchors, &self.output.box_encoding) {
                     (Some(anchors), BoxEncoding::SsdAnchors { scales }) => {
                         decode_box(encoded, &anchors[i], *scales)
@@ -154,23 +159,38 @@ impl Detector {
             .collect()
     }
 
-    fn score(&self, scores: &[f32], pick: Pick) -> Option<(usize, f32)> {
+    /// The anchor's class and probability when it scores above `threshold` (NMS's test, made before any
+    /// box is decoded: most of the 1917 anchors score nothing).
+    fn score(&self, scores: &[f32], pick: Pick, threshold: f32) -> Option<(usize, f32)> {
         let activate = |s: f32| match self.output.score_kind {
             Scores::Logits => sigmoid(s),
             Scores::Probabilities => s,
         };
-        match pick {
-            Pick::Class(id) => Some((id, activate(*scores.get(id)?))),
-            Pick::BestClass => scores
+        let classes = || {
+            scores
                 .iter()
                 .enumerate()
                 .filter(|(id, _)| Some(*id) != self.output.background_class)
-                .map(|(id, &s)| (id, activate(s)))
-                .fold(None, |best: Option<(usize, f32)>, (id, s)| match best {
-                    Some((_, b)) if b >= s => best,
-                    _ => Some((id, s)),
-                }),
-        }
+        };
+        let picked = match pick {
+            Pick::Class(id) => Some((id, activate(*scores.get(id)?))),
+            Pick::BestClass => {
+                // The activation is monotonic: the best raw score says whether any class can pass, so
+                // only those anchors activate every class (the pick stays the first of equal probabilities).
+                let best_raw = classes().map(|(_, &s)| s).fold(f32::NEG_INFINITY, f32::max);
+                if activate(best_raw) <= threshold {
+                    return None;
+                }
+                classes().map(|(id, &s)| (id, activate(s))).fold(
+                    None,
+                    |best: Option<(usize, f32)>, (id, s)| match best {
+                        Some((_, b)) if b >= s => best,
+                        _ => Some((id, s)),
+                    },
+                )
+            }
+        };
+        picked.filter(|&(_, s)| s > threshold)
     }
 
     /// The output column of the class named `name` (case-insensitive).

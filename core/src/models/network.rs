@@ -106,20 +106,90 @@ impl Network {
 
     /// Runs the model on `input` (the card's shape, filled by `fill_input`); one float vector per output.
     pub fn run(&self, input: &[f32]) -> Result<Vec<Vec<f32>>, ModelError> {
-        let tensor = Tensor::from_shape(&self.input_shape, input).map_err(ModelError::run)?;
         let outputs = self
             .plan
-            .run(tvec!(tensor.into_tvalue()))
+            .run(tvec!(self.input_value(input)?))
             .map_err(ModelError::run)?;
-        outputs
-            .iter()
-            .map(|value| {
-                let plain = value.try_as_plain_ram().map_err(ModelError::run)?;
-                plain
-                    .as_slice::<f32>()
-                    .map(<[f32]>::to_vec)
-                    .map_err(ModelError::run)
-            })
-            .collect()
+        floats(&outputs)
     }
+
+    fn input_value(&self, input: &[f32]) -> Result<TValue, ModelError> {
+        Ok(Tensor::from_shape(&self.input_shape, input)
+            .map_err(ModelError::run)?
+            .into_tvalue())
+    }
+
+    /// Where a run's time goes: `runs` runs of `input` (after one warm-up), each node timed with `now_ms`
+    /// (the caller's clock: this crate has none), summed per operator kind. Sorted, slowest first: (kind,
+    /// nodes of that kind, ms per run).
+    pub fn profile(
+        &self,
+        input: &[f32],
+        runs: usize,
+        now_ms: impl Fn() -> f64,
+    ) -> Result<Vec<OpTime>, ModelError> {
+        let mut state = self.plan.spawn().map_err(ModelError::run)?;
+        state
+            .run(tvec!(self.input_value(input)?))
+            .map_err(ModelError::run)?;
+        let mut by_kind: Vec<OpTime> = Vec::new();
+        let mut node_kinds: Vec<Option<usize>> = Vec::new();
+        for _ in 0..runs {
+            state
+                .run_plan_with_eval(
+                    tvec!(self.input_value(input)?),
+                    |context, op_state, node, inputs| {
+                        let started = now_ms();
+                        let outputs = tract_onnx::tract_core::plan::eval(context, op_state, node, inputs);
+                        let ms = now_ms() - started;
+                        if node_kinds.len() <= node.id {
+                            node_kinds.resize(node.id + 1, None);
+                        }
+                        let kind = *node_kinds[node.id].get_or_insert_with(|| {
+                            let name = node.op().name();
+                            by_kind.iter().position(|k| k.kind == name).unwrap_or_else(|| {
+                                by_kind.push(OpTime {
+                                    kind: name.into_owned(),
+                                    nodes: 0,
+                                    ms_per_run: 0.0,
+                                });
+                                by_kind.len() - 1
+                            })
+                        });
+                        by_kind[kind].ms_per_run += ms;
+                        outputs
+                    },
+                )
+                .map_err(ModelError::run)?;
+        }
+        for kind in node_kinds.into_iter().flatten() {
+            by_kind[kind].nodes += 1;
+        }
+        for kind in &mut by_kind {
+            kind.ms_per_run /= runs.max(1) as f64;
+        }
+        by_kind.sort_by(|a, b| b.ms_per_run.total_cmp(&a.ms_per_run));
+        Ok(by_kind)
+    }
+}
+
+/// One operator kind's share of a run (see [`Network::profile`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OpTime {
+    pub kind: String,
+    pub nodes: usize,
+    pub ms_per_run: f64,
+}
+
+fn floats(outputs: &[TValue]) -> Result<Vec<Vec<f32>>, ModelError> {
+    outputs
+        .iter()
+        .map(|value| {
+            let plain = value.try_as_plain_ram().map_err(ModelError::run)?;
+            plain
+                .as_slice::<f32>()
+                .map(<[f32]>::to_vec)
+                .map_err(ModelError::run)
+        })
+        .collect()
 }

@@ -88,6 +88,8 @@ pub struct Resizer {
     /// Horizontally resized rows, packed RGB.
     between: Vec<u8>,
     planes: [Vec<u8>; 3],
+    /// One output row's fixed-point sums in the vertical pass.
+    sums: Vec<i32>,
 }
 
 impl Resizer {
@@ -115,25 +117,36 @@ impl Resizer {
             frame.planar_row(y, 0, r, g, b);
             for (x, px) in row_out.chunks_exact_mut(3).enumerate() {
                 let (first, weights) = self.columns.taps_of(x);
+                let span = first..first + weights.len();
                 let mut sums = [half; 3];
-                for (i, &w) in weights.iter().enumerate() {
-                    sums[0] += i32::from(r[first + i]) * w;
-                    sums[1] += i32::from(g[first + i]) * w;
-                    sums[2] += i32::from(b[first + i]) * w;
+                for (((&w, &r), &g), &b) in weights
+                    .iter()
+                    .zip(&r[span.clone()])
+                    .zip(&g[span.clone()])
+                    .zip(&b[span])
+                {
+                    sums[0] += i32::from(r) * w;
+                    sums[1] += i32::from(g) * w;
+                    sums[2] += i32::from(b) * w;
                 }
                 px.copy_from_slice(&sums.map(clip8));
             }
         }
         out.resize(width * height * 3, 0);
         let stride = width * 3;
+        // Vertical pass a whole row at a time (one tap's source row after the other), so it vectorises.
+        self.sums.resize(stride, 0);
         for (y, row_out) in out.chunks_exact_mut(stride).enumerate() {
             let (first, weights) = self.rows.taps_of(y);
             let first = first - first_row;
-            for (x, value) in row_out.iter_mut().enumerate() {
-                let mut sum = half;
-                for (i, &w) in weights.iter().enumerate() {
-                    sum += i32::from(self.between[(first + i) * stride + x]) * w;
+            self.sums.fill(half);
+            for (i, &w) in weights.iter().enumerate() {
+                let source = &self.between[(first + i) * stride..(first + i + 1) * stride];
+                for (sum, &value) in self.sums.iter_mut().zip(source) {
+                    *sum += i32::from(value) * w;
                 }
+            }
+            for (value, &sum) in row_out.iter_mut().zip(&self.sums) {
                 *value = clip8(sum);
             }
         }
