@@ -1,6 +1,7 @@
 //! Messages between the page and its inference worker (a Web Worker running the models off the UI
 //! thread). Each message is a JS object `{ json, pixels? }`: `json` is one of these types as JSON text,
-//! `pixels` a transferred `ArrayBuffer` holding a frame's RGBA bytes. One definition for both sides.
+//! `pixels` a transferred `ArrayBuffer` holding a frame's bytes (RGBA, or I420 as a video frame gives
+//! them). One definition for both sides.
 
 use serde::{Deserialize, Serialize};
 
@@ -30,17 +31,30 @@ impl Role {
     }
 }
 
+/// How a frame message's `pixels` are laid out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameLayout {
+    /// Packed RGBA, 4 bytes per pixel (a canvas' `ImageData`).
+    #[default]
+    Rgba,
+    /// Planar 4:2:0, Y then U then V, tightly packed (a WebCodecs `VideoFrame` copied in its own format).
+    I420,
+}
+
 /// Page -> worker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ToWorker {
     /// Fetch and compile the model whose card is at `card_url` (relative to the page) for `role`.
     Load { role: Role, card_url: String },
-    /// Run `roles` on the frame in `pixels` (RGBA, `width` x `height`).
+    /// Run `roles` on the frame in `pixels` (`width` x `height`, laid out as `layout`).
     Frame {
         id: u64,
         width: usize,
         height: usize,
+        #[serde(default)]
+        layout: FrameLayout,
         roles: Vec<Role>,
         /// Score threshold for the detectors.
         threshold: f32,

@@ -146,7 +146,10 @@ fn a_profile_accounts_for_every_node_of_the_plan() {
     };
     let kinds = classifier.network().profile(&tensor, 2, clock).unwrap();
     let nodes: usize = kinds.iter().map(|k| k.nodes).sum();
-    assert!(kinds.iter().any(|k| k.kind == "DepthWiseConv" && k.nodes == 16), "{kinds:?}");
+    assert!(
+        kinds.iter().any(|k| k.kind == "DepthWiseConv" && k.nodes == 16),
+        "{kinds:?}"
+    );
     for kind in &kinds {
         assert_eq!(kind.ms_per_run, kind.nodes as f64, "{kind:?}");
     }

@@ -3,8 +3,9 @@
 // track, and the track box overlaps a person (cv2's reference track for that frame, or one of the
 // detector's people) on at least 90% of the frames. The overlay is really drawn, and the page's own
 // numbers (main-thread ms per frame, FPS, frame-to-overlay latency) are written to artifacts/.
-// A second test serves the app without its models: the page says what to do, and a box dragged by hand
-// still starts a track.
+// Frames come as WebCodecs video frames copied in their own I420 layout. A second test serves the app
+// without its models and without WebCodecs: the page says what to do, frames come through the canvas,
+// and a box dragged by hand still starts a track.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync, writeFileSync, mkdtempSync, readdirSync, symlinkSync } from "node:fs";
@@ -54,6 +55,7 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
 
     const state = await page.evaluate(() => window.cobotsense.state());
     assert.equal(state.source, "camera");
+    assert.equal(state.capture_path, "video frame (I420)");
     assert.ok(state.people.every((p) => p.label === "person" && p.score > 0.5));
     assert.ok(state.labels.every((l) => l.prob > 0 && l.prob <= 1 && l.label === l.label.toLowerCase() || l.label));
     for (const key of ["capture", "backproject", "camshift", "person", "classify"]) {
@@ -62,6 +64,7 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     const perf = {
       frames_sampled: samples.length,
       track_on_person_share: share,
+      capture_path: state.capture_path,
       main_thread_ms_per_frame: state.timings_ms.main_thread,
       capture_ms: state.timings_ms.capture,
       backproject_ms: state.timings_ms.backproject,
@@ -98,8 +101,11 @@ test("without models the page says what to do, and a box dragged by hand is trac
     if (entry !== "models") symlinkSync(join(dist, entry), join(bare, entry));
   }
   const bridge = await startBridge(["--simulate"], { staticDir: bare });
-  const { browser, page, errors } = await openPage(bridge.url, { args: fakeCameraArgs(CLIP) });
+  // A browser without WebCodecs.
+  const init = () => { delete globalThis.VideoFrame; };
+  const { browser, page, errors } = await openPage(bridge.url, { args: fakeCameraArgs(CLIP), init });
   try {
+    assert.equal(await page.evaluate(() => typeof VideoFrame), "undefined");
     await page.waitForFunction(() => window.cobotsense?.state().models.person.state === "failed", null, { timeout: 30_000 });
     const message = await page.locator('#camera .models li[data-role="person"]').textContent();
     assert.match(message, /person detector failed: .*404.*scripts\/models\.sh.*by hand/);
@@ -121,6 +127,7 @@ test("without models the page says what to do, and a box dragged by hand is trac
     await page.waitForFunction(() => window.cobotsense.state().track?.started_by === "hand", null, { timeout: 10_000 });
     const state = await page.evaluate(() => window.cobotsense.state());
     assert.ok(state.track.w > 0 && state.track.h > 0);
+    assert.equal(state.capture_path, "canvas (RGBA)");
     // The only errors are the failed model requests.
     assert.ok(errors.every((e) => /models\/|404|Failed to load resource/.test(e)), errors.join("\n"));
   } finally {

@@ -60,9 +60,11 @@ export function fakeCameraArgs(y4m) {
 }
 
 /** A headless Chromium page that records every console error and uncaught exception. */
-export async function openPage(url, { args = CHROMIUM_ARGS } = {}) {
+export async function openPage(url, { args = CHROMIUM_ARGS, init } = {}) {
   const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args });
   const page = await browser.newPage();
+  // `init` runs in the page before any of its scripts (e.g. to take an API away, as an older browser would).
+  if (init) await page.addInitScript(init);
   const errors = [];
   page.on("console", (message) => { if (message.type() === "error") errors.push(message.text()); });
   page.on("pageerror", (error) => errors.push(String(error)));

@@ -86,6 +86,7 @@ pub fn snapshot(
         "fps": stats.fps(),
         "model_fps": stats.model_fps(),
         "timings_ms": stats.timings_ms,
+        "capture_path": stats.capture_path,
         "overlay_latency_ms": stats.overlay_latency_ms,
         "detect_latency_ms": stats.detect_latency_ms,
         "problem": vision.problem.get_untracked(),

@@ -1,21 +1,24 @@
 //! The per-frame loop on the page's thread (requestVideoFrameCallback, requestAnimationFrame where
-//! that is missing): capture the video frame to RGBA, step CAMShift, hand the worker the latest frame
+//! that is missing): capture the video frame (`capture`: I420 from a video frame, else RGBA from a
+//! canvas), step CAMShift, hand the worker the latest frame
 //! when it is idle (person detection when the track wants one, else the classifier and the object
 //! detector in turn), draw the overlay and update the numbers. Everything heavy runs in the worker.
 
-use crate::canvas::{context_2d, new_canvas};
+use crate::canvas::context_2d;
 use crate::clock::now_ms;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use cobotsense_core::vision::{PackedFrame, PixelFormat, Rect};
-use cobotsense_core::worker_protocol::Role;
+use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, Rect};
+use cobotsense_core::worker_protocol::{FrameLayout, Role};
 use js_sys::{Function, Reflect};
 use leptos::prelude::*;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen_futures::JsFuture;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlVideoElement};
 
+use super::capture::{self, Capture, Captured, Grab};
 use super::overlay::{self, Scene};
 use super::signals::Vision;
 use super::worker_link::{Inbox, WorkerLink};
@@ -27,8 +30,7 @@ struct LoopState {
     video: HtmlVideoElement,
     overlay: HtmlCanvasElement,
     overlay_ctx: CanvasRenderingContext2d,
-    capture: HtmlCanvasElement,
-    capture_ctx: CanvasRenderingContext2d,
+    capture: Capture,
     supervisor: Supervisor,
     settings: TrackSettings,
     worker: Option<WorkerLink>,
@@ -37,8 +39,8 @@ struct LoopState {
     next_background: Role,
     vision: Vision,
     last_media_time: Option<f64>,
-    /// The frame's RGBA bytes, reused from frame to frame.
-    rgba: Vec<u8>,
+    /// The frame's bytes (RGBA or I420), reused from frame to frame.
+    bytes: Vec<u8>,
     /// Where the 3D view picks up the frame's pseudo-depth cloud.
     cloud: Rc<RefCell<CloudFeed>>,
 }
@@ -67,7 +69,6 @@ pub fn start(
     drag: Rc<RefCell<Drag>>,
     cloud: Rc<RefCell<CloudFeed>>,
 ) -> Result<(), JsValue> {
-    let capture = new_canvas(1, 1)?;
     let inbox = Rc::new(RefCell::new(Inbox::default()));
     let worker = match WorkerLink::start(vision, inbox.clone()) {
         Ok(worker) => Some(worker),
@@ -80,10 +81,9 @@ pub fn start(
     };
     let state = Rc::new(RefCell::new(LoopState {
         overlay_ctx: context_2d(&overlay, false)?,
-        capture_ctx: context_2d(&capture, true)?,
+        capture: Capture::new()?,
         video,
         overlay,
-        capture,
         supervisor: Supervisor::default(),
         settings: vision.settings.get_untracked(),
         worker,
@@ -91,7 +91,7 @@ pub fn start(
         next_background: Role::Classify,
         vision,
         last_media_time: None,
-        rgba: Vec::new(),
+        bytes: Vec::new(),
         cloud,
     }));
     schedule(state, drag);
@@ -128,17 +128,60 @@ fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) {
                 .and_then(|v| v.as_f64())
         };
         let (media_time, presented) = (field("mediaTime"), field("presentationTime"));
-        {
-            let mut state = state.borrow_mut();
-            if let Err(error) = state.process(media_time, presented, &drag) {
-                state
-                    .vision
-                    .problem
-                    .set(Some(format!("frame processing: {error:?}")));
+        let next = {
+            let (video, again) = (video.clone(), again.clone());
+            move || {
+                if let Some(callback) = again.borrow().as_ref() {
+                    request_frame(&video, callback.as_ref().unchecked_ref());
+                }
             }
-        }
-        if let Some(callback) = again.borrow().as_ref() {
-            request_frame(&video, callback.as_ref().unchecked_ref());
+        };
+        let problem = |state: &LoopState, error: JsValue| {
+            state
+                .vision
+                .problem
+                .set(Some(format!("frame processing: {error:?}")));
+        };
+        let begun = state.borrow_mut().begin(media_time, presented);
+        match begun {
+            Ok(None) => next(),
+            Ok(Some((Grab::Now(captured), begun))) => {
+                let mut state = state.borrow_mut();
+                let resumed = begun.started + begun.capture_ms;
+                if let Err(error) = state.finish(captured, begun, resumed, &drag) {
+                    problem(&state, error);
+                }
+                drop(state);
+                next();
+            }
+            Ok(Some((Grab::Later { copy, pixels, frame }, begun))) => {
+                let (state, drag) = (state.clone(), drag.clone());
+                wasm_bindgen_futures::spawn_local(async move {
+                    let copied = JsFuture::from(copy).await;
+                    capture::close(&frame);
+                    let resumed = now_ms();
+                    let mut state = state.borrow_mut();
+                    match copied {
+                        Ok(_) => {
+                            let captured = Captured {
+                                layout: FrameLayout::I420,
+                                pixels,
+                            };
+                            if let Err(error) = state.finish(captured, begun, resumed, &drag) {
+                                problem(&state, error);
+                            }
+                        }
+                        // The next frame comes through the canvas.
+                        Err(_) => state.capture.video_frame_failed(),
+                    }
+                    drop(state);
+                    next();
+                });
+            }
+            Err(error) => {
+                problem(&state.borrow(), error);
+                next();
+            }
         }
     }));
     if let Some(callback) = slot.borrow().as_ref() {
@@ -148,54 +191,98 @@ fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) {
     std::mem::forget(slot);
 }
 
+/// A frame whose capture has started: when, and how long this thread has spent on it so far.
+struct Begun {
+    started: f64,
+    media_time: Option<f64>,
+    presented_ms: Option<f64>,
+    size: (u32, u32),
+    /// This thread's time in the capture call (a video frame's copy then finishes off it).
+    capture_ms: f64,
+}
+
 impl LoopState {
-    fn process(
+    /// Starts a new frame's capture, or `None` when there is nothing new to process.
+    fn begin(
         &mut self,
         media_time: Option<f64>,
         presented_ms: Option<f64>,
-        drag: &Rc<RefCell<Drag>>,
-    ) -> Result<(), JsValue> {
+    ) -> Result<Option<(Grab, Begun)>, JsValue> {
         let vision = self.vision;
         let (width, height) = (self.video.video_width(), self.video.video_height());
         let media_time = media_time.or_else(|| Some(self.video.current_time()));
         if width == 0 || height == 0 || !vision.running.get_untracked() {
-            return Ok(());
+            return Ok(None);
         }
         // requestAnimationFrame fallback: skip repaints without a new video frame.
         if presented_ms.is_none() && media_time == self.last_media_time {
-            return Ok(());
+            return Ok(None);
         }
         self.last_media_time = media_time;
         let started = now_ms();
-        if (self.capture.width(), self.capture.height()) != (width, height) {
-            self.capture.set_width(width);
-            self.capture.set_height(height);
+        if (self.overlay.width(), self.overlay.height()) != (width, height) {
             self.overlay.set_width(width);
             self.overlay.set_height(height);
             self.supervisor.stop();
+            self.capture.reset();
             vision.size.set((width, height));
         }
-        self.capture_ctx
-            .draw_image_with_html_video_element(&self.video, 0.0, 0.0)?;
-        // The pixels stay in JS until copied once into the reused wasm buffer; the JS array then goes to
-        // the worker as it is (transferred), so a frame is copied once on this thread.
-        let image = self
-            .capture_ctx
-            .get_image_data(0.0, 0.0, f64::from(width), f64::from(height))?;
-        let pixels: js_sys::Uint8ClampedArray = Reflect::get(&image, &"data".into())?.dyn_into()?;
-        self.rgba.resize(pixels.length() as usize, 0);
-        pixels.copy_to(&mut self.rgba);
-        let rgba = std::mem::take(&mut self.rgba);
-        let captured = now_ms();
-        let frame = PackedFrame::new(width as usize, height as usize, PixelFormat::Rgba, &rgba)
-            .map_err(|e| JsValue::from_str(&e.to_string()))?;
-        let t_s = captured / 1e3;
+        let grab = self.capture.grab(&self.video, (width, height))?;
+        let begun = Begun {
+            started,
+            media_time,
+            presented_ms,
+            size: (width, height),
+            capture_ms: now_ms() - started,
+        };
+        Ok(Some((grab, begun)))
+    }
+
+    /// The rest of the frame once its bytes are here: into the reused wasm buffer (one copy on this
+    /// thread; the JS buffer then goes to the worker as it is, transferred), then tracking and drawing.
+    /// `resumed` is when this thread came back to the frame (after a video frame's copy).
+    fn finish(
+        &mut self,
+        captured: Captured,
+        begun: Begun,
+        resumed: f64,
+        drag: &Rc<RefCell<Drag>>,
+    ) -> Result<(), JsValue> {
+        self.bytes.resize(captured.pixels.length() as usize, 0);
+        captured.pixels.copy_to(&mut self.bytes);
+        let bytes = std::mem::take(&mut self.bytes);
+        let copied = now_ms();
+        let (width, height) = (begun.size.0 as usize, begun.size.1 as usize);
+        let done = match captured.layout {
+            FrameLayout::Rgba => PackedFrame::new(width, height, PixelFormat::Rgba, &bytes)
+                .map_err(|e| JsValue::from_str(&e.to_string()))
+                .and_then(|frame| self.track_and_draw(&frame, &captured, &begun, (resumed, copied), drag)),
+            FrameLayout::I420 => I420Frame::from_bytes(width, height, &bytes)
+                .map_err(|e| JsValue::from_str(&e.to_string()))
+                .and_then(|frame| self.track_and_draw(&frame, &captured, &begun, (resumed, copied), drag)),
+        };
+        self.bytes = bytes;
+        done
+    }
+
+    fn track_and_draw(
+        &mut self,
+        frame: &impl ColorFrame,
+        captured: &Captured,
+        begun: &Begun,
+        (resumed, copied): (f64, f64),
+        drag: &Rc<RefCell<Drag>>,
+    ) -> Result<(), JsValue> {
+        let vision = self.vision;
+        let (width, height) = begun.size;
+        let t_s = copied / 1e3;
+        let capture_ms = begun.capture_ms + (copied - resumed);
 
         let settings = vision.settings.get_untracked();
         if settings != self.settings {
             self.settings = settings;
             self.supervisor
-                .retune(&frame, &settings)
+                .retune(frame, &settings)
                 .map_err(|e| e.to_string())?;
         }
         let hand = {
@@ -209,15 +296,15 @@ impl LoopState {
         if let Some([x, y, w, h]) = hand.filter(|r| r[2] >= 8.0 && r[3] >= 8.0) {
             let window = Rect::new(x as i32, y as i32, w as i32, h as i32);
             self.supervisor
-                .start(&frame, window, Start::Hand, &settings)
+                .start(frame, window, Start::Hand, &settings)
                 .map_err(|e| e.to_string())?;
         }
         if let Some(people) = self.inbox.borrow_mut().people.take() {
             self.supervisor
-                .on_people(&frame, &people, &settings, t_s)
+                .on_people(frame, &people, &settings, t_s)
                 .map_err(|e| e.to_string())?;
         }
-        let stepped = self.supervisor.step(&frame, now_ms).map_err(|e| e.to_string())?;
+        let stepped = self.supervisor.step(frame, now_ms).map_err(|e| e.to_string())?;
         let tracked = now_ms();
 
         if let Some(worker) = self.worker.as_ref().filter(|w| !w.busy()) {
@@ -236,23 +323,22 @@ impl LoopState {
                     .take(1)
                     .collect()
             };
-            worker.send(&pixels, (width, height), roles, settings.threshold);
+            worker.send(captured, (width, height), roles, settings.threshold);
         }
 
         {
             // The 3D view's cloud, when it has drawn the last one (never more than it can show).
             let mut feed = self.cloud.borrow_mut();
             if feed.keep_frame {
-                feed.frame_rgba.clear();
-                feed.frame_rgba.extend_from_slice(&rgba);
+                frame.to_packed(PixelFormat::Rgba, &mut feed.frame_rgba);
                 feed.frame_size = (width as usize, height as usize);
             }
             if feed.wanted && !feed.fresh {
                 let built = now_ms();
                 let CloudFeed { cloud, stride, .. } = &mut *feed;
-                if cobotsense_core::cloud::pseudo_depth(&frame, *stride, cloud).is_ok() {
+                if cobotsense_core::cloud::pseudo_depth(frame, *stride, cloud).is_ok() {
                     feed.build_ms = now_ms() - built;
-                    feed.captured_ms = started;
+                    feed.captured_ms = begun.started;
                     feed.fresh = true;
                 }
             }
@@ -275,22 +361,24 @@ impl LoopState {
         overlay::draw(&self.overlay_ctx, (width, height), &scene)?;
         let finished = now_ms();
 
+        let capture_path = self.capture.path();
         vision.stats.update(|stats| {
             stats.frame(t_s);
-            stats.record("capture", captured - started);
+            stats.capture_path = Some(capture_path);
+            stats.record("capture", capture_ms);
             if let Some((_, times)) = stepped {
                 stats.record("backproject", times.backproject_ms);
                 stats.record("camshift", times.camshift_ms);
             }
             stats.record("overlay", finished - tracked);
-            stats.record("main_thread", finished - started);
-            if let Some(presented) = presented_ms {
+            // This thread's time on the frame: the capture call, then from its return here to now.
+            stats.record("main_thread", begun.capture_ms + (finished - resumed));
+            if let Some(presented) = begun.presented_ms {
                 stats.record_latency(finished - presented);
             }
         });
-        self.rgba = rgba;
         vision.track.set(track);
-        vision.media_time.set(media_time);
+        vision.media_time.set(begun.media_time);
         vision.frame.update(|n| *n += 1);
         Ok(())
     }

@@ -2,6 +2,7 @@
 //! models' loading state, the per-stage numbers, and the controls (start/stop, CAMShift parameters,
 //! detector threshold, back-projection view, drag a box to track by hand).
 
+pub mod capture;
 pub mod frame_loop;
 pub mod overlay;
 pub mod signals;
@@ -258,7 +259,7 @@ fn StatsTable(vision: Vision) -> impl IntoView {
     };
     view! {
         <table class="values stats">
-            <tr><th>"capture"</th><td>{ms("capture")} " ms"</td><th>"back-projection"</th><td>{ms("backproject")} " ms"</td></tr>
+            <tr><th>"capture"</th><td title=move || vision.stats.with(|s| s.capture_path.unwrap_or("none yet"))>{ms("capture")} " ms"</td><th>"back-projection"</th><td>{ms("backproject")} " ms"</td></tr>
             <tr><th>"CAMShift"</th><td>{ms("camshift")} " ms"</td><th>"main thread / frame"</th><td>{ms("main_thread")} " ms"</td></tr>
             <tr><th>"detection"</th><td>{ms("person")} " ms"</td><th>"classification"</th><td>{ms("classify")} " ms"</td></tr>
             <tr><th>"objects"</th><td>{ms("objects")} " ms"</td><th>"frame → overlay"</th>

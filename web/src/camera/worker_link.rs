@@ -14,6 +14,7 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{MessageEvent, Worker, WorkerOptions, WorkerType};
 
+use super::capture::Captured;
 use super::signals::Vision;
 
 /// The cards the app loads, per role (served from `public/models/`).
@@ -130,15 +131,9 @@ impl WorkerLink {
         self.busy.get()
     }
 
-    /// Sends an RGBA frame for `roles`, handing over (transferring, not copying) the buffer of `pixels`,
-    /// which the caller must not use afterwards; does nothing while a frame is in the worker.
-    pub fn send(
-        &self,
-        pixels: &js_sys::Uint8ClampedArray,
-        (width, height): (u32, u32),
-        roles: Vec<Role>,
-        threshold: f32,
-    ) {
+    /// Sends a captured frame for `roles`, handing over (transferring, not copying) its JS buffer, which
+    /// the caller must not use afterwards; does nothing while a frame is in the worker.
+    pub fn send(&self, captured: &Captured, (width, height): (u32, u32), roles: Vec<Role>, threshold: f32) {
         if self.busy.get() || roles.is_empty() {
             return;
         }
@@ -148,6 +143,7 @@ impl WorkerLink {
             id,
             width: width as usize,
             height: height as usize,
+            layout: captured.layout,
             roles,
             threshold,
         };
@@ -155,8 +151,9 @@ impl WorkerLink {
             return;
         };
         let object = message(&json);
-        let _ = Reflect::set(&object, &"pixels".into(), &pixels.buffer());
-        let transfer = Array::of1(&pixels.buffer());
+        let buffer = captured.pixels.buffer();
+        let _ = Reflect::set(&object, &"pixels".into(), &buffer);
+        let transfer = Array::of1(&buffer);
         if self.worker.post_message_with_transfer(&object, &transfer).is_ok() {
             self.busy.set(true);
             self.sent_at_ms.set(now_ms());

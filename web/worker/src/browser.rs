@@ -159,15 +159,17 @@ fn handle(engine: &Rc<RefCell<Engine>>, event: &MessageEvent) {
             id,
             width,
             height,
+            layout,
             roles,
             threshold,
         }) => {
             let pixels = Reflect::get(&data, &"pixels".into())
                 .map(|p| Uint8Array::new(&p).to_vec())
                 .unwrap_or_default();
-            let result = engine
-                .borrow_mut()
-                .run(id, (width, height), &pixels, &roles, threshold, now_ms);
+            let result =
+                engine
+                    .borrow_mut()
+                    .run(id, (width, height), (layout, &pixels), &roles, threshold, now_ms);
             post(&result);
         }
         None => web_sys::console::warn_1(&"cobotsense worker: a message it does not understand".into()),

@@ -4,8 +4,8 @@
 use cobotsense_core::models::{
     ImageClassifier, Labels, ModelCard, ModelError, ObjectDetector, PersonDetector, output::DEFAULT_TOP,
 };
-use cobotsense_core::vision::{PackedFrame, PixelFormat};
-use cobotsense_core::worker_protocol::{FromWorker, Outcome, Role};
+use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
+use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role};
 
 /// A loaded model for one role.
 #[derive(Debug)]
@@ -41,34 +41,50 @@ impl Engine {
         Ok(card.name.clone())
     }
 
-    /// Runs `roles` on an RGBA frame; `now_ms` is the clock the times are taken with.
+    /// Runs `roles` on a frame of `size` whose `pixels` are laid out as `layout`; `now_ms` is the clock
+    /// the times are taken with. A buffer that does not hold such a frame fails every role, saying why.
     pub fn run(
         &mut self,
         id: u64,
         (width, height): (usize, usize),
-        rgba: &[u8],
+        (layout, pixels): (FrameLayout, &[u8]),
         roles: &[Role],
         threshold: f32,
         now_ms: impl Fn() -> f64,
     ) -> FromWorker {
-        let frame = match PackedFrame::new(width, height, PixelFormat::Rgba, rgba) {
-            Ok(frame) => frame,
-            Err(error) => {
-                let failed = |role| {
-                    (
-                        role,
-                        Outcome::Failed {
-                            message: error.to_string(),
-                        },
-                        0.0,
-                    )
-                };
-                return FromWorker::Result {
-                    id,
-                    outcomes: roles.iter().map(|&role| failed(role)).collect(),
-                };
-            }
+        let outcomes = match layout {
+            FrameLayout::Rgba => PackedFrame::new(width, height, PixelFormat::Rgba, pixels)
+                .map(|frame| self.run_roles(&frame, roles, threshold, now_ms)),
+            FrameLayout::I420 => I420Frame::from_bytes(width, height, pixels)
+                .map(|frame| self.run_roles(&frame, roles, threshold, now_ms)),
         };
+        FromWorker::Result {
+            id,
+            outcomes: outcomes.unwrap_or_else(|error: VisionError| {
+                let message = error.to_string();
+                roles
+                    .iter()
+                    .map(|&role| {
+                        (
+                            role,
+                            Outcome::Failed {
+                                message: message.clone(),
+                            },
+                            0.0,
+                        )
+                    })
+                    .collect()
+            }),
+        }
+    }
+
+    fn run_roles(
+        &mut self,
+        frame: &impl ColorFrame,
+        roles: &[Role],
+        threshold: f32,
+        now_ms: impl Fn() -> f64,
+    ) -> Vec<(Role, Outcome, f64)> {
         let mut outcomes = Vec::with_capacity(roles.len());
         for &role in roles {
             let started = now_ms();
@@ -76,7 +92,7 @@ impl Engine {
                 None => Outcome::Failed {
                     message: format!("no {} model is loaded", role.name()),
                 },
-                Some((_, model)) => match run_one(model, &frame, threshold) {
+                Some((_, model)) => match run_one(model, frame, threshold) {
                     Ok(outcome) => outcome,
                     Err(error) => Outcome::Failed {
                         message: error.to_string(),
@@ -85,11 +101,11 @@ impl Engine {
             };
             outcomes.push((role, outcome, now_ms() - started));
         }
-        FromWorker::Result { id, outcomes }
+        outcomes
     }
 }
 
-fn run_one(model: &mut Loaded, frame: &PackedFrame<'_>, threshold: f32) -> Result<Outcome, ModelError> {
+fn run_one(model: &mut Loaded, frame: &impl ColorFrame, threshold: f32) -> Result<Outcome, ModelError> {
     Ok(match model {
         Loaded::Person(detector) => {
             detector.threshold = threshold;
@@ -113,6 +129,40 @@ fn run_one(model: &mut Loaded, frame: &PackedFrame<'_>, threshold: f32) -> Resul
 mod tests {
     use super::*;
     use std::path::Path;
+
+    /// BT.601 limited-range RGB -> I420 (chroma from each 2x2 block's mean), as a camera would send it.
+    fn i420_from_rgba(rgba: &image::RgbaImage, out: &mut Vec<u8>) {
+        let (w, h) = (rgba.width(), rgba.height());
+        let px = |x, y| rgba.get_pixel(x, y).0.map(i32::from);
+        out.clear();
+        for y in 0..h {
+            for x in 0..w {
+                let [r, g, b, _] = px(x, y);
+                out.push((((66 * r + 129 * g + 25 * b + 128) >> 8) + 16) as u8);
+            }
+        }
+        for (cr, cg, cb) in [(-38, -74, 112), (112, -94, -18)] {
+            for y in (0..h).step_by(2) {
+                for x in (0..w).step_by(2) {
+                    let sum: i32 = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                        .iter()
+                        .map(|&(dx, dy)| {
+                            let [r, g, b, _] = px(x + dx, y + dy);
+                            cr * r + cg * g + cb * b
+                        })
+                        .sum();
+                    out.push((((sum / 4 + 128) >> 8) + 128).clamp(0, 255) as u8);
+                }
+            }
+        }
+    }
+
+    fn iou(a: [f32; 4], b: [f32; 4]) -> f32 {
+        let w = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
+        let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
+        let area = |r: [f32; 4]| (r[2] - r[0]) * (r[3] - r[1]);
+        w * h / (area(a) + area(b) - w * h)
+    }
 
     fn load(engine: &mut Engine, role: Role, stem: &str) {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../public/models");
@@ -139,9 +189,14 @@ mod tests {
         let size = (rgba.width() as usize, rgba.height() as usize);
         let clock = std::time::Instant::now();
         let now = || clock.elapsed().as_secs_f64() * 1e3;
-        let FromWorker::Result { id, outcomes } =
-            engine.run(3, size, rgba.as_raw(), &[Role::Person, Role::Classify], 0.5, now)
-        else {
+        let FromWorker::Result { id, outcomes } = engine.run(
+            3,
+            size,
+            (FrameLayout::Rgba, rgba.as_raw()),
+            &[Role::Person, Role::Classify],
+            0.5,
+            now,
+        ) else {
             panic!("not a result");
         };
         assert_eq!(id, 3);
@@ -154,10 +209,45 @@ mod tests {
         assert!(
             matches!(&outcomes[1].1, Outcome::Failed { message } if message.contains("no classify model"))
         );
-        let FromWorker::Result { outcomes, .. } = engine.run(4, (10, 10), &[0; 7], &[Role::Person], 0.5, now)
-        else {
+        let FromWorker::Result { outcomes, .. } = engine.run(
+            4,
+            (10, 10),
+            (FrameLayout::Rgba, &[0; 7]),
+            &[Role::Person],
+            0.5,
+            now,
+        ) else {
             panic!("not a result");
         };
         assert!(matches!(&outcomes[0].1, Outcome::Failed { message } if message.contains("pixel buffer")));
+        // The same photo as I420 (a video frame's own layout) finds the same person.
+        let mut i420 = Vec::new();
+        let even = (size.0 & !1, size.1 & !1);
+        let cropped = image::imageops::crop_imm(&rgba, 0, 0, even.0 as u32, even.1 as u32).to_image();
+        i420_from_rgba(&cropped, &mut i420);
+        let FromWorker::Result { outcomes, .. } =
+            engine.run(5, even, (FrameLayout::I420, &i420), &[Role::Person], 0.5, now)
+        else {
+            panic!("not a result");
+        };
+        let Outcome::Detections {
+            detections: from_i420,
+        } = &outcomes[0].1
+        else {
+            panic!("{:?}", outcomes[0]);
+        };
+        assert_eq!(from_i420.len(), 1);
+        assert!(iou(from_i420[0].box_xyxy_px, detections[0].box_xyxy_px) > 0.9);
+        let FromWorker::Result { outcomes, .. } = engine.run(
+            6,
+            (10, 10),
+            (FrameLayout::I420, &[0; 7]),
+            &[Role::Person],
+            0.5,
+            now,
+        ) else {
+            panic!("not a result");
+        };
+        assert!(matches!(&outcomes[0].1, Outcome::Failed { message } if message.contains("I420 buffer")));
     }
 }
