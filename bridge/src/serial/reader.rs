@@ -1,10 +1,17 @@
-//! One serial port, read on its own thread: bytes -> the shared ingest (lines, samples), status on
-//! connect, disconnect (EOF, error, unplug), silence; retry with backoff and find the board again by
-//! path or by USB identity.
+//! One serial port, read as a task on the async runtime: bytes -> the shared ingest (lines, samples),
+//! status on connect, disconnect (EOF, error, unplug), silence; retry with backoff and find the board
+//! again by path or by USB identity. The port's descriptor is non-blocking and watched by the runtime's
+//! poller, so a line wakes the very worker that then hands the sample to the pages' tasks (no hand-over
+//! from a reader thread: one thread wake less between the wire and the WebSocket).
 
+use std::fs::File;
 use std::io::Read;
+use std::os::fd::{AsRawFd, FromRawFd, IntoRawFd};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use tokio::io::unix::AsyncFd;
 
 use cobotsense_core::protocol::{Level, Stream};
 
@@ -33,11 +40,9 @@ const MAX_RETRY: Duration = Duration::from_secs(5);
 const READ_TIMEOUT: Duration = Duration::from_millis(100);
 
 impl PortReader {
-    /// Starts the reader thread; it runs for the life of the process.
-    pub fn spawn(self) -> std::io::Result<std::thread::JoinHandle<()>> {
-        std::thread::Builder::new()
-            .name(format!("serial {}", self.path))
-            .spawn(move || self.run())
+    /// Starts the reader on the current runtime; it runs for the life of the process.
+    pub fn spawn(self) -> tokio::task::JoinHandle<()> {
+        tokio::spawn(self.run())
     }
 
     fn status(&self, level: Level, message: String, port: &str) {
@@ -51,16 +56,13 @@ impl PortReader {
         self.hub.publish(status);
     }
 
-    fn run(mut self) {
+    async fn run(mut self) {
         let usb = usb_id_of(&self.path);
         let mut retry = FIRST_RETRY;
         let mut reported_missing = false;
         loop {
             let path = self.current_path(usb.as_ref());
-            match serialport::new(&path, self.settings.baud)
-                .timeout(READ_TIMEOUT)
-                .open()
-            {
+            match open_async(&path, self.settings.baud) {
                 Ok(port) => {
                     let via = if path == self.path {
                         String::new()
@@ -74,18 +76,19 @@ impl PortReader {
                     );
                     retry = FIRST_RETRY;
                     reported_missing = false;
-                    let reason = self.read_until_disconnect(port, &path);
+                    let reason = self.read_until_disconnect(port, &path).await;
                     self.ingest.reset();
                     self.status(Level::Error, format!("disconnected: {reason}; retrying"), &path);
                 }
                 Err(error) => {
+                    let error = format!("{error:#}");
                     if !reported_missing {
                         self.status(Level::Error, format!("cannot open: {error}; retrying"), &path);
                         reported_missing = true;
                     }
                 }
             }
-            std::thread::sleep(retry);
+            tokio::time::sleep(retry).await;
             retry = (retry * 2).min(MAX_RETRY);
         }
     }
@@ -99,25 +102,15 @@ impl PortReader {
     }
 
     /// Reads and ingests until the port goes away; returns why.
-    fn read_until_disconnect(&mut self, mut port: Box<dyn serialport::SerialPort>, path: &str) -> String {
+    async fn read_until_disconnect(&mut self, port: AsyncFd<File>, path: &str) -> String {
         let mut buffer = [0u8; 1024];
         let mut last_data = Instant::now();
         let mut reported_silent = false;
         loop {
-            match port.read(&mut buffer) {
-                // On Linux a read after unplug returns Ok(0) forever: that is the disconnect.
-                Ok(0) => return "end of file (unplugged?)".to_owned(),
-                Ok(n) => {
-                    last_data = Instant::now();
-                    if reported_silent {
-                        self.status(Level::Info, "data again".to_owned(), path);
-                        reported_silent = false;
-                    }
-                    let hub = self.hub.clone();
-                    self.ingest
-                        .feed(&buffer[..n], now_ns(), |message| hub.publish(message));
-                }
-                Err(error) if error.kind() == std::io::ErrorKind::TimedOut => {
+            let mut ready = match tokio::time::timeout(READ_TIMEOUT, port.readable()).await {
+                Ok(Ok(ready)) => ready,
+                Ok(Err(error)) => return error.to_string(),
+                Err(_quiet) => {
                     if !reported_silent && last_data.elapsed() >= self.settings.silent_after {
                         let silent_s = self.settings.silent_after.as_secs_f64();
                         self.status(
@@ -127,9 +120,49 @@ impl PortReader {
                         );
                         reported_silent = true;
                     }
+                    continue;
                 }
-                Err(error) => return error.to_string(),
+            };
+            match ready.try_io(|file| file.get_ref().read(&mut buffer)) {
+                // Woken without data after all: wait again.
+                Err(_would_block) => {}
+                // On Linux a read after unplug returns Ok(0) forever: that is the disconnect.
+                Ok(Ok(0)) => return "end of file (unplugged?)".to_owned(),
+                Ok(Ok(n)) => {
+                    last_data = Instant::now();
+                    if reported_silent {
+                        self.status(Level::Info, "data again".to_owned(), path);
+                        reported_silent = false;
+                    }
+                    let hub = self.hub.clone();
+                    self.ingest
+                        .feed(&buffer[..n], now_ns(), |message| hub.publish(message));
+                }
+                Ok(Err(error)) => return error.to_string(),
             }
         }
     }
+}
+
+/// Opens `path` at `baud` (raw, 8N1, as `serialport` sets it up) and hands its descriptor, made
+/// non-blocking, to the runtime's poller.
+fn open_async(path: &str, baud: u32) -> anyhow::Result<AsyncFd<File>> {
+    let port = serialport::new(path, baud).open_native()?;
+    set_nonblocking(port.as_raw_fd()).context("cannot make the port non-blocking")?;
+    // SAFETY: `into_raw_fd` gives up the port's ownership of the descriptor, which the file then owns
+    // alone (closed when the file is dropped).
+    let file = unsafe { File::from_raw_fd(port.into_raw_fd()) };
+    // SAFETY: a `File` owns its descriptor, keeps it open and returns the same one until dropped
+    // (with the `AsyncFd`).
+    let watched = unsafe { AsyncFd::register_with_interest(file, tokio::io::Interest::READABLE) };
+    watched.map_err(|error| anyhow::anyhow!("cannot watch the port: {error}"))
+}
+
+fn set_nonblocking(fd: std::os::fd::RawFd) -> std::io::Result<()> {
+    // SAFETY: F_GETFL / F_SETFL on a descriptor we own; no memory is passed.
+    let flags = unsafe { libc::fcntl(fd, libc::F_GETFL) };
+    if flags < 0 || unsafe { libc::fcntl(fd, libc::F_SETFL, flags | libc::O_NONBLOCK) } < 0 {
+        return Err(std::io::Error::last_os_error());
+    }
+    Ok(())
 }

@@ -199,9 +199,7 @@ fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
             hub: hub.clone(),
             ingest: Ingest::new((*port).clone(), sensors.pipeline(), hub.clone()),
         };
-        reader
-            .spawn()
-            .with_context(|| format!("starting the reader for {port}"))?;
+        reader.spawn();
         described.push(format!("{} on {port}", stream_name(*stream)));
     }
     Ok(Sources {
