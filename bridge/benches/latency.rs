@@ -3,6 +3,7 @@
 //! writes the master side, the bridge reads the slave as its serial port: the kernel's tty layer delivers
 //! the line, as a USB serial driver would), and a socat pty pair as the integration tests use (socat
 //! relays each line between two ptys in user space; its own hop is measured alone for comparison).
+//! Last, the simulator's real mix (TOF 60 Hz + sonar ~16.7 Hz) to 100 pages, counting sequence gaps.
 //! `cargo bench -p cobotsense-bridge --bench latency` (needs socat and the debug or release binary).
 
 use std::fs::File;
@@ -187,6 +188,62 @@ fn bridge_on(board: &str, static_dir: &str) -> (process::Process, String) {
     ])
 }
 
+/// Seconds of simulator traffic for the fan-out count.
+const FAN_OUT_S: u64 = 10;
+
+/// The simulator's own rates (TOF 60 Hz, sonar ~16.7 Hz) to `pages` pages for `FAN_OUT_S`: per page, the
+/// samples it got and the gaps in each stream's sequence numbers (a gap is a sample lost on the way).
+async fn fan_out(pages: usize, address: &str, bridge_pid: u32) {
+    let mut sockets = Vec::new();
+    for _ in 0..pages {
+        let (socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
+            .await
+            .expect("connect");
+        sockets.push(socket);
+    }
+    let (cpu_before, started) = (cpu_seconds(bridge_pid), Instant::now());
+    let until = tokio::time::Instant::now() + Duration::from_secs(FAN_OUT_S);
+    let counted = futures_util::future::join_all(sockets.iter_mut().map(|socket| async move {
+        // Per stream: (first seq, last seq, samples).
+        let mut streams: std::collections::BTreeMap<String, (u64, u64, u64)> = Default::default();
+        while let Ok(Some(Ok(message))) = tokio::time::timeout_at(until, socket.next()).await {
+            let Message::Text(text) = message else { continue };
+            let Ok(value) = serde_json::from_str::<serde_json::Value>(&text) else {
+                continue;
+            };
+            let (Some(kind), Some(seq)) = (value["type"].as_str(), value["seq"].as_u64()) else {
+                continue;
+            };
+            if kind != "hcsr04" && kind != "tof" {
+                continue;
+            }
+            let entry = streams.entry(kind.to_owned()).or_insert((seq, seq, 0));
+            entry.1 = seq;
+            entry.2 += 1;
+        }
+        streams
+    }))
+    .await;
+    let cpu_share = match (cpu_before, cpu_seconds(bridge_pid)) {
+        (Some(before), Some(after)) => (after - before) / started.elapsed().as_secs_f64(),
+        _ => f64::NAN,
+    };
+    let (mut got, mut lost) = (std::collections::BTreeMap::<String, u64>::new(), 0u64);
+    for streams in &counted {
+        for (kind, (first, last, samples)) in streams {
+            *got.entry(kind.clone()).or_default() += samples;
+            lost += (last - first + 1).saturating_sub(*samples);
+        }
+    }
+    let per_page = |kind: &str| got.get(kind).copied().unwrap_or(0) as f64 / pages as f64 / FAN_OUT_S as f64;
+    println!(
+        "simulator to {pages} pages for {FAN_OUT_S} s: per page {:.1} TOF + {:.1} sonar samples/s, lost (sequence gaps) {lost}; bridge CPU {:.1} % of a core",
+        per_page("tof"),
+        per_page("hcsr04"),
+        cpu_share * 100.0
+    );
+}
+
 fn main() {
     let dir = std::env::temp_dir().join(format!("cobotsense-latency-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("static")).expect("temp dir");
@@ -218,5 +275,17 @@ fn main() {
     println!("  socat's own hop, no bridge: p50 {p50:>6.0} µs, p99 {p99:>6.0} µs");
     let _ = socat.kill();
     let _ = socat.wait();
+
+    println!("fan-out of the simulated boards (TOF 60 Hz + HC-SR04 pair ~16.7 Hz):");
+    let (bridge, address) = start_server(&[
+        "bridge",
+        "--simulate",
+        "--listen",
+        "127.0.0.1:0",
+        "--static",
+        &static_dir,
+    ]);
+    runtime.block_on(fan_out(100, &address, bridge.0.id()));
+    drop(bridge);
     let _ = std::fs::remove_dir_all(&dir);
 }
