@@ -29,6 +29,15 @@ impl Role {
             Role::Objects => "objects",
         }
     }
+
+    /// The name of the model-alone time in the page's timings (`person_model`, ...).
+    pub fn model_timing(self) -> &'static str {
+        match self {
+            Role::Person => "person_model",
+            Role::Classify => "classify_model",
+            Role::Objects => "objects_model",
+        }
+    }
 }
 
 /// How a frame message's `pixels` are laid out.
@@ -89,6 +98,17 @@ pub enum Outcome {
     Failed { message: String },
 }
 
+/// One role's answer for a frame, with its times.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RoleResult {
+    pub role: Role,
+    pub outcome: Outcome,
+    /// The whole role, ms: the frame's resize and normalisation, the model, the outputs' decoding.
+    pub ms: f64,
+    /// The model alone, ms (as a runtime's own benchmark times it); 0 when the role failed.
+    pub model_ms: f64,
+}
+
 /// Worker -> page.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -99,10 +119,10 @@ pub enum FromWorker {
         role: Role,
         state: ModelState,
     },
-    /// Results for frame `id`: per role, its outcome and inference time.
+    /// Results for frame `id`, one per role asked for.
     Result {
         id: u64,
-        outcomes: Vec<(Role, Outcome, f64)>,
+        outcomes: Vec<RoleResult>,
     },
 }
 
@@ -124,17 +144,18 @@ mod tests {
         assert_eq!(serde_json::from_str::<ToWorker>(&text).unwrap(), load);
         let result = FromWorker::Result {
             id: 7,
-            outcomes: vec![(
-                Role::Classify,
-                Outcome::Labels {
+            outcomes: vec![RoleResult {
+                role: Role::Classify,
+                outcome: Outcome::Labels {
                     labels: vec![Prediction {
                         id: 967,
                         label: "espresso".into(),
                         prob: 0.5,
                     }],
                 },
-                41.0,
-            )],
+                ms: 41.0,
+                model_ms: 39.5,
+            }],
         };
         let text = serde_json::to_string(&result).unwrap();
         assert_eq!(serde_json::from_str::<FromWorker>(&text).unwrap(), result);

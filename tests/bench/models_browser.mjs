@@ -47,7 +47,7 @@ try {
     return { median: sorted[Math.floor(sorted.length / 2)], p95: sorted[Math.ceil(sorted.length * 0.95) - 1] };
   };
   console.log(`${result.user_agent}\n${result.frame.join("x")} frame, ${result.warmup} warm-ups, medians of ${result.runs} runs (p95)`);
-  console.log(`${"model".padEnd(46)} ${"ours (tract, worker)".padStart(22)} ${"onnxruntime-web".padStart(18)} ${"ours/ort-web".padStart(12)}`);
+  console.log(`${"model alone".padEnd(46)} ${"ours (tract, worker)".padStart(22)} ${"onnxruntime-web".padStart(18)} ${"ours/ort-web".padStart(12)}`);
   for (const model of result.models) {
     model.ours.stats = stats(model.ours.ms);
     model.ort_web.stats = stats(model.ort_web.ms);
@@ -55,6 +55,10 @@ try {
     const ratio = model.ours.stats.median / model.ort_web.stats.median;
     model.ratio = ratio;
     console.log(`${model.name.padEnd(46)} ${cell(model.ours.stats).padStart(22)} ${cell(model.ort_web.stats).padStart(18)} ${ratio.toFixed(2).padStart(12)}`);
+  }
+  for (const model of result.models) {
+    const role = stats(model.ours.role_ms);
+    console.log(`${model.name}: ours with the frame's resize and the outputs' decoding ${role.median.toFixed(1)} (${role.p95.toFixed(1)}) ms`);
   }
   for (const model of result.models) {
     console.log(`${model.name}: compile ours ${model.ours.compile_ms.toFixed(0)} ms, onnxruntime-web session ${model.ort_web.create_ms.toFixed(0)} ms; checks ${JSON.stringify(model.checks)}`);

@@ -58,8 +58,13 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     assert.equal(state.capture_path, "video frame (I420)");
     assert.ok(state.people.every((p) => p.label === "person" && p.score > 0.5));
     assert.ok(state.labels.every((l) => l.prob > 0 && l.prob <= 1 && l.label === l.label.toLowerCase() || l.label));
-    for (const key of ["capture", "backproject", "camshift", "person", "classify"]) {
+    for (const key of ["capture", "backproject", "camshift", "person", "classify", "person_model", "classify_model"]) {
       assert.ok(Number.isFinite(state.timings_ms[key]), `timings_ms.${key}: ${JSON.stringify(state.timings_ms)}`);
+    }
+    for (const role of ["person", "classify"]) {
+      // The model alone is part of its role's time.
+      assert.ok(state.timings_ms[`${role}_model`] > 0 && state.timings_ms[`${role}_model`] <= state.timings_ms[role] * 1.05,
+        JSON.stringify(state.timings_ms));
     }
     const perf = {
       frames_sampled: samples.length,
@@ -72,6 +77,9 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
       video_fps: state.fps,
       model_runs_per_s: state.model_fps,
       model_ms: { person: state.timings_ms.person, classify: state.timings_ms.classify, objects: state.timings_ms.objects },
+      model_alone_ms: {
+        person: state.timings_ms.person_model, classify: state.timings_ms.classify_model, objects: state.timings_ms.objects_model,
+      },
       frame_to_overlay_ms: state.overlay_latency_ms,
       frame_to_detection_ms: state.detect_latency_ms,
     };

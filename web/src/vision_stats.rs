@@ -43,9 +43,18 @@ impl Stats {
     }
 
     /// A model run of `role` finished at `t_s`, taking `ms` in the worker.
-    pub fn model_run(&mut self, role: &'static str, t_s: f64, ms: f64) {
+    /// A model run of `role`: `ms` for the whole role, `model_ms` (recorded as `model_key`) for the
+    /// model alone.
+    pub fn model_run(
+        &mut self,
+        (role, model_key): (&'static str, &'static str),
+        t_s: f64,
+        ms: f64,
+        model_ms: f64,
+    ) {
         self.models.entry(role).or_default().tick(t_s);
         self.record(role, ms);
+        self.record(model_key, model_ms);
     }
 
     /// Processed video frames per second.
@@ -76,8 +85,9 @@ mod tests {
             stats.frame(f64::from(n) / 30.0);
         }
         assert!((stats.fps() - 30.0).abs() < 0.5);
-        stats.model_run("detect", 0.0, 90.0);
-        stats.model_run("detect", 0.5, 110.0);
+        stats.model_run(("detect", "detect_model"), 0.0, 90.0, 80.0);
+        stats.model_run(("detect", "detect_model"), 0.5, 110.0, 100.0);
         assert!((stats.model_fps()["detect"] - 2.0).abs() < 1e-9);
+        assert!((stats.timings_ms["detect_model"] - 84.0).abs() < 1e-9);
     }
 }

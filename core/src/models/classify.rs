@@ -6,7 +6,7 @@ use super::labels::Labels;
 use super::network::Network;
 use super::output::{Prediction, softmax, top_k};
 use super::tensor::ModelInput;
-use super::{ModelError, check_classes};
+use super::{ModelError, Timed, check_classes};
 use crate::vision::ColorFrame;
 
 /// An ImageNet-style classifier (EfficientNet-Lite0 by default; any ONNX classifier with a card).
@@ -49,9 +49,25 @@ impl ImageClassifier {
 
     /// The `top` most probable classes of `frame`.
     pub fn classify(&mut self, frame: &impl ColorFrame, top: usize) -> Result<Vec<Prediction>, ModelError> {
+        Ok(self.classify_timed(frame, top, || 0.0)?.value)
+    }
+
+    /// [`ImageClassifier::classify`], with the model's own time on the clock `now_ms` (the frame's resize
+    /// and the softmax left out).
+    pub fn classify_timed(
+        &mut self,
+        frame: &impl ColorFrame,
+        top: usize,
+        now_ms: impl Fn() -> f64,
+    ) -> Result<Timed<Vec<Prediction>>, ModelError> {
         let tensor = self.input.prepare(frame, &self.card.input);
+        let started = now_ms();
         let scores = self.network.run(tensor)?.swap_remove(0);
-        Ok(self.predictions(scores, top))
+        let model_ms = now_ms() - started;
+        Ok(Timed {
+            value: self.predictions(scores, top),
+            model_ms,
+        })
     }
 
     /// The model's raw output for a prepared input tensor (the card's shape).

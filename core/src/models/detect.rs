@@ -8,7 +8,7 @@ use super::network::Network;
 use super::output::{DEFAULT_THRESHOLD, Detection};
 use super::ssd::{Anchor, Candidate, Corners, decode_box, non_max_suppression, ssd300_anchors};
 use super::tensor::ModelInput;
-use super::{ModelError, check_classes};
+use super::{ModelError, Timed, check_classes};
 use crate::vision::ColorFrame;
 
 /// Which score an anchor gets.
@@ -97,9 +97,26 @@ impl Detector {
         pick: Pick,
         threshold: f32,
     ) -> Result<Vec<Detection>, ModelError> {
+        Ok(self.detect_timed(frame, pick, threshold, || 0.0)?.value)
+    }
+
+    /// [`Detector::detect`], with the model's own time on the clock `now_ms` (the frame's resize and the
+    /// boxes' decoding left out, as a runtime's benchmark of the same model would).
+    pub fn detect_timed(
+        &mut self,
+        frame: &impl ColorFrame,
+        pick: Pick,
+        threshold: f32,
+        now_ms: impl Fn() -> f64,
+    ) -> Result<Timed<Vec<Detection>>, ModelError> {
         let tensor = self.input.prepare(frame, &self.card.input);
+        let started = now_ms();
         let outputs = self.network.run(tensor)?;
-        Ok(self.detections(&outputs, (frame.width(), frame.height()), pick, threshold))
+        let model_ms = now_ms() - started;
+        Ok(Timed {
+            value: self.detections(&outputs, (frame.width(), frame.height()), pick, threshold),
+            model_ms,
+        })
     }
 
     /// Detections for a prepared input tensor, boxes mapped to a frame of `size` (width, height) px.
@@ -222,8 +239,17 @@ impl PersonDetector {
     }
 
     pub fn detect(&mut self, frame: &impl ColorFrame) -> Result<Vec<Detection>, ModelError> {
+        Ok(self.detect_timed(frame, || 0.0)?.value)
+    }
+
+    /// [`PersonDetector::detect`] with the model's own time (see [`Detector::detect_timed`]).
+    pub fn detect_timed(
+        &mut self,
+        frame: &impl ColorFrame,
+        now_ms: impl Fn() -> f64,
+    ) -> Result<Timed<Vec<Detection>>, ModelError> {
         self.detector
-            .detect(frame, Pick::Class(self.person), self.threshold)
+            .detect_timed(frame, Pick::Class(self.person), self.threshold, now_ms)
     }
 
     pub fn detector(&self) -> &Detector {
@@ -247,7 +273,17 @@ impl ObjectDetector {
     }
 
     pub fn detect(&mut self, frame: &impl ColorFrame) -> Result<Vec<Detection>, ModelError> {
-        self.detector.detect(frame, Pick::BestClass, self.threshold)
+        Ok(self.detect_timed(frame, || 0.0)?.value)
+    }
+
+    /// [`ObjectDetector::detect`] with the model's own time (see [`Detector::detect_timed`]).
+    pub fn detect_timed(
+        &mut self,
+        frame: &impl ColorFrame,
+        now_ms: impl Fn() -> f64,
+    ) -> Result<Timed<Vec<Detection>>, ModelError> {
+        self.detector
+            .detect_timed(frame, Pick::BestClass, self.threshold, now_ms)
     }
 
     pub fn detector(&self) -> &Detector {

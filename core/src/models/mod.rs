@@ -28,6 +28,14 @@ pub use error::ModelError;
 pub use labels::Labels;
 pub use output::{Detection, Prediction};
 
+/// A model's answer and the time the model itself took, ms (without the frame's preparation or the
+/// decoding of its outputs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timed<T> {
+    pub value: T,
+    pub model_ms: f64,
+}
+
 /// Checks an output of `rank` dims whose last one counts classes against `labels`; returns the count.
 #[cfg(feature = "models")]
 #[cfg(feature = "models")]

@@ -1,7 +1,7 @@
 // The benchmark itself, in the page: for each model, the app's worker (tract) then onnxruntime-web, each
-// WARMUP runs then RUNS timed runs, one at a time. Ours is timed inside the worker per role, so its figure
-// includes the frame's resize + normalisation and the detectors' decoding + NMS; onnxruntime-web's is
-// `session.run` alone on a tensor of the model's input shape (the conservative way round for ours).
+// WARMUP runs then RUNS timed runs, one at a time. Ours is the model alone as the worker times it
+// (`model_ms`: the same span as onnxruntime-web's `session.run` on a tensor of the model's input shape);
+// the whole role (frame resize + normalisation, model, decoding + NMS) is kept beside it (`role_ms`).
 const WARMUP = 3;
 const RUNS = 30;
 const MODELS = [
@@ -63,6 +63,7 @@ async function main() {
     do state = (await fromOurs()).state; while (state.state === "downloading" || state.state === "compiling");
     if (state.state !== "ready") throw new Error(`${model.card}: ${JSON.stringify(state)}`);
     const oursMs = [];
+    const oursRoleMs = [];
     let lastOutcome;
     for (let i = 0; i < WARMUP + RUNS; i++) {
       const pixels = frame.data.slice().buffer;
@@ -71,10 +72,13 @@ async function main() {
       });
       ours.postMessage({ json, pixels }, [pixels]);
       const result = await fromOurs();
-      const [, outcome, ms] = result.outcomes[0];
+      const { outcome, ms, model_ms } = result.outcomes[0];
       if (outcome.output === "failed") throw new Error(`${model.role}: ${outcome.message}`);
       lastOutcome = outcome;
-      if (i >= WARMUP) oursMs.push(ms);
+      if (i >= WARMUP) {
+        oursMs.push(model_ms);
+        oursRoleMs.push(ms);
+      }
     }
     log(`${card.name}: ours done`);
     // onnxruntime-web: the same file.
@@ -98,7 +102,7 @@ async function main() {
     }
     results.push({
       role: model.role, name: card.name, file: card.file, shape,
-      ours: { ms: oursMs, compile_ms: state.compile_ms },
+      ours: { ms: oursMs, role_ms: oursRoleMs, compile_ms: state.compile_ms },
       ort_web: { ms: ort.ms, create_ms: ort.createMs },
       checks,
     });

@@ -261,8 +261,9 @@ fn StatsTable(vision: Vision) -> impl IntoView {
         <table class="values stats">
             <tr><th>"capture"</th><td title=move || vision.stats.with(|s| s.capture_path.unwrap_or("none yet"))>{ms("capture")} " ms"</td><th>"back-projection"</th><td>{ms("backproject")} " ms"</td></tr>
             <tr><th>"CAMShift"</th><td>{ms("camshift")} " ms"</td><th>"main thread / frame"</th><td>{ms("main_thread")} " ms"</td></tr>
-            <tr><th>"detection"</th><td>{ms("person")} " ms"</td><th>"classification"</th><td>{ms("classify")} " ms"</td></tr>
-            <tr><th>"objects"</th><td>{ms("objects")} " ms"</td><th>"frame → overlay"</th>
+            <tr><th>"detection"</th><td title="the model alone / with the frame's resize and the boxes' decoding">{ms("person_model")} " / " {ms("person")} " ms"</td>
+                <th>"classification"</th><td title="the model alone / with the frame's resize and the softmax">{ms("classify_model")} " / " {ms("classify")} " ms"</td></tr>
+            <tr><th>"objects"</th><td title="the model alone / with the frame's resize and the boxes' decoding">{ms("objects_model")} " / " {ms("objects")} " ms"</td><th>"frame → overlay"</th>
                 <td>{move || vision.stats.with(|s| s.overlay_latency_ms.map_or("—".into(), |v| format!("{v:.1} ms")))}</td></tr>
             <tr><th>"video"</th><td>{move || vision.stats.with(|s| format!("{:.1} fps", s.fps()))}</td>
                 <th>"models"</th><td>{model_fps("person")} " / " {model_fps("classify")} " / " {model_fps("objects")} " runs/s"</td></tr>

@@ -7,7 +7,7 @@ use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 
 use cobotsense_core::models::Detection;
-use cobotsense_core::worker_protocol::{FromWorker, ModelState, Outcome, Role, ToWorker};
+use cobotsense_core::worker_protocol::{FromWorker, ModelState, Outcome, Role, RoleResult, ToWorker};
 use js_sys::{Array, Object, Reflect};
 use leptos::prelude::*;
 use wasm_bindgen::JsCast;
@@ -78,8 +78,16 @@ impl WorkerLink {
                     Some(FromWorker::Result { outcomes, .. }) => {
                         busy.set(false);
                         let t_s = now_ms() / 1e3;
-                        for (role, outcome, ms) in outcomes {
-                            vision.stats.update(|s| s.model_run(role.name(), t_s, ms));
+                        for RoleResult {
+                            role,
+                            outcome,
+                            ms,
+                            model_ms,
+                        } in outcomes
+                        {
+                            vision.stats.update(|s| {
+                                s.model_run((role.name(), role.model_timing()), t_s, ms, model_ms)
+                            });
                             match (role, outcome) {
                                 (Role::Person, Outcome::Detections { detections }) => {
                                     let latency = now_ms() - sent_at_ms.get();

@@ -1,11 +1,12 @@
 //! The worker's models and what it does with a frame: holds one loaded model per role and runs the
 //! roles a frame message asks for, each with its own time. Pure (no browser APIs), tested natively.
 
+use cobotsense_core::models::Timed;
 use cobotsense_core::models::{
     ImageClassifier, Labels, ModelCard, ModelError, ObjectDetector, PersonDetector, output::DEFAULT_TOP,
 };
 use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
-use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role};
+use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role, RoleResult};
 
 /// A loaded model for one role.
 #[derive(Debug)]
@@ -64,14 +65,13 @@ impl Engine {
                 let message = error.to_string();
                 roles
                     .iter()
-                    .map(|&role| {
-                        (
-                            role,
-                            Outcome::Failed {
-                                message: message.clone(),
-                            },
-                            0.0,
-                        )
+                    .map(|&role| RoleResult {
+                        role,
+                        outcome: Outcome::Failed {
+                            message: message.clone(),
+                        },
+                        ms: 0.0,
+                        model_ms: 0.0,
                     })
                     .collect()
             }),
@@ -84,44 +84,66 @@ impl Engine {
         roles: &[Role],
         threshold: f32,
         now_ms: impl Fn() -> f64,
-    ) -> Vec<(Role, Outcome, f64)> {
+    ) -> Vec<RoleResult> {
         let mut outcomes = Vec::with_capacity(roles.len());
         for &role in roles {
             let started = now_ms();
-            let outcome = match self.models.iter_mut().find(|(r, _)| *r == role) {
-                None => Outcome::Failed {
-                    message: format!("no {} model is loaded", role.name()),
-                },
-                Some((_, model)) => match run_one(model, frame, threshold) {
-                    Ok(outcome) => outcome,
-                    Err(error) => Outcome::Failed {
-                        message: error.to_string(),
+            let (outcome, model_ms) = match self.models.iter_mut().find(|(r, _)| *r == role) {
+                None => (
+                    Outcome::Failed {
+                        message: format!("no {} model is loaded", role.name()),
                     },
+                    0.0,
+                ),
+                Some((_, model)) => match run_one(model, frame, threshold, &now_ms) {
+                    Ok(Timed { value, model_ms }) => (value, model_ms),
+                    Err(error) => (
+                        Outcome::Failed {
+                            message: error.to_string(),
+                        },
+                        0.0,
+                    ),
                 },
             };
-            outcomes.push((role, outcome, now_ms() - started));
+            outcomes.push(RoleResult {
+                role,
+                outcome,
+                ms: now_ms() - started,
+                model_ms,
+            });
         }
         outcomes
     }
 }
 
-fn run_one(model: &mut Loaded, frame: &impl ColorFrame, threshold: f32) -> Result<Outcome, ModelError> {
+fn run_one(
+    model: &mut Loaded,
+    frame: &impl ColorFrame,
+    threshold: f32,
+    now_ms: &impl Fn() -> f64,
+) -> Result<Timed<Outcome>, ModelError> {
+    let detections = |timed: Timed<Vec<_>>| Timed {
+        value: Outcome::Detections {
+            detections: timed.value,
+        },
+        model_ms: timed.model_ms,
+    };
     Ok(match model {
         Loaded::Person(detector) => {
             detector.threshold = threshold;
-            Outcome::Detections {
-                detections: detector.detect(frame)?,
-            }
+            detections(detector.detect_timed(frame, now_ms)?)
         }
         Loaded::Objects(detector) => {
             detector.threshold = threshold;
-            Outcome::Detections {
-                detections: detector.detect(frame)?,
+            detections(detector.detect_timed(frame, now_ms)?)
+        }
+        Loaded::Classify(classifier) => {
+            let timed = classifier.classify_timed(frame, DEFAULT_TOP, now_ms)?;
+            Timed {
+                value: Outcome::Labels { labels: timed.value },
+                model_ms: timed.model_ms,
             }
         }
-        Loaded::Classify(classifier) => Outcome::Labels {
-            labels: classifier.classify(frame, DEFAULT_TOP)?,
-        },
     })
 }
 
@@ -200,14 +222,19 @@ mod tests {
             panic!("not a result");
         };
         assert_eq!(id, 3);
-        let Outcome::Detections { detections } = &outcomes[0].1 else {
+        let Outcome::Detections { detections } = &outcomes[0].outcome else {
             panic!("{:?}", outcomes[0]);
         };
         assert_eq!(detections.len(), 1);
         assert_eq!(detections[0].label, "person");
-        assert!(outcomes[0].2 > 0.0);
+        // The model alone is most of the role's time, never more.
         assert!(
-            matches!(&outcomes[1].1, Outcome::Failed { message } if message.contains("no classify model"))
+            outcomes[0].model_ms > 0.0 && outcomes[0].model_ms <= outcomes[0].ms,
+            "{:?}",
+            outcomes[0]
+        );
+        assert!(
+            matches!(&outcomes[1].outcome, Outcome::Failed { message } if message.contains("no classify model"))
         );
         let FromWorker::Result { outcomes, .. } = engine.run(
             4,
@@ -219,7 +246,9 @@ mod tests {
         ) else {
             panic!("not a result");
         };
-        assert!(matches!(&outcomes[0].1, Outcome::Failed { message } if message.contains("pixel buffer")));
+        assert!(
+            matches!(&outcomes[0].outcome, Outcome::Failed { message } if message.contains("pixel buffer"))
+        );
         // The same photo as I420 (a video frame's own layout) finds the same person.
         let mut i420 = Vec::new();
         let even = (size.0 & !1, size.1 & !1);
@@ -232,7 +261,7 @@ mod tests {
         };
         let Outcome::Detections {
             detections: from_i420,
-        } = &outcomes[0].1
+        } = &outcomes[0].outcome
         else {
             panic!("{:?}", outcomes[0]);
         };
@@ -248,6 +277,8 @@ mod tests {
         ) else {
             panic!("not a result");
         };
-        assert!(matches!(&outcomes[0].1, Outcome::Failed { message } if message.contains("I420 buffer")));
+        assert!(
+            matches!(&outcomes[0].outcome, Outcome::Failed { message } if message.contains("I420 buffer"))
+        );
     }
 }
