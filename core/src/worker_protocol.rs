@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::models::{Detection, Prediction};
+use crate::models::{Detection, OpTime, Prediction};
 
 /// What a model is used for in the app.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -57,6 +57,9 @@ pub enum FrameLayout {
 pub enum ToWorker {
     /// Fetch and compile the model whose card is at `card_url` (relative to the page) for `role`.
     Load { role: Role, card_url: String },
+    /// Time `runs` runs of `role`'s model node by node, summed per operator kind (where its time goes in
+    /// this browser; answered with [`FromWorker::Profile`]).
+    Profile { role: Role, runs: usize },
     /// Run `roles` on the frame in `pixels` (`width` x `height`, laid out as `layout`).
     Frame {
         id: u64,
@@ -123,6 +126,12 @@ pub enum FromWorker {
     Result {
         id: u64,
         outcomes: Vec<RoleResult>,
+    },
+    /// `role`'s model profile, slowest operator kind first, or why there is none.
+    Profile {
+        role: Role,
+        kinds: Vec<OpTime>,
+        problem: Option<String>,
     },
 }
 

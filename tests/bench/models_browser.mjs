@@ -5,7 +5,8 @@
 // logits for it from ../shared/testdata (so onnxruntime-web's answer is checked against onnxruntime's).
 // Prints medians, p95 and the ratio ours/onnxruntime-web; writes tests/artifacts/models_browser.json.
 //
-// Run through scripts/bench_models_browser.sh (it builds and installs what this needs).
+// Run through scripts/bench_models_browser.sh (it builds and installs what this needs). Extra Chromium
+// flags for experiments (e.g. `--js-flags=--no-wasm-deopt`): BENCH_CHROMIUM_ARGS="...".
 import { mkdtempSync, mkdirSync, rmSync, symlinkSync, writeFileSync, existsSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
@@ -37,7 +38,8 @@ const links = {
 for (const [name, target] of Object.entries(links)) symlinkSync(target, join(site, name));
 
 const bridge = await startBridge([], { staticDir: site });
-const { browser, page, errors } = await openPage(bridge.url, { args: [...CHROMIUM_ARGS, "--disable-gpu"] });
+const extra = (process.env.BENCH_CHROMIUM_ARGS ?? "").split(" ").filter(Boolean);
+const { browser, page, errors } = await openPage(bridge.url, { args: [...CHROMIUM_ARGS, "--disable-gpu", ...extra] });
 try {
   await page.waitForFunction(() => window.benchResult, null, { timeout: 600_000, polling: 500 });
   const result = await page.evaluate(() => window.benchResult);
@@ -59,6 +61,12 @@ try {
   for (const model of result.models) {
     const role = stats(model.ours.role_ms);
     console.log(`${model.name}: ours with the frame's resize and the outputs' decoding ${role.median.toFixed(1)} (${role.p95.toFixed(1)}) ms`);
+  }
+  for (const model of result.models) {
+    const total = model.ours.profile.reduce((sum, k) => sum + k.ms_per_run, 0);
+    const top = model.ours.profile.slice(0, 5)
+      .map((k) => `${k.kind} ${k.ms_per_run.toFixed(1)} ms (${((100 * k.ms_per_run) / total).toFixed(0)} %, ${k.nodes} nodes)`);
+    console.log(`${model.name}: tract's profile in the worker, ${total.toFixed(1)} ms per run: ${top.join(", ")}`);
   }
   for (const model of result.models) {
     console.log(`${model.name}: compile ours ${model.ours.compile_ms.toFixed(0)} ms, onnxruntime-web session ${model.ort_web.create_ms.toFixed(0)} ms; checks ${JSON.stringify(model.checks)}`);

@@ -2,7 +2,6 @@
 //! starts and restarts the CAMShift track (seed 002), and the 24-class OIDv4 object detector. Each
 //! model comes with a card (`card.rs`) saying how to feed and read it; core takes the bytes and texts,
 //! the caller (bridge CLI, browser worker) reads the files. Running them needs the `models` feature
-//! (tract); cards, labels, resizing, SSD decoding and the result types are always there. Running them needs the `models` feature
 //! (tract); cards, labels, resizing, SSD decoding and the result types are always there.
 
 pub mod card;
@@ -26,7 +25,7 @@ pub use classify::ImageClassifier;
 pub use detect::{Detector, ObjectDetector, PersonDetector, Pick};
 pub use error::ModelError;
 pub use labels::Labels;
-pub use output::{Detection, Prediction};
+pub use output::{Detection, OpTime, Prediction};
 
 /// A model's answer and the time the model itself took, ms (without the frame's preparation or the
 /// decoding of its outputs).
@@ -37,7 +36,6 @@ pub struct Timed<T> {
 }
 
 /// Checks an output of `rank` dims whose last one counts classes against `labels`; returns the count.
-#[cfg(feature = "models")]
 #[cfg(feature = "models")]
 pub(crate) fn check_classes(
     name: &str,

@@ -6,6 +6,7 @@ use tract_onnx::tract_hir::infer::Factoid;
 
 use super::ModelError;
 use super::card::Input;
+use super::output::OpTime;
 
 /// A loaded, optimised model.
 #[derive(Debug)]
@@ -171,14 +172,6 @@ impl Network {
         by_kind.sort_by(|a, b| b.ms_per_run.total_cmp(&a.ms_per_run));
         Ok(by_kind)
     }
-}
-
-/// One operator kind's share of a run (see [`Network::profile`]).
-#[derive(Debug, Clone, PartialEq)]
-pub struct OpTime {
-    pub kind: String,
-    pub nodes: usize,
-    pub ms_per_run: f64,
 }
 
 fn floats(outputs: &[TValue]) -> Result<Vec<Vec<f32>>, ModelError> {

@@ -64,6 +64,15 @@ pub fn top_k(values: &[f32], k: usize) -> Vec<usize> {
     order
 }
 
+/// One operator kind's share of a model's run (`Network::profile`): its name, how many nodes of the plan
+/// it is, and their time per run, ms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct OpTime {
+    pub kind: String,
+    pub nodes: usize,
+    pub ms_per_run: f64,
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;

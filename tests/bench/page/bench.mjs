@@ -107,6 +107,14 @@ async function main() {
       checks,
     });
   }
+  // Where tract's time goes in this browser: each node timed, per operator kind. Last, because the
+  // profiling's own calls change how V8 has tiered tract's code, and with it the later timings.
+  for (const result of results) {
+    ours.postMessage({ json: JSON.stringify({ kind: "profile", role: result.role, runs: 5 }) });
+    const profile = await fromOurs();
+    if (profile.kind !== "profile" || profile.problem) throw new Error(`profile: ${JSON.stringify(profile)}`);
+    result.ours.profile = profile.kinds;
+  }
   ours.terminate();
   ortWorker.terminate();
   return { user_agent: navigator.userAgent, frame: [frame.width, frame.height], warmup: WARMUP, runs: RUNS, models: results };

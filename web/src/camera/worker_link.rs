@@ -106,6 +106,8 @@ impl WorkerLink {
                             }
                         }
                     }
+                    // Profiles are asked for by benchmarks, not by this page.
+                    Some(FromWorker::Profile { .. }) => {}
                     None => vision.problem.set(Some(
                         "the inference worker sent a message we do not understand".into(),
                     )),

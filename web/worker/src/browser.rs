@@ -172,6 +172,13 @@ fn handle(engine: &Rc<RefCell<Engine>>, event: &MessageEvent) {
                     .run(id, (width, height), (layout, &pixels), &roles, threshold, now_ms);
             post(&result);
         }
+        Some(ToWorker::Profile { role, runs }) => {
+            let (kinds, problem) = match engine.borrow().profile(role, runs, now_ms) {
+                Ok(kinds) => (kinds, None),
+                Err(problem) => (Vec::new(), Some(problem)),
+            };
+            post(&FromWorker::Profile { role, kinds, problem });
+        }
         None => web_sys::console::warn_1(&"cobotsense worker: a message it does not understand".into()),
     }
 }

@@ -1,10 +1,10 @@
 //! The worker's models and what it does with a frame: holds one loaded model per role and runs the
 //! roles a frame message asks for, each with its own time. Pure (no browser APIs), tested natively.
 
-use cobotsense_core::models::Timed;
 use cobotsense_core::models::{
     ImageClassifier, Labels, ModelCard, ModelError, ObjectDetector, PersonDetector, output::DEFAULT_TOP,
 };
+use cobotsense_core::models::{OpTime, Timed};
 use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
 use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role, RoleResult};
 
@@ -76,6 +76,23 @@ impl Engine {
                     .collect()
             }),
         }
+    }
+
+    /// Where the time of `role`'s model goes: `runs` runs (after a warm-up) of a mid-grey input, node by
+    /// node on the clock `now_ms`, per operator kind, slowest first (the times do not depend on the pixels).
+    pub fn profile(&self, role: Role, runs: usize, now_ms: impl Fn() -> f64) -> Result<Vec<OpTime>, String> {
+        let Some((_, model)) = self.models.iter().find(|(r, _)| *r == role) else {
+            return Err(format!("no {} model is loaded", role.name()));
+        };
+        let (network, input) = match model {
+            Loaded::Person(detector) => (detector.detector().network(), &detector.detector().card().input),
+            Loaded::Objects(detector) => (detector.detector().network(), &detector.detector().card().input),
+            Loaded::Classify(classifier) => (classifier.network(), &classifier.card().input),
+        };
+        let tensor = vec![0.0f32; input.shape().iter().product()];
+        network
+            .profile(&tensor, runs, now_ms)
+            .map_err(|error| error.to_string())
     }
 
     fn run_roles(
