@@ -11,8 +11,7 @@ use std::path::{Path, PathBuf};
 
 use cobotsense_core::models::ssd::ssd300_anchors;
 use cobotsense_core::models::{
-    Detection, ImageClassifier, Labels, ModelCard, ModelError, ObjectDetector, PersonDetector,
-    card::LabelSource,
+    ClassDetector, Detection, ImageClassifier, Labels, ModelCard, ModelError, card::LabelSource,
 };
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 use serde_json::Value;
@@ -186,7 +185,7 @@ fn classifier_top1_and_person_boxes_match_onnxruntime_end_to_end() {
     let (card, onnx, labels) = model("efficientnet_lite0");
     let mut classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
     let (card, onnx, labels) = model("person_ssdlite_mbv2");
-    let mut people = PersonDetector::new(&card, &onnx, labels).unwrap();
+    let mut people = ClassDetector::person(&card, &onnx, labels).unwrap();
     for (stem, pixels, w, h) in images() {
         let frame = PackedFrame::new(w, h, PixelFormat::Rgb, &pixels).unwrap();
         let expected = reference(&stem, ".json");
@@ -206,7 +205,7 @@ fn classifier_top1_and_person_boxes_match_onnxruntime_end_to_end() {
 #[test]
 fn object_detector_matches_onnxruntime_end_to_end() {
     let (card, onnx, labels) = model("ssd_mbv2_oidv4");
-    let mut objects = ObjectDetector::new(&card, &onnx, labels).unwrap();
+    let mut objects = ClassDetector::objects(&card, &onnx, labels).unwrap();
     for (stem, pixels, w, h) in images() {
         let frame = PackedFrame::new(w, h, PixelFormat::Rgb, &pixels).unwrap();
         let expected = reference(&stem, ".oid.json");
@@ -242,7 +241,7 @@ fn mismatched_models_cards_and_labels_are_clear_errors() {
     let (classifier_card, classifier_onnx, imagenet) = model("efficientnet_lite0");
     let (person_card, person_onnx, person_labels) = model("person_ssdlite_mbv2");
     // A detector card on the classifier's file: the input size is not the file's.
-    let error = PersonDetector::new(&person_card, &classifier_onnx, person_labels.clone()).unwrap_err();
+    let error = ClassDetector::person(&person_card, &classifier_onnx, person_labels.clone()).unwrap_err();
     assert!(matches!(error, ModelError::InputShape { .. }), "{error}");
     assert!(
         error.to_string().contains("[1, 224, 224, 3]"),

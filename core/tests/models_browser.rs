@@ -4,7 +4,7 @@
 //! core --test models_browser`
 #![cfg(all(target_arch = "wasm32", feature = "models"))]
 
-use cobotsense_core::models::{ImageClassifier, Labels, ModelCard, PersonDetector};
+use cobotsense_core::models::{ClassDetector, ImageClassifier, Labels, ModelCard};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 use wasm_bindgen_test::*;
 
@@ -62,7 +62,7 @@ fn classifier_and_person_detector_match_onnxruntime_in_the_browser() {
     let mut classifier = ImageClassifier::new(&card, model_file!("efficientnet_lite0.onnx"), labels).unwrap();
     let card = ModelCard::from_json(PERSON_CARD).unwrap();
     let labels = Labels::from_source(&card.labels, None).unwrap();
-    let mut people = PersonDetector::new(&card, model_file!("person_ssdlite_mbv2.onnx"), labels).unwrap();
+    let mut people = ClassDetector::person(&card, model_file!("person_ssdlite_mbv2.onnx"), labels).unwrap();
     for Case {
         image: bytes,
         top1,

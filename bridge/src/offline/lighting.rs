@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use cobotsense_core::chart::{Chart, Series, Style};
-use cobotsense_core::models::{Detection, ImageClassifier, PersonDetector, Task};
+use cobotsense_core::models::{ClassDetector, Detection, ImageClassifier, Task};
 use cobotsense_core::rng::Rng;
 use cobotsense_core::vision::exposure::{Sensor, expose};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
@@ -61,7 +61,7 @@ pub fn run(images_dir: &Path, out_dir: &Path, seed: u64) -> Result<(Chart, Strin
     let mut classifier = ImageClassifier::new(&files.card, &files.onnx, files.labels.clone())
         .with_context(|| files.context())?;
     let files = ModelFiles::load(None, Task::Detect)?;
-    let mut people = PersonDetector::new(&files.card, &files.onnx, files.labels.clone())
+    let mut people = ClassDetector::person(&files.card, &files.onnx, files.labels.clone())
         .with_context(|| files.context())?;
     let paths = images(images_dir)?;
     let mut levels: Vec<Level> = LEVELS_LUX

@@ -216,58 +216,35 @@ impl Detector {
     }
 }
 
-/// Seed 002's person detector: people only, score > `threshold` (0.5 by default).
+/// A detector with the classes it reports and its score threshold: seed 002's person detector (people
+/// only, score > 0.5 by default) or the 24-class OIDv4 object detector (every class but the background).
 #[derive(Debug)]
-pub struct PersonDetector {
+pub struct ClassDetector {
     detector: Detector,
-    person: usize,
+    pick: Pick,
     pub threshold: f32,
 }
 
-impl PersonDetector {
-    /// Any detector model with a class labelled "person" (SSDLite person model by default, OIDv4 works).
-    pub fn new(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
+impl ClassDetector {
+    /// People only: any detector model with a class labelled "person" (the SSDLite person model by
+    /// default; the OIDv4 model works too).
+    pub fn person(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
         let detector = Detector::new(card, onnx, labels)?;
         let person = detector
             .class_named("person")
             .ok_or_else(|| ModelError::Card("the labels have no class named \"person\"".into()))?;
         Ok(Self {
             detector,
-            person,
+            pick: Pick::Class(person),
             threshold: DEFAULT_THRESHOLD,
         })
     }
 
-    pub fn detect(&mut self, frame: &impl ColorFrame) -> Result<Vec<Detection>, ModelError> {
-        Ok(self.detect_timed(frame, || 0.0)?.value)
-    }
-
-    /// [`PersonDetector::detect`] with the model's own time (see [`Detector::detect_timed`]).
-    pub fn detect_timed(
-        &mut self,
-        frame: &impl ColorFrame,
-        now_ms: impl Fn() -> f64,
-    ) -> Result<Timed<Vec<Detection>>, ModelError> {
-        self.detector
-            .detect_timed(frame, Pick::Class(self.person), self.threshold, now_ms)
-    }
-
-    pub fn detector(&self) -> &Detector {
-        &self.detector
-    }
-}
-
-/// The 24-class OIDv4 SSD-MobileNetV2 (person, cat, coffee cup, ...): every class but the background.
-#[derive(Debug)]
-pub struct ObjectDetector {
-    detector: Detector,
-    pub threshold: f32,
-}
-
-impl ObjectDetector {
-    pub fn new(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
+    /// Every class but the background (the 24-class OIDv4 SSD-MobileNetV2: person, cat, coffee cup, ...).
+    pub fn objects(card: &ModelCard, onnx: &[u8], labels: Labels) -> Result<Self, ModelError> {
         Ok(Self {
             detector: Detector::new(card, onnx, labels)?,
+            pick: Pick::BestClass,
             threshold: DEFAULT_THRESHOLD,
         })
     }
@@ -276,14 +253,14 @@ impl ObjectDetector {
         Ok(self.detect_timed(frame, || 0.0)?.value)
     }
 
-    /// [`ObjectDetector::detect`] with the model's own time (see [`Detector::detect_timed`]).
+    /// [`ClassDetector::detect`] with the model's own time (see [`Detector::detect_timed`]).
     pub fn detect_timed(
         &mut self,
         frame: &impl ColorFrame,
         now_ms: impl Fn() -> f64,
     ) -> Result<Timed<Vec<Detection>>, ModelError> {
         self.detector
-            .detect_timed(frame, Pick::BestClass, self.threshold, now_ms)
+            .detect_timed(frame, self.pick, self.threshold, now_ms)
     }
 
     pub fn detector(&self) -> &Detector {

@@ -22,7 +22,7 @@ pub use card::{ModelCard, Task};
 #[cfg(feature = "models")]
 pub use classify::ImageClassifier;
 #[cfg(feature = "models")]
-pub use detect::{Detector, ObjectDetector, PersonDetector, Pick};
+pub use detect::{ClassDetector, Detector, Pick};
 pub use error::ModelError;
 pub use labels::Labels;
 pub use output::{Detection, OpTime, Prediction};

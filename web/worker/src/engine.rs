@@ -2,7 +2,7 @@
 //! roles a frame message asks for, each with its own time. Pure (no browser APIs), tested natively.
 
 use cobotsense_core::models::{
-    ImageClassifier, Labels, ModelCard, ModelError, ObjectDetector, PersonDetector, output::DEFAULT_TOP,
+    ClassDetector, ImageClassifier, Labels, ModelCard, ModelError, output::DEFAULT_TOP,
 };
 use cobotsense_core::models::{OpTime, Timed};
 use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
@@ -11,10 +11,10 @@ use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role, R
 /// A loaded model for one role.
 #[derive(Debug)]
 enum Loaded {
-    /// People only: the detector's "person" class (any detector with one works).
-    Person(PersonDetector),
+    /// The person detector (the detector's "person" class; any detector with one works) or the object
+    /// detector (every class).
+    Detect(ClassDetector),
     Classify(ImageClassifier),
-    Objects(ObjectDetector),
 }
 
 /// The worker's models, at most one per role.
@@ -33,9 +33,9 @@ impl Engine {
         labels: Labels,
     ) -> Result<String, ModelError> {
         let loaded = match role {
-            Role::Person => Loaded::Person(PersonDetector::new(card, onnx, labels)?),
+            Role::Person => Loaded::Detect(ClassDetector::person(card, onnx, labels)?),
             Role::Classify => Loaded::Classify(ImageClassifier::new(card, onnx, labels)?),
-            Role::Objects => Loaded::Objects(ObjectDetector::new(card, onnx, labels)?),
+            Role::Objects => Loaded::Detect(ClassDetector::objects(card, onnx, labels)?),
         };
         self.models.retain(|(r, _)| *r != role);
         self.models.push((role, loaded));
@@ -85,8 +85,7 @@ impl Engine {
             return Err(format!("no {} model is loaded", role.name()));
         };
         let (network, input) = match model {
-            Loaded::Person(detector) => (detector.detector().network(), &detector.detector().card().input),
-            Loaded::Objects(detector) => (detector.detector().network(), &detector.detector().card().input),
+            Loaded::Detect(detector) => (detector.detector().network(), &detector.detector().card().input),
             Loaded::Classify(classifier) => (classifier.network(), &classifier.card().input),
         };
         let tensor = vec![0.0f32; input.shape().iter().product()];
@@ -139,20 +138,16 @@ fn run_one(
     threshold: f32,
     now_ms: &impl Fn() -> f64,
 ) -> Result<Timed<Outcome>, ModelError> {
-    let detections = |timed: Timed<Vec<_>>| Timed {
-        value: Outcome::Detections {
-            detections: timed.value,
-        },
-        model_ms: timed.model_ms,
-    };
     Ok(match model {
-        Loaded::Person(detector) => {
+        Loaded::Detect(detector) => {
             detector.threshold = threshold;
-            detections(detector.detect_timed(frame, now_ms)?)
-        }
-        Loaded::Objects(detector) => {
-            detector.threshold = threshold;
-            detections(detector.detect_timed(frame, now_ms)?)
+            let timed = detector.detect_timed(frame, now_ms)?;
+            Timed {
+                value: Outcome::Detections {
+                    detections: timed.value,
+                },
+                model_ms: timed.model_ms,
+            }
         }
         Loaded::Classify(classifier) => {
             let timed = classifier.classify_timed(frame, DEFAULT_TOP, now_ms)?;
@@ -201,6 +196,19 @@ mod tests {
         let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
         let area = |r: [f32; 4]| (r[2] - r[0]) * (r[3] - r[1]);
         w * h / (area(a) + area(b) - w * h)
+    }
+
+    /// The message a 7-byte "10x10 frame" of `layout` fails with.
+    fn failure(engine: &mut Engine, layout: FrameLayout) -> String {
+        let FromWorker::Result { outcomes, .. } =
+            engine.run(9, (10, 10), (layout, &[0; 7]), &[Role::Person], 0.5, || 0.0)
+        else {
+            panic!("not a result");
+        };
+        match &outcomes[0].outcome {
+            Outcome::Failed { message } => message.clone(),
+            other => panic!("{other:?}"),
+        }
     }
 
     fn load(engine: &mut Engine, role: Role, stem: &str) {
@@ -253,19 +261,7 @@ mod tests {
         assert!(
             matches!(&outcomes[1].outcome, Outcome::Failed { message } if message.contains("no classify model"))
         );
-        let FromWorker::Result { outcomes, .. } = engine.run(
-            4,
-            (10, 10),
-            (FrameLayout::Rgba, &[0; 7]),
-            &[Role::Person],
-            0.5,
-            now,
-        ) else {
-            panic!("not a result");
-        };
-        assert!(
-            matches!(&outcomes[0].outcome, Outcome::Failed { message } if message.contains("pixel buffer"))
-        );
+        assert!(failure(&mut engine, FrameLayout::Rgba).contains("pixel buffer"));
         // The same photo as I420 (a video frame's own layout) finds the same person.
         let mut i420 = Vec::new();
         let even = (size.0 & !1, size.1 & !1);
@@ -284,18 +280,6 @@ mod tests {
         };
         assert_eq!(from_i420.len(), 1);
         assert!(iou(from_i420[0].box_xyxy_px, detections[0].box_xyxy_px) > 0.9);
-        let FromWorker::Result { outcomes, .. } = engine.run(
-            6,
-            (10, 10),
-            (FrameLayout::I420, &[0; 7]),
-            &[Role::Person],
-            0.5,
-            now,
-        ) else {
-            panic!("not a result");
-        };
-        assert!(
-            matches!(&outcomes[0].outcome, Outcome::Failed { message } if message.contains("I420 buffer"))
-        );
+        assert!(failure(&mut engine, FrameLayout::I420).contains("I420 buffer"));
     }
 }
