@@ -42,9 +42,8 @@ impl Stats {
         self.frames.tick(t_s);
     }
 
-    /// A model run of `role` finished at `t_s`, taking `ms` in the worker.
-    /// A model run of `role`: `ms` for the whole role, `model_ms` (recorded as `model_key`) for the
-    /// model alone.
+    /// A model run of `role` finished at `t_s`: `ms` in the worker for the whole role, `model_ms`
+    /// (recorded as `model_key`) for the model alone.
     pub fn model_run(
         &mut self,
         (role, model_key): (&'static str, &'static str),

@@ -61,11 +61,9 @@ impl ImageClassifier {
         now_ms: impl Fn() -> f64,
     ) -> Result<Timed<Vec<Prediction>>, ModelError> {
         let tensor = self.input.prepare(frame, &self.card.input);
-        let started = now_ms();
-        let scores = self.network.run(tensor)?.swap_remove(0);
-        let model_ms = now_ms() - started;
+        let Timed { mut value, model_ms } = self.network.run_timed(tensor, now_ms)?;
         Ok(Timed {
-            value: self.predictions(scores, top),
+            value: self.predictions(value.swap_remove(0), top),
             model_ms,
         })
     }

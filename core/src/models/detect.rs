@@ -110,11 +110,9 @@ impl Detector {
         now_ms: impl Fn() -> f64,
     ) -> Result<Timed<Vec<Detection>>, ModelError> {
         let tensor = self.input.prepare(frame, &self.card.input);
-        let started = now_ms();
-        let outputs = self.network.run(tensor)?;
-        let model_ms = now_ms() - started;
+        let Timed { value, model_ms } = self.network.run_timed(tensor, now_ms)?;
         Ok(Timed {
-            value: self.detections(&outputs, (frame.width(), frame.height()), pick, threshold),
+            value: self.detections(&value, (frame.width(), frame.height()), pick, threshold),
             model_ms,
         })
     }

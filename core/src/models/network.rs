@@ -4,9 +4,9 @@
 use tract_onnx::prelude::*;
 use tract_onnx::tract_hir::infer::Factoid;
 
-use super::ModelError;
 use super::card::Input;
 use super::output::OpTime;
+use super::{ModelError, Timed};
 
 /// A loaded, optimised model.
 #[derive(Debug)]
@@ -112,6 +112,20 @@ impl Network {
             .run(tvec!(self.input_value(input)?))
             .map_err(ModelError::run)?;
         floats(&outputs)
+    }
+
+    /// [`Network::run`], timed on the clock `now_ms` (the caller's: this crate has none).
+    pub fn run_timed(
+        &self,
+        input: &[f32],
+        now_ms: impl Fn() -> f64,
+    ) -> Result<Timed<Vec<Vec<f32>>>, ModelError> {
+        let started = now_ms();
+        let value = self.run(input)?;
+        Ok(Timed {
+            value,
+            model_ms: now_ms() - started,
+        })
     }
 
     fn input_value(&self, input: &[f32]) -> Result<TValue, ModelError> {

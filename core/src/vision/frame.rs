@@ -159,6 +159,15 @@ impl<'a> PackedFrame<'a> {
     pub fn pixels(&self) -> &'a [u8] {
         self.pixels
     }
+
+    /// The bytes of pixels `(x0..x0 + n, y)`, `None` when the span leaves the frame.
+    #[inline(always)]
+    fn span(&self, y: usize, x0: usize, n: usize) -> Option<&'a [u8]> {
+        let channels = self.format.channels();
+        let start = (y * self.width + x0) * channels;
+        let in_frame = y < self.height && x0 + n <= self.width;
+        self.pixels.get(start..start + n * channels).filter(|_| in_frame)
+    }
 }
 
 impl ColorFrame for PackedFrame<'_> {
@@ -172,10 +181,10 @@ impl ColorFrame for PackedFrame<'_> {
 
     #[inline(always)]
     fn planar_row(&self, y: usize, x0: usize, r: &mut [u8], g: &mut [u8], b: &mut [u8]) {
-        let (n, channels) = (r.len(), self.format.channels());
-        let start = (y * self.width + x0) * channels;
-        let in_frame = y < self.height && x0 + n <= self.width && g.len() == n && b.len() == n;
-        let Some(row) = self.pixels.get(start..start + n * channels).filter(|_| in_frame) else {
+        let Some(row) = self
+            .span(y, x0, r.len())
+            .filter(|_| g.len() == r.len() && b.len() == r.len())
+        else {
             return;
         };
         match self.format {
@@ -186,10 +195,7 @@ impl ColorFrame for PackedFrame<'_> {
     }
 
     fn rgb_row(&self, y: usize, x0: usize, out: &mut [[u8; 3]]) {
-        let (n, channels) = (out.len(), self.format.channels());
-        let start = (y * self.width + x0) * channels;
-        let in_frame = y < self.height && x0 + n <= self.width;
-        let Some(row) = self.pixels.get(start..start + n * channels).filter(|_| in_frame) else {
+        let Some(row) = self.span(y, x0, out.len()) else {
             return;
         };
         match self.format {

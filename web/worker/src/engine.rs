@@ -78,8 +78,9 @@ impl Engine {
         }
     }
 
-    /// Where the time of `role`'s model goes: `runs` runs (after a warm-up) of a mid-grey input, node by
-    /// node on the clock `now_ms`, per operator kind, slowest first (the times do not depend on the pixels).
+    /// Where the time of `role`'s model goes: `runs` runs (after a warm-up) of an all-zero input tensor,
+    /// node by node on the clock `now_ms`, per operator kind, slowest first (the times do not depend on
+    /// the values).
     pub fn profile(&self, role: Role, runs: usize, now_ms: impl Fn() -> f64) -> Result<Vec<OpTime>, String> {
         let Some((_, model)) = self.models.iter().find(|(r, _)| *r == role) else {
             return Err(format!("no {} model is loaded", role.name()));
