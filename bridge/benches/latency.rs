@@ -24,14 +24,23 @@ const LINES: u32 = 600;
 /// The TOF board's rate: one line every 1/60 s.
 const PERIOD: Duration = Duration::from_micros(16_667);
 
-async fn run(clients: usize, host: &mut File, address: &str, bridge_pid: u32) {
-    let mut sockets = Vec::new();
-    for _ in 0..clients {
+/// `pages` WebSocket clients of the bridge at `address`.
+async fn connect(
+    pages: usize,
+    address: &str,
+) -> Vec<tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>> {
+    let mut sockets = Vec::with_capacity(pages);
+    for _ in 0..pages {
         let (socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
             .await
             .expect("connect");
         sockets.push(socket);
     }
+    sockets
+}
+
+async fn run(clients: usize, host: &mut File, address: &str, bridge_pid: u32) {
+    let mut sockets = connect(clients, address).await;
     tokio::time::sleep(Duration::from_millis(300)).await;
     let (first, rest) = sockets.split_first_mut().expect("a client");
     let counters: Vec<_> = rest
@@ -194,13 +203,7 @@ const FAN_OUT_S: u64 = 10;
 /// The simulator's own rates (TOF 60 Hz, sonar ~16.7 Hz) to `pages` pages for `FAN_OUT_S`: per page, the
 /// samples it got and the gaps in each stream's sequence numbers (a gap is a sample lost on the way).
 async fn fan_out(pages: usize, address: &str, bridge_pid: u32) {
-    let mut sockets = Vec::new();
-    for _ in 0..pages {
-        let (socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
-            .await
-            .expect("connect");
-        sockets.push(socket);
-    }
+    let mut sockets = connect(pages, address).await;
     let (cpu_before, started) = (cpu_seconds(bridge_pid), Instant::now());
     let until = tokio::time::Instant::now() + Duration::from_secs(FAN_OUT_S);
     let counted = futures_util::future::join_all(sockets.iter_mut().map(|socket| async move {
