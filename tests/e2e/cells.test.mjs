@@ -46,6 +46,10 @@ test("a hub's page picks between cells and shows a stopped one offline", async (
     await waitFor(page, () => window.cobotsense.state().safety.zone === "protective_stop", undefined, 10_000);
     await page.screenshot({ path: "artifacts/cells.png", fullPage: false });
     assert.deepEqual(errors, []);
+  } catch (error) {
+    // The hub's log says when it saw each cell's token come and go: the first thing to read on a failure.
+    error.message += `\nhub log:\n${hub.stderr().split("\n").slice(-40).join("\n")}`;
+    throw error;
   } finally {
     await browser.close();
     await a.stop();

@@ -1,7 +1,12 @@
 //! The hub's table of cells: which are online (their liveliness token), where their samples come from
 //! and when the last one arrived; changes that pages should hear about come back as `true`.
+//!
+//! The token is the authority on whether a cell is up. Samples and liveliness reach the hub on two
+//! subscribers, so a sample sent just before a bridge stopped can be handled after its token went: it
+//! must not bring the cell back. Only a cell whose token has not been heard of yet (its samples
+//! overtook the token at start) is taken to be up because it speaks.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use cobotsense_core::protocol::{Cell, Cells, Message, Source};
 
@@ -10,6 +15,8 @@ use crate::bus::CellName;
 #[derive(Debug, Default)]
 pub struct CellTable {
     cells: BTreeMap<CellName, Cell>,
+    /// Cells whose liveliness token has been seen to appear or go: from then on it alone says online.
+    token_known: BTreeSet<CellName>,
 }
 
 impl CellTable {
@@ -24,6 +31,7 @@ impl CellTable {
 
     /// The cell's token appeared (`true`) or went (`false`); true when that is news.
     pub fn set_online(&mut self, name: &CellName, online: bool) -> bool {
+        self.token_known.insert(name.clone());
         let cell = self.entry(name);
         let changed = cell.online != online;
         cell.online = online;
@@ -31,9 +39,11 @@ impl CellTable {
     }
 
     /// A message from the cell arrived; true when pages should get a new list (a cell heard of for the
-    /// first time, or its source became known or changed). A message implies the cell is up.
+    /// first time, or its source became known or changed). A message implies the cell is up only while
+    /// its token has not been heard of (see the module doc).
     pub fn heard(&mut self, name: &CellName, message: &Message) -> bool {
         let is_new = !self.cells.contains_key(name);
+        let token_known = self.token_known.contains(name);
         let cell = self.entry(name);
         let (t_ns, source): (Option<u64>, Option<Source>) = match message {
             Message::Hcsr04(sample) => (Some(sample.t_ns), None),
@@ -48,8 +58,10 @@ impl CellTable {
         if source_changed {
             cell.source = source;
         }
-        let woke = !cell.online;
-        cell.online = true;
+        let woke = !token_known && !cell.online;
+        if woke {
+            cell.online = true;
+        }
         is_new || source_changed || woke
     }
 
@@ -64,6 +76,12 @@ impl CellTable {
 mod tests {
     use super::*;
     use cobotsense_core::protocol::{Level, Status};
+
+    impl CellTable {
+        fn message_for(&self, name: &CellName) -> &Cell {
+            &self.cells[name]
+        }
+    }
 
     fn status(source: Source) -> Message {
         Message::Status(Status {
@@ -109,7 +127,22 @@ mod tests {
             ]
         );
         assert_eq!(list.cells[0].last_t_ns, Some(7));
-        // A late message from a cell marked offline brings it back.
-        assert!(table.heard(&a, &status(Source::Simulator)));
+        // A late message from a cell whose token went does not bring it back; its token does.
+        assert!(!table.heard(&a, &status(Source::Simulator)));
+        assert!(!table.message_for(&a).online);
+        assert!(table.set_online(&a, true));
+        assert!(table.message_for(&a).online);
+    }
+
+    #[test]
+    fn a_cell_heard_before_its_token_is_up_until_the_token_goes() {
+        let c: CellName = "c".parse().unwrap();
+        let mut table = CellTable::default();
+        assert!(table.heard(&c, &status(Source::Simulator)));
+        assert!(table.message_for(&c).online);
+        assert!(!table.set_online(&c, true), "the token only confirms it");
+        assert!(table.set_online(&c, false));
+        assert!(!table.heard(&c, &status(Source::Simulator)));
+        assert!(!table.message_for(&c).online);
     }
 }
