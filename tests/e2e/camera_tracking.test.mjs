@@ -56,8 +56,13 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     const state = await page.evaluate(() => window.cobotsense.state());
     assert.equal(state.source, "camera");
     assert.equal(state.capture_path, "video frame (I420)");
-    assert.ok(state.people.every((p) => p.label === "person" && p.score > 0.5));
-    assert.ok(state.labels.every((l) => l.prob > 0 && l.prob <= 1 && l.label === l.label.toLowerCase() || l.label));
+    assert.ok(samples.some((s) => s.people.length > 0), "the person detector found someone during the clip");
+    assert.ok(state.people.every((p) => p.label === "person" && p.score > 0.5), JSON.stringify(state.people));
+    // Top-3 labels: three named classes, probabilities in (0, 1] and best first.
+    assert.equal(state.labels.length, 3, JSON.stringify(state.labels));
+    assert.ok(state.labels.every((l) => typeof l.label === "string" && l.label.length > 0 && l.prob > 0 && l.prob <= 1),
+      JSON.stringify(state.labels));
+    assert.ok(state.labels.every((l, i) => i === 0 || state.labels[i - 1].prob >= l.prob), JSON.stringify(state.labels));
     for (const key of ["capture", "backproject", "camshift", "person", "classify", "person_model", "classify_model"]) {
       assert.ok(Number.isFinite(state.timings_ms[key]), `timings_ms.${key}: ${JSON.stringify(state.timings_ms)}`);
     }
