@@ -13,7 +13,7 @@ use std::time::Instant;
 use cobotsense_core::models::card::LabelSource;
 use cobotsense_core::models::network::Network;
 use cobotsense_core::models::tensor::ModelInput;
-use cobotsense_core::models::{Detector, ImageClassifier, Labels, ModelCard, Pick};
+use cobotsense_core::models::{Detector, ImageClassifier, Labels, ModelCard, Pick, Profile};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
 const RUNS: usize = 30;
@@ -52,11 +52,12 @@ fn timed(run: impl FnMut()) -> (f64, f64) {
     timing::median_p95_ms(RUNS, 3, run)
 }
 
-/// Where tract's time goes: each node timed over 10 runs, summed per operator kind (top 8 printed).
+/// Where tract's time goes: each node timed over 10 runs, summed per operator kind (top 8 printed), and
+/// the 8 slowest nodes with what tract says of them (a product's m, k, n and kernel).
 fn profile(name: &str, network: &Network, tensor: &[f32], median_ms: f64) {
     let clock = Instant::now();
-    let kinds = network
-        .profile(tensor, 10, || clock.elapsed().as_secs_f64() * 1e3)
+    let Profile { kinds, slowest } = network
+        .profile(tensor, 10, 8, || clock.elapsed().as_secs_f64() * 1e3)
         .unwrap();
     let total: f64 = kinds.iter().map(|k| k.ms_per_run).sum();
     println!("{name}: nodes sum to {total:.1} ms per run (the whole run: {median_ms:.1} ms)");
@@ -69,6 +70,23 @@ fn profile(name: &str, network: &Network, tensor: &[f32], median_ms: f64) {
             100.0 * kind.ms_per_run / total
         );
     }
+    println!("  slowest nodes:");
+    for node in &slowest {
+        println!(
+            "  {:6.2} ms {:14} {}",
+            node.ms_per_run,
+            node.kind,
+            node_detail(&node.detail)
+        );
+    }
+}
+
+/// The part of a node's description that says what it computes: for a product `Mult: m:.. k:.. n:.. with
+/// [kernel]`, else the description cut to 100 characters.
+fn node_detail(detail: &str) -> &str {
+    let part = detail.find("Mult: ").map_or(detail, |at| &detail[at..]);
+    let end = part.find("; Ops").unwrap_or(part.len()).min(100);
+    &part[..part.floor_char_boundary(end)]
 }
 
 fn main() {

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::models::{Detection, OpTime, Prediction};
+use crate::models::{Detection, NodeTime, OpTime, Prediction};
 
 /// What a model is used for in the app.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -127,10 +127,12 @@ pub enum FromWorker {
         id: u64,
         outcomes: Vec<RoleResult>,
     },
-    /// `role`'s model profile, slowest operator kind first, or why there is none.
+    /// `role`'s model profile (operator kinds and the slowest nodes, slowest first), or why there is none.
     Profile {
         role: Role,
         kinds: Vec<OpTime>,
+        #[serde(default)]
+        slowest: Vec<NodeTime>,
         problem: Option<String>,
     },
 }

@@ -143,17 +143,38 @@ fn a_profile_accounts_for_every_node_of_the_plan() {
         ticks.set(ticks.get() + 1.0);
         ticks.get()
     };
-    let kinds = classifier.network().profile(&tensor, 2, clock).unwrap();
+    let profile = classifier
+        .network()
+        .profile(&tensor, 2, usize::MAX, clock)
+        .unwrap();
+    let kinds = &profile.kinds;
     let nodes: usize = kinds.iter().map(|k| k.nodes).sum();
     assert!(
         kinds.iter().any(|k| k.kind == "DepthWiseConv" && k.nodes == 16),
         "{kinds:?}"
     );
-    for kind in &kinds {
+    for kind in kinds {
         assert_eq!(kind.ms_per_run, kind.nodes as f64, "{kind:?}");
     }
     assert!(kinds.windows(2).all(|w| w[0].ms_per_run >= w[1].ms_per_run));
     assert!(nodes > 50, "{nodes} nodes");
+    // Every node on its own (all asked for), 1 ms each on this clock, named, with tract's description
+    // of a product; asked for 5, the 5 slowest.
+    assert_eq!(profile.slowest.len(), nodes);
+    assert!(
+        profile
+            .slowest
+            .iter()
+            .all(|n| n.ms_per_run == 1.0 && !n.name.is_empty())
+    );
+    let top = classifier.network().profile(&tensor, 2, 5, clock).unwrap();
+    assert_eq!(top.slowest.len(), 5);
+    let product = profile.slowest.iter().find(|n| n.kind == "OptMatMul");
+    assert!(
+        product.is_some_and(|n| n.detail.contains("Mult: m:")),
+        "{:?}",
+        profile.slowest
+    );
 }
 
 #[test]

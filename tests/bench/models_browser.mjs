@@ -67,6 +67,11 @@ try {
     const top = model.ours.profile.slice(0, 5)
       .map((k) => `${k.kind} ${k.ms_per_run.toFixed(1)} ms (${((100 * k.ms_per_run) / total).toFixed(0)} %, ${k.nodes} nodes)`);
     console.log(`${model.name}: tract's profile in the worker, ${total.toFixed(1)} ms per run: ${top.join(", ")}`);
+    // The slowest nodes: for a product, its m, k, n and the kernel tract picked.
+    for (const node of model.ours.slowest.slice(0, 8)) {
+      const detail = node.detail.includes("Mult: ") ? node.detail.slice(node.detail.indexOf("Mult: ")).split("; Ops")[0] : node.detail.slice(0, 100);
+      console.log(`  ${node.ms_per_run.toFixed(2).padStart(6)} ms ${node.kind.padEnd(14)} ${detail}`);
+    }
   }
   for (const model of result.models) {
     console.log(`${model.name}: compile ours ${model.ours.compile_ms.toFixed(0)} ms, onnxruntime-web session ${model.ort_web.create_ms.toFixed(0)} ms; checks ${JSON.stringify(model.checks)}`);

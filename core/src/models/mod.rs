@@ -25,7 +25,7 @@ pub use classify::ImageClassifier;
 pub use detect::{ClassDetector, Detector, Pick};
 pub use error::ModelError;
 pub use labels::Labels;
-pub use output::{Detection, OpTime, Prediction};
+pub use output::{Detection, NodeTime, OpTime, Prediction, Profile};
 
 /// A model's answer and the time the model itself took, ms (without the frame's preparation or the
 /// decoding of its outputs).

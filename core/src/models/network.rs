@@ -5,7 +5,7 @@ use tract_onnx::prelude::*;
 use tract_onnx::tract_hir::infer::Factoid;
 
 use super::card::Input;
-use super::output::OpTime;
+use super::output::{NodeTime, OpTime, Profile};
 use super::{ModelError, Timed};
 
 /// A loaded, optimised model.
@@ -135,20 +135,21 @@ impl Network {
     }
 
     /// Where a run's time goes: `runs` runs of `input` (after one warm-up), each node timed with `now_ms`
-    /// (the caller's clock: this crate has none), summed per operator kind. Sorted, slowest first: (kind,
-    /// nodes of that kind, ms per run).
+    /// (the caller's clock: this crate has none). Per operator kind (how many nodes of that kind, ms per
+    /// run), and the `slowest` nodes on their own (name, kind, tract's description of the node), each
+    /// slowest first.
     pub fn profile(
         &self,
         input: &[f32],
         runs: usize,
+        slowest: usize,
         now_ms: impl Fn() -> f64,
-    ) -> Result<Vec<OpTime>, ModelError> {
+    ) -> Result<Profile, ModelError> {
         let mut state = self.plan.spawn().map_err(ModelError::run)?;
         state
             .run(tvec!(self.input_value(input)?))
             .map_err(ModelError::run)?;
-        let mut by_kind: Vec<OpTime> = Vec::new();
-        let mut node_kinds: Vec<Option<usize>> = Vec::new();
+        let mut nodes: Vec<Option<NodeTime>> = Vec::new();
         for _ in 0..runs {
             state
                 .run_plan_with_eval(
@@ -157,34 +158,47 @@ impl Network {
                         let started = now_ms();
                         let outputs = tract_onnx::tract_core::plan::eval(context, op_state, node, inputs);
                         let ms = now_ms() - started;
-                        if node_kinds.len() <= node.id {
-                            node_kinds.resize(node.id + 1, None);
+                        if nodes.len() <= node.id {
+                            nodes.resize(node.id + 1, None);
                         }
-                        let kind = *node_kinds[node.id].get_or_insert_with(|| {
-                            let name = node.op().name();
-                            by_kind.iter().position(|k| k.kind == name).unwrap_or_else(|| {
-                                by_kind.push(OpTime {
-                                    kind: name.into_owned(),
-                                    nodes: 0,
-                                    ms_per_run: 0.0,
-                                });
-                                by_kind.len() - 1
+                        nodes[node.id]
+                            .get_or_insert_with(|| NodeTime {
+                                name: node.name.clone(),
+                                kind: node.op().name().into_owned(),
+                                detail: node.op().info().unwrap_or_default().join("; "),
+                                ms_per_run: 0.0,
                             })
-                        });
-                        by_kind[kind].ms_per_run += ms;
+                            .ms_per_run += ms;
                         outputs
                     },
                 )
                 .map_err(ModelError::run)?;
         }
-        for kind in node_kinds.into_iter().flatten() {
-            by_kind[kind].nodes += 1;
+        let mut nodes: Vec<NodeTime> = nodes.into_iter().flatten().collect();
+        for node in &mut nodes {
+            node.ms_per_run /= runs.max(1) as f64;
         }
-        for kind in &mut by_kind {
-            kind.ms_per_run /= runs.max(1) as f64;
+        let mut kinds: Vec<OpTime> = Vec::new();
+        for node in &nodes {
+            match kinds.iter_mut().find(|k| k.kind == node.kind) {
+                Some(kind) => {
+                    kind.nodes += 1;
+                    kind.ms_per_run += node.ms_per_run;
+                }
+                None => kinds.push(OpTime {
+                    kind: node.kind.clone(),
+                    nodes: 1,
+                    ms_per_run: node.ms_per_run,
+                }),
+            }
         }
-        by_kind.sort_by(|a, b| b.ms_per_run.total_cmp(&a.ms_per_run));
-        Ok(by_kind)
+        kinds.sort_by(|a, b| b.ms_per_run.total_cmp(&a.ms_per_run));
+        nodes.sort_by(|a, b| b.ms_per_run.total_cmp(&a.ms_per_run));
+        nodes.truncate(slowest);
+        Ok(Profile {
+            kinds,
+            slowest: nodes,
+        })
     }
 }
 

@@ -73,6 +73,24 @@ pub struct OpTime {
     pub ms_per_run: f64,
 }
 
+/// One node of the plan (`Network::profile`): its name in the model (tract joins the names of the ONNX
+/// nodes it fused), its operator kind, what tract says of it (for a matrix product: m, k, n and the kernel
+/// it picked) and its time per run, ms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NodeTime {
+    pub name: String,
+    pub kind: String,
+    pub detail: String,
+    pub ms_per_run: f64,
+}
+
+/// Where a model's run goes: every operator kind, and the slowest nodes, each slowest first.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    pub kinds: Vec<OpTime>,
+    pub slowest: Vec<NodeTime>,
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;

@@ -114,6 +114,7 @@ async function main() {
     const profile = await fromOurs();
     if (profile.kind !== "profile" || profile.problem) throw new Error(`profile: ${JSON.stringify(profile)}`);
     result.ours.profile = profile.kinds;
+    result.ours.slowest = profile.slowest;
   }
   ours.terminate();
   ortWorker.terminate();

@@ -4,7 +4,7 @@ use std::cell::RefCell;
 use std::rc::Rc;
 
 use cobotsense_core::models::card::LabelSource;
-use cobotsense_core::models::{Labels, ModelCard};
+use cobotsense_core::models::{Labels, ModelCard, Profile};
 use cobotsense_core::worker_protocol::{FromWorker, ModelState, Role, ToWorker};
 use js_sys::{Object, Reflect, Uint8Array};
 use wasm_bindgen::JsCast;
@@ -173,11 +173,16 @@ fn handle(engine: &Rc<RefCell<Engine>>, event: &MessageEvent) {
             post(&result);
         }
         Some(ToWorker::Profile { role, runs }) => {
-            let (kinds, problem) = match engine.borrow().profile(role, runs, now_ms) {
-                Ok(kinds) => (kinds, None),
-                Err(problem) => (Vec::new(), Some(problem)),
+            let (profile, problem) = match engine.borrow().profile(role, runs, now_ms) {
+                Ok(profile) => (profile, None),
+                Err(problem) => (Profile::default(), Some(problem)),
             };
-            post(&FromWorker::Profile { role, kinds, problem });
+            post(&FromWorker::Profile {
+                role,
+                kinds: profile.kinds,
+                slowest: profile.slowest,
+                problem,
+            });
         }
         None => web_sys::console::warn_1(&"cobotsense worker: a message it does not understand".into()),
     }

@@ -4,9 +4,12 @@
 use cobotsense_core::models::{
     ClassDetector, ImageClassifier, Labels, ModelCard, ModelError, output::DEFAULT_TOP,
 };
-use cobotsense_core::models::{OpTime, Timed};
+use cobotsense_core::models::{Profile, Timed};
 use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
 use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role, RoleResult};
+
+/// How many of a model's slowest nodes a profile names.
+const SLOWEST_NODES: usize = 12;
 
 /// A loaded model for one role.
 #[derive(Debug)]
@@ -79,9 +82,9 @@ impl Engine {
     }
 
     /// Where the time of `role`'s model goes: `runs` runs (after a warm-up) of an all-zero input tensor,
-    /// node by node on the clock `now_ms`, per operator kind, slowest first (the times do not depend on
-    /// the values).
-    pub fn profile(&self, role: Role, runs: usize, now_ms: impl Fn() -> f64) -> Result<Vec<OpTime>, String> {
+    /// node by node on the clock `now_ms`, per operator kind and the slowest nodes, slowest first (the
+    /// times do not depend on the values).
+    pub fn profile(&self, role: Role, runs: usize, now_ms: impl Fn() -> f64) -> Result<Profile, String> {
         let Some((_, model)) = self.models.iter().find(|(r, _)| *r == role) else {
             return Err(format!("no {} model is loaded", role.name()));
         };
@@ -91,7 +94,7 @@ impl Engine {
         };
         let tensor = vec![0.0f32; input.shape().iter().product()];
         network
-            .profile(&tensor, runs, now_ms)
+            .profile(&tensor, runs, SLOWEST_NODES, now_ms)
             .map_err(|error| error.to_string())
     }
 
