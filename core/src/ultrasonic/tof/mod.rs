@@ -12,15 +12,28 @@ pub mod pose;
 pub mod refine;
 pub mod unwrap;
 
-use nalgebra::{Isometry3, Matrix6};
+use nalgebra::{Isometry3, Matrix6, Vector3};
 
 pub use geometry::{GeometryError, Layout, PAIRS, TofGeometry};
 
 use super::sound::{DEFAULT_TEMP_C, speed_of_sound_m_s};
 use unwrap::{JumpHistory, jump_periods};
 
-/// A residual RMS above this many distance sigmas means the distances do not fit a rigid pose.
-const MAX_RMS_SIGMAS: f64 = 5.0;
+/// A residual RMS above this many distance sigmas means the distances do not fit a rigid pose. Nine
+/// distances fit by six pose parameters leave three degrees of freedom, so independent noise of σ gives
+/// an RMS of σ·sqrt(χ²₃/9): 0.3σ typically, above 2σ with probability 1e-7. One channel one period
+/// off leaves 1.0-3 mm (over 300 random poses at 100-700 mm) on the pose that faces the emitters,
+/// which a 5σ limit let through with the pose 10-50 mm off (`a_first_sample_jump_is_fixed_or_flagged`).
+const MAX_RMS_SIGMAS: f64 = 2.0;
+
+/// Above this residual RMS (in distance sigmas; independent noise exceeds it in 3 % of samples) a
+/// sample is also tried with each channel one period back: a jump can leave as little as 1 mm.
+const SEARCH_RMS_SIGMAS: f64 = 1.0;
+
+/// A channel moved by a period is taken only when its residual sum of squares is this many σ² below
+/// every other consistent choice (likelihood ratio e⁸): on a 48 mm board a jump on one channel can be
+/// explained almost as well by a jump on another, and then the sample is flagged, not guessed.
+const CLEAR_MARGIN_SIGMA2: f64 = 16.0;
 
 /// Why a sample has no trustworthy pose.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -31,6 +44,10 @@ pub enum TofProblem {
     Inconsistent { rms_mm: f64 },
     #[error("the solution puts the receivers behind the emitters")]
     Behind,
+    #[error("the solution turns the receivers' face away from the emitters")]
+    FacingAway,
+    #[error("a one-period jump on one of several channels explains the times about equally well")]
+    AmbiguousJump,
     #[error("{0}")]
     Analytic(#[from] analytic::AnalyticError),
 }
@@ -102,12 +119,17 @@ pub fn solve_distances(layout: &Layout, distances_mm: &[f64; PAIRS]) -> TofFix {
     };
     let refined = refine::refine(layout, distances_mm, initial);
     let receivers_in_front = layout.receivers.iter().all(|r| (refined.pose * r).z > 0.0);
+    // The receivers' z axis (out of their face) must point back toward the emitters' side. A jump can
+    // make the board turned over (roll near 0 instead of 180°) fit almost as well as the true pose.
+    let facing = (refined.pose.rotation * Vector3::z()).z < 0.0;
     fix.problem = if refined.rms_mm > MAX_RMS_SIGMAS * layout.distance_sigma_mm || !refined.converged {
         Some(TofProblem::Inconsistent {
             rms_mm: refined.rms_mm,
         })
     } else if !receivers_in_front {
         Some(TofProblem::Behind)
+    } else if !facing {
+        Some(TofProblem::FacingAway)
     } else {
         None
     };
@@ -165,11 +187,16 @@ impl TofSolver {
             }
         }
         let mut fix = solve_distances(&self.layout, &distances);
-        if matches!(fix.problem, Some(TofProblem::Inconsistent { .. }))
-            && let Some((better, k, jump)) = self.fix_one_channel(&distances, wavelength_mm)
-        {
-            fix = better;
-            periods[k] += jump;
+        let search_above_mm = SEARCH_RMS_SIGMAS * self.layout.distance_sigma_mm;
+        let needs_search = fix
+            .rms_mm
+            .is_some_and(|rms| !fix.valid() || rms > search_above_mm);
+        if needs_search {
+            let (searched, jump) = self.search_one_channel(&distances, wavelength_mm, fix);
+            fix = searched;
+            if let Some((k, taken)) = jump {
+                periods[k] += taken;
+            }
         }
         fix.corrected_periods = periods;
         // Only consistent samples feed the prediction: a bad one says nothing about the motion.
@@ -179,26 +206,53 @@ impl TofSolver {
         fix
     }
 
-    /// Tries moving each channel by ±1 period; the best consistent result, if any.
-    fn fix_one_channel(&self, distances: &[f64; PAIRS], wavelength_mm: f64) -> Option<(TofFix, usize, i32)> {
-        let mut best: Option<(TofFix, usize, i32)> = None;
+    /// Weighs the sample as measured against each channel moved by ±1 period (the consistent ones).
+    /// The measured sample is kept when it fits best; a moved channel is taken only when it fits
+    /// clearly better than every other consistent choice, measured one included; when two choices
+    /// fit about equally the sample is `AmbiguousJump`. Returns the fix and the (channel, periods)
+    /// taken off, if any.
+    fn search_one_channel(
+        &self,
+        distances: &[f64; PAIRS],
+        wavelength_mm: f64,
+        measured: TofFix,
+    ) -> (TofFix, Option<(usize, i32)>) {
+        let sum_of_squares = |fix: &TofFix| fix.rms_mm.map_or(f64::INFINITY, |rms| rms * rms * PAIRS as f64);
+        let mut best: Option<(TofFix, Option<(usize, i32)>)> =
+            measured.valid().then(|| (measured.clone(), None));
+        let mut rival_sum = f64::INFINITY;
         for k in 0..PAIRS {
             for jump in [1, -1] {
                 let mut trial = *distances;
                 trial[k] -= f64::from(jump) * wavelength_mm;
                 let fix = solve_distances(&self.layout, &trial);
-                let better = match &best {
-                    None => true,
-                    Some((current, _, _)) => {
-                        fix.rms_mm.unwrap_or(f64::INFINITY) < current.rms_mm.unwrap_or(f64::INFINITY)
+                if !fix.valid() {
+                    continue;
+                }
+                let sum = sum_of_squares(&fix);
+                match &best {
+                    Some((current, _)) if sum >= sum_of_squares(current) => rival_sum = rival_sum.min(sum),
+                    _ => {
+                        rival_sum =
+                            rival_sum.min(best.as_ref().map_or(f64::INFINITY, |(b, _)| sum_of_squares(b)));
+                        best = Some((fix, Some((k, jump))));
                     }
-                };
-                if fix.valid() && better {
-                    best = Some((fix, k, jump));
                 }
             }
         }
-        best
+        let margin = CLEAR_MARGIN_SIGMA2 * self.layout.distance_sigma_mm.powi(2);
+        match best {
+            Some((fix, None)) => (fix, None),
+            Some((fix, Some(jump))) if rival_sum - sum_of_squares(&fix) >= margin => (fix, Some(jump)),
+            Some(_) => (
+                TofFix {
+                    problem: Some(TofProblem::AmbiguousJump),
+                    ..measured
+                },
+                None,
+            ),
+            None => (measured, None),
+        }
     }
 }
 

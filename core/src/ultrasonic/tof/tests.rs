@@ -221,6 +221,77 @@ fn one_period_jumps_are_corrected_within_and_beyond_the_seeds_speed_limit() {
     );
 }
 
+/// Within five of the fix's own one-sigma (position and rotation) of the truth.
+fn within_noise(fix: &TofFix, truth: &Isometry3<f64>) -> bool {
+    let (Some(pose), Some(covariance)) = (fix.emitter_from_receiver, fix.covariance) else {
+        return false;
+    };
+    let rotation_sigma_deg = (0..3)
+        .map(|d| covariance[(d, d)])
+        .sum::<f64>()
+        .sqrt()
+        .to_degrees();
+    let position_sigma_mm = (3..6).map(|d| covariance[(d, d)]).sum::<f64>().sqrt();
+    position_error_mm(&pose, truth) < 5.0 * position_sigma_mm + 1e-3
+        && angle_error_deg(&pose, truth) < 5.0 * rotation_sigma_deg + 1e-3
+}
+
+#[test]
+fn a_first_sample_jump_is_fixed_or_flagged() {
+    // No history to predict from: only the nine-channel residual can tell. On a 48 mm board a jump on
+    // one channel is often explained almost as well by a jump on another (the sample is then flagged),
+    // and a jumped sample can fit the board turned over (roll near 0) as well as the true one.
+    let layout = layout();
+    let period_us = 1e6 / layout.carrier_hz;
+    let poses = [
+        pose_from_xyz_rpy([0.0, 0.0, 400.0], [180.0, 0.0, 0.0]),
+        pose_from_xyz_rpy([25.0, -10.0, 250.0], [170.0, 8.0, 35.0]),
+        pose_from_xyz_rpy([-40.0, 30.0, 600.0], [190.0, -5.0, -100.0]),
+    ];
+    let mut noise = Rng::new(17);
+    let (mut fixed, mut flagged) = (0, 0);
+    for (p, truth) in poses.iter().enumerate() {
+        for noise_mm in [0.0, 0.53, 0.53, 0.53] {
+            let clean = times_at_us(&layout, truth, 20.0).map(|t| t + noise.normal() * noise_mm / 0.3432);
+            for k in 0..PAIRS {
+                for sign in [1.0, -1.0] {
+                    let mut times = clean;
+                    times[k] += sign * period_us;
+                    let fix = TofSolver::new(layout.clone(), true).solve(&times, Some(20.0), 0.0);
+                    if fix.valid() {
+                        assert!(
+                            within_noise(&fix, truth),
+                            "pose {p}, noise {noise_mm} mm, pair {k} {sign:+} period: {:?}",
+                            fix.emitter_from_receiver
+                        );
+                        assert_eq!(fix.corrected_periods[k], sign as i32);
+                        fixed += 1;
+                    } else {
+                        flagged += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(fixed > flagged, "{fixed} fixed, {flagged} flagged");
+    // Seed-noise samples with no jump stay valid and untouched.
+    let truth = &poses[0];
+    for _ in 0..200 {
+        let times = times_at_us(&layout, truth, 20.0).map(|t| t + noise.normal() * 0.53 / 0.3432);
+        let fix = TofSolver::new(layout.clone(), true).solve(&times, Some(20.0), 0.0);
+        assert!(fix.valid() && within_noise(&fix, truth), "{:?}", fix.problem);
+        assert_eq!(fix.corrected_periods, [0; PAIRS]);
+    }
+}
+
+#[test]
+fn the_board_turned_away_is_flagged() {
+    let layout = layout();
+    let turned = pose_from_xyz_rpy([0.0, 0.0, 400.0], [0.0, 0.0, 0.0]);
+    let fix = solve_distances(&layout, &distances_at_mm(&layout, &turned));
+    assert_eq!(fix.problem, Some(TofProblem::FacingAway));
+}
+
 #[test]
 fn calibration_recovers_speed_and_dead_times() {
     let layout = layout();
