@@ -32,10 +32,12 @@ cv1 = cv["threads=1"]
 rows = [
     ("full step (HSV+mask+backproject+CAMShift), ms", ours["full_step_ms"], cv1["bgr2hsv+inRange+backproject+camshift_ms"]),
     ("CAMShift alone, us", ours["camshift_only_us"], cv1["camshift_only_us"]),
+    # The same answer; we back-project only around the search, cv2's recipe the whole frame.
+    ("tracker step (around the search), ms", ours["around_step_ms"], cv1["bgr2hsv+inRange+backproject+camshift_ms"]),
 ]
 print(f"OpenCV {cv['opencv']}, 1 thread; {cv['nproc']} cores; medians (p95)")
 print(f"{'':48} {'ours':>16} {'OpenCV':>16} {'ours/OpenCV':>12}")
 for name, a, b in rows:
     print(f"{name:48} {a['median']:8.3f} ({a['p95']:6.3f}) {b['median']:8.3f} ({b['p95']:6.3f}) {a['median'] / b['median']:12.2f}")
-print(f"{'tracker step from I420 (no BGR pass), ms':48} {ours['i420_step_ms']['median']:8.3f} ({ours['i420_step_ms']['p95']:6.3f})")
+print(f"{'tracker step from I420 (around the search), ms':48} {ours['i420_step_ms']['median']:8.3f} ({ours['i420_step_ms']['p95']:6.3f})")
 PY

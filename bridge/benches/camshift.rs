@@ -5,7 +5,9 @@
 //!
 //! Stages timed, as the cv2 script: from BGR frames decoded beforehand, HSV + mask + back-projection +
 //! AND + CAMShift ("full step"), and CAMShift alone on back-projections made beforehand. Also the
-//! tracker's own step from the clip's I420 frames (no BGR pass), which is what `cobotsense track` runs.
+//! tracker's own step, which back-projects only around its search (the same answer, see
+//! `core::vision::tracker`), from the BGR frames and from the clip's I420 frames (no BGR pass), which is
+//! what `cobotsense track` and the page run.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -39,6 +41,21 @@ fn time_passes<F>(frames: &[F], mut step: impl FnMut(&F, Rect) -> Rect) -> Vec<f
         for frame in frames {
             let started = Instant::now();
             window = black_box(step(black_box(frame), window));
+            times.push(started.elapsed().as_secs_f64());
+        }
+    }
+    times
+}
+
+/// The tracker's own step over the clip `PASSES` times, each pass from a fresh copy of `tracker` (started
+/// on the first frame at the start window), timing each step.
+fn time_tracker<F: ColorFrame>(frames: &[F], tracker: &Tracker) -> Vec<f64> {
+    let mut times = Vec::with_capacity(PASSES * frames.len());
+    for _ in 0..PASSES {
+        let mut tracking = tracker.clone();
+        for frame in frames {
+            let started = Instant::now();
+            black_box(tracking.step(black_box(frame)).expect("same size"));
             times.push(started.elapsed().as_secs_f64());
         }
     }
@@ -87,14 +104,13 @@ fn main() {
         back_project_frame(frame, &lut, config.mask, &mut prob);
         cam_shift(&prob, window, criteria).expect("ok").window()
     });
-    let mut tracking = tracker.clone();
-    let from_i420 = time_passes(i420, |frame, _| {
-        tracking.step(frame).expect("same size").shift.window()
-    });
+    let around = time_tracker(&bgr, &tracker);
+    let from_i420 = time_tracker(i420, &tracker);
 
     let (cs, cs95) = stats(camshift, 1e6);
     let (fs, fs95) = stats(full, 1e3);
     let (is, is95) = stats(from_i420, 1e3);
+    let (ar, ar95) = stats(around, 1e3);
     println!("frames {} x {PASSES} passes, {width}x{height}", i420.len());
     println!("{:<52} {cs:>8.1} us (p95 {cs95:.1})", "CAMShift only");
     println!(
@@ -102,11 +118,15 @@ fn main() {
         "full step from BGR (HSV+mask+backproject+CAMShift)"
     );
     println!(
-        "{:<52} {is:>8.3} ms (p95 {is95:.3})",
-        "tracker step from I420 (no BGR pass)"
+        "{:<52} {ar:>8.3} ms (p95 {ar95:.3})",
+        "tracker step from BGR (around the search)"
     );
     println!(
-        r#"{{"camshift_only_us": {{"median": {cs}, "p95": {cs95}}}, "full_step_ms": {{"median": {fs}, "p95": {fs95}}}, "i420_step_ms": {{"median": {is}, "p95": {is95}}}, "n": {}}}"#,
+        "{:<52} {is:>8.3} ms (p95 {is95:.3})",
+        "tracker step from I420 (around the search)"
+    );
+    println!(
+        r#"{{"camshift_only_us": {{"median": {cs}, "p95": {cs95}}}, "full_step_ms": {{"median": {fs}, "p95": {fs95}}}, "around_step_ms": {{"median": {ar}, "p95": {ar95}}}, "i420_step_ms": {{"median": {is}, "p95": {is95}}}, "n": {}}}"#,
         i420.len() * PASSES
     );
 }

@@ -156,7 +156,8 @@ fn median_ms<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
 
 /// Times the 640x480 step in the browser for BENCHMARKS.md (printed with `-- --nocapture`; timings are
 /// never asserted) from I420, BGR and RGBA (a canvas), on the real crop tiled to full size so the work
-/// per pixel is the real one; and checks the three give the same track.
+/// per pixel is the real one, back-projecting the whole frame (as cv2's recipe) and only around the
+/// search (the tracker's default); and checks all give the same track.
 #[wasm_bindgen_test]
 fn times_the_640x480_step_from_each_format() {
     let i420 = tiled_frame();
@@ -167,14 +168,21 @@ fn times_the_640x480_step_from_each_format() {
     let bgr = PackedFrame::new(640, 480, PixelFormat::Bgr, &bgr).unwrap();
     let rgba = PackedFrame::new(640, 480, PixelFormat::Rgba, &rgba).unwrap();
     let start = Rect::new(512 - 488, 199 - 184, 55, 111);
-    let tracker = Tracker::start(&i420, start, TrackerConfig::default()).unwrap();
-    let (mut from_i420, mut from_bgr, mut from_rgba) = (tracker.clone(), tracker.clone(), tracker);
-    let i420_ms = median_ms(101, || from_i420.step(&i420).unwrap());
-    let bgr_ms = median_ms(101, || from_bgr.step(&bgr).unwrap());
-    let rgba_ms = median_ms(101, || from_rgba.step(&rgba).unwrap());
-    console_log!(
-        "wasm32 640x480 tracker step, median of 101: from BGR {bgr_ms:.3} ms, RGBA {rgba_ms:.3} ms, I420 {i420_ms:.3} ms"
-    );
-    let last = [from_i420.step(&i420), from_bgr.step(&bgr), from_rgba.step(&rgba)].map(|s| s.unwrap().shift);
-    assert!(last[0] == last[1] && last[1] == last[2], "{last:?}");
+    let around = Tracker::start(&i420, start, TrackerConfig::default()).unwrap();
+    let mut whole = around.clone();
+    whole.set_whole_probability(true);
+    let mut shifts = Vec::new();
+    for (name, tracker) in [("whole frame", whole), ("around the search", around)] {
+        let (mut from_i420, mut from_bgr, mut from_rgba) = (tracker.clone(), tracker.clone(), tracker);
+        let i420_ms = median_ms(101, || from_i420.step(&i420).unwrap());
+        let bgr_ms = median_ms(101, || from_bgr.step(&bgr).unwrap());
+        let rgba_ms = median_ms(101, || from_rgba.step(&rgba).unwrap());
+        console_log!(
+            "wasm32 640x480 tracker step ({name}), median of 101: from BGR {bgr_ms:.3} ms, RGBA {rgba_ms:.3} ms, I420 {i420_ms:.3} ms"
+        );
+        shifts.extend(
+            [from_i420.step(&i420), from_bgr.step(&bgr), from_rgba.step(&rgba)].map(|s| s.unwrap().shift),
+        );
+    }
+    assert!(shifts.windows(2).all(|w| w[0] == w[1]), "{shifts:?}");
 }

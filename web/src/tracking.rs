@@ -112,15 +112,18 @@ pub struct Supervisor {
 }
 
 impl Supervisor {
-    /// Steps the track into `frame` (if there is one): the view and the stage times.
+    /// Steps the track into `frame` (if there is one): the view and the stage times. `whole_probability`:
+    /// back-project the whole frame (it is shown), not only around the search.
     pub fn step(
         &mut self,
         frame: &impl ColorFrame,
+        whole_probability: bool,
         now_ms: impl Fn() -> f64,
     ) -> Result<Option<(TrackView, StageTimes)>, VisionError> {
         let Some((tracker, start)) = &mut self.tracker else {
             return Ok(None);
         };
+        tracker.set_whole_probability(whole_probability);
         let (step, times) = tracker.step_timed(frame, now_ms)?;
         self.last = Some(step);
         Ok(Some((view(&step, *start), times)))
@@ -276,11 +279,11 @@ mod tests {
         assert!(supervisor.wants_detection(0.0));
         let pixels = frame_with_block(40);
         let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
-        assert!(supervisor.step(&frame, || 0.0).unwrap().is_none());
+        assert!(supervisor.step(&frame, false, || 0.0).unwrap().is_none());
         supervisor
             .on_people(&frame, &[person(40.0)], &settings, 0.0)
             .unwrap();
-        let (view, _) = supervisor.step(&frame, || 0.0).unwrap().unwrap();
+        let (view, _) = supervisor.step(&frame, false, || 0.0).unwrap().unwrap();
         assert_eq!(view.started_by, "detector");
         assert!(!view.lost);
         assert!(!supervisor.wants_detection(1.0), "good track, detection not due");
@@ -288,7 +291,7 @@ mod tests {
         for (n, x) in (44..=64).step_by(4).enumerate() {
             let pixels = frame_with_block(x);
             let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
-            let (view, _) = supervisor.step(&frame, || 0.0).unwrap().unwrap();
+            let (view, _) = supervisor.step(&frame, false, || 0.0).unwrap().unwrap();
             let cx = view.cx.unwrap();
             assert!(
                 (cx - (x as f32 + 10.0)).abs() < 3.0,
@@ -314,7 +317,7 @@ mod tests {
         supervisor
             .start(&frame, Rect::new(40, 40, 20, 40), Start::Hand, &settings)
             .unwrap();
-        supervisor.step(&frame, || 0.0).unwrap();
+        supervisor.step(&frame, false, || 0.0).unwrap();
         assert!(!supervisor.wants_detection(10.0), "hand track in good shape");
         supervisor
             .on_people(&frame, &[person(120.0)], &settings, 10.0)
@@ -323,12 +326,12 @@ mod tests {
         // The block disappears: lost, and a detection is wanted.
         let grey = vec![128u8; 160 * 120 * 3];
         let empty = PackedFrame::new(160, 120, PixelFormat::Rgb, &grey).unwrap();
-        let (view, _) = supervisor.step(&empty, || 0.0).unwrap().unwrap();
+        let (view, _) = supervisor.step(&empty, false, || 0.0).unwrap().unwrap();
         assert!(view.lost);
         assert!(supervisor.wants_detection(10.1));
         supervisor.on_people(&empty, &[], &settings, 10.2).unwrap();
         assert!(
-            supervisor.step(&empty, || 0.0).unwrap().is_none(),
+            supervisor.step(&empty, false, || 0.0).unwrap().is_none(),
             "no person: no track"
         );
     }

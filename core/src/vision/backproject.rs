@@ -5,7 +5,7 @@
 
 use super::histogram::hue_bin;
 use super::hsv::hsv_parts;
-use super::{ColorFrame, HsvImage, HsvMask, Plane, VisionError};
+use super::{ColorFrame, HsvImage, HsvMask, Plane, Rect, VisionError};
 
 /// Pixels per piece of a row in the fused pass (stack buffers, no allocation).
 const PIECE_PX: usize = 256;
@@ -55,30 +55,64 @@ pub fn back_project(hsv: &HsvImage, lut: &HueLut, mask: &Plane, out: &mut Plane)
 /// looked up. On x86_64 CPUs with AVX2 the same code is compiled a second time for AVX2 (8 lanes, not
 /// SSE2's 4) and picked at run time; wasm32 builds vectorise with SIMD128.
 pub fn back_project_frame(frame: &impl ColorFrame, lut: &HueLut, mask: HsvMask, out: &mut Plane) {
-    out.resize(frame.width(), frame.height());
+    back_project_region(frame, lut, mask, out, Rect::frame(frame.width(), frame.height()));
+}
+
+/// [`back_project_frame`] inside `region` only (cut to the frame). `out`'s pixels outside the region keep
+/// what they held; an `out` of another size than the frame is first replaced by an all-zero one.
+pub fn back_project_region(
+    frame: &impl ColorFrame,
+    lut: &HueLut,
+    mask: HsvMask,
+    out: &mut Plane,
+    region: Rect,
+) {
+    if (out.width(), out.height()) != (frame.width(), frame.height()) {
+        *out = Plane::new(frame.width(), frame.height());
+    }
+    let region = region.intersect(Rect::frame(frame.width(), frame.height()));
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the function only needs AVX2, which this CPU has (checked just above).
-        unsafe { back_project_rows_avx2(frame, lut, mask, out) };
+        unsafe { back_project_rows_avx2(frame, lut, mask, out, region) };
         return;
     }
-    back_project_rows(frame, lut, mask, out);
+    back_project_rows(frame, lut, mask, out, region);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn back_project_rows_avx2(frame: &impl ColorFrame, lut: &HueLut, mask: HsvMask, out: &mut Plane) {
-    back_project_rows(frame, lut, mask, out);
+fn back_project_rows_avx2(
+    frame: &impl ColorFrame,
+    lut: &HueLut,
+    mask: HsvMask,
+    out: &mut Plane,
+    region: Rect,
+) {
+    back_project_rows(frame, lut, mask, out, region);
 }
 
 #[inline(always)]
-fn back_project_rows(frame: &impl ColorFrame, lut: &HueLut, mask: HsvMask, out: &mut Plane) {
+fn back_project_rows(frame: &impl ColorFrame, lut: &HueLut, mask: HsvMask, out: &mut Plane, region: Rect) {
     let width = out.width().max(1);
+    let (columns, rows) = region.ranges();
     let ([mut r, mut g, mut b], mut codes) = ([[0u8; PIECE_PX]; 3], [0u8; PIECE_PX]);
-    for (y, row) in out.data_mut().chunks_exact_mut(width).enumerate() {
-        for (i, piece) in row.chunks_mut(PIECE_PX).enumerate() {
+    for (y, row) in out
+        .data_mut()
+        .chunks_exact_mut(width)
+        .enumerate()
+        .skip(rows.start)
+        .take(rows.len())
+    {
+        for (i, piece) in row[columns.clone()].chunks_mut(PIECE_PX).enumerate() {
             let n = piece.len();
-            frame.planar_row(y, i * PIECE_PX, &mut r[..n], &mut g[..n], &mut b[..n]);
+            frame.planar_row(
+                y,
+                columns.start + i * PIECE_PX,
+                &mut r[..n],
+                &mut g[..n],
+                &mut b[..n],
+            );
             hue_codes(&r[..n], &g[..n], &b[..n], mask, &mut codes[..n]);
             for (o, &code) in piece.iter_mut().zip(&codes[..n]) {
                 *o = lut.get(code);

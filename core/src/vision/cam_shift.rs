@@ -5,8 +5,8 @@
 
 use std::f64::consts::PI;
 
-use super::mean_shift::round_px;
-use super::{Moments, Plane, Rect, RotatedRect, TermCriteria, VisionError, mean_shift};
+use super::mean_shift::{mean_shift_reading, round_px};
+use super::{Moments, Plane, Rect, RotatedRect, TermCriteria, VisionError};
 
 /// OpenCV's `TOLERANCE`: the mean-shift window grows by this on each side before the moments are taken.
 const PAD_PX: i32 = 10;
@@ -44,12 +44,24 @@ impl CamShift {
 
 /// `cv::CamShift(prob, window, criteria)`.
 pub fn cam_shift(prob: &Plane, window: Rect, criteria: TermCriteria) -> Result<CamShift, VisionError> {
-    let shifted = mean_shift(prob, window, criteria)?;
+    cam_shift_reading(prob, window, criteria).map(|(shift, _)| shift)
+}
+
+/// [`cam_shift`], and the smallest rect holding every pixel of `prob` it read: its answer depends on
+/// nothing outside that rect.
+pub(crate) fn cam_shift_reading(
+    prob: &Plane,
+    window: Rect,
+    criteria: TermCriteria,
+) -> Result<(CamShift, Rect), VisionError> {
+    let mut read = Rect::default();
+    let shifted = mean_shift_reading(prob, window, criteria, &mut read)?;
     let frame = Rect::frame(prob.width(), prob.height());
     let padded = pad(shifted.window, frame);
+    let read = read.union(padded);
     let m = Moments::of(prob, padded);
     if m.m00.abs() < f64::EPSILON {
-        return Ok(CamShift::Lost { window: padded });
+        return Ok((CamShift::Lost { window: padded }, read));
     }
     let inv_m00 = 1.0 / m.m00;
     let xc = round_px(m.m10 * inv_m00 + f64::from(padded.x));
@@ -72,11 +84,12 @@ pub fn cam_shift(prob: &Plane, window: Rect, criteria: TermCriteria) -> Result<C
         height: axes.length as f32,
         angle_deg: angle_deg(axes.theta),
     };
-    Ok(CamShift::Found {
+    let found = CamShift::Found {
         rect,
         window: next,
         iterations: shifted.iterations,
-    })
+    };
+    Ok((found, read))
 }
 
 /// The window grown by [`PAD_PX`] on each side, cut at the image (OpenCV's order of operations).

@@ -59,6 +59,16 @@ pub(crate) fn round_px(value: f64) -> i32 {
 
 /// `cv::meanShift(prob, window, criteria)`.
 pub fn mean_shift(prob: &Plane, window: Rect, criteria: TermCriteria) -> Result<MeanShift, VisionError> {
+    mean_shift_reading(prob, window, criteria, &mut Rect::default())
+}
+
+/// [`mean_shift`], also growing `read` to hold every window whose pixels it read.
+pub(crate) fn mean_shift_reading(
+    prob: &Plane,
+    window: Rect,
+    criteria: TermCriteria,
+    read: &mut Rect,
+) -> Result<MeanShift, VisionError> {
     if window.is_empty() {
         return Err(VisionError::EmptyWindow {
             width: window.width,
@@ -79,6 +89,7 @@ pub fn mean_shift(prob: &Plane, window: Rect, criteria: TermCriteria) -> Result<
         }
         current.width = current.width.max(1);
         current.height = current.height.max(1);
+        *read = read.union(current);
         let m = Moments::first_order(prob, current);
         if m.m00.abs() < f64::EPSILON {
             break;

@@ -23,7 +23,7 @@ mod tracker;
 pub mod y4m;
 mod yuv;
 
-pub use backproject::{HueLut, back_project, back_project_frame};
+pub use backproject::{HueLut, back_project, back_project_frame, back_project_region};
 pub use cam_shift::{CamShift, cam_shift};
 pub use error::VisionError;
 pub use frame::{ColorFrame, I420Frame, MAX_SIDE_PX, PackedFrame, PixelFormat};

@@ -48,6 +48,42 @@ impl Rect {
         Rect::new(x0, y0, (x1 - i64::from(x0)) as i32, (y1 - i64::from(y0)) as i32)
     }
 
+    /// The smallest rect holding both; an empty one adds nothing.
+    pub fn union(&self, other: Rect) -> Rect {
+        if other.is_empty() {
+            return *self;
+        }
+        if self.is_empty() {
+            return other;
+        }
+        let (x0, y0) = (self.x.min(other.x), self.y.min(other.y));
+        let x1 = self.right().max(other.right());
+        let y1 = self.bottom().max(other.bottom());
+        let fit = |v: i64| i32::try_from(v).unwrap_or(i32::MAX);
+        Rect::new(x0, y0, fit(x1 - i64::from(x0)), fit(y1 - i64::from(y0)))
+    }
+
+    /// Whether every pixel of `other` is in this rect (an empty `other` always is).
+    pub fn contains(&self, other: Rect) -> bool {
+        other.is_empty()
+            || (self.x <= other.x
+                && self.y <= other.y
+                && other.right() <= self.right()
+                && other.bottom() <= self.bottom())
+    }
+
+    /// Grown by `margin` px on each side, then cut to `frame`.
+    pub fn grown(&self, margin: i32, frame: Rect) -> Rect {
+        let widen = |v: i32| v.saturating_add(margin.saturating_mul(2));
+        Rect::new(
+            self.x.saturating_sub(margin),
+            self.y.saturating_sub(margin),
+            widen(self.width),
+            widen(self.height),
+        )
+        .intersect(frame)
+    }
+
     /// Intersection over union, 0 when either is empty.
     pub fn iou(&self, other: Rect) -> f64 {
         let common = self.intersect(other).area_px();
@@ -85,6 +121,21 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
+
+    #[test]
+    fn union_contains_and_grown() {
+        let (a, b) = (Rect::new(10, 10, 20, 20), Rect::new(25, 0, 10, 15));
+        assert_eq!(a.union(b), Rect::new(10, 0, 25, 30));
+        assert_eq!(a.union(Rect::default()), a);
+        assert!(a.union(b).contains(a) && a.union(b).contains(b));
+        assert!(!a.contains(b) && a.contains(Rect::new(10, 10, 20, 20)) && a.contains(Rect::default()));
+        let frame = Rect::frame(640, 480);
+        assert_eq!(a.grown(16, frame), Rect::new(0, 0, 46, 46));
+        assert_eq!(
+            Rect::new(600, 450, 30, 20).grown(16, frame),
+            Rect::new(584, 434, 56, 46)
+        );
+    }
 
     #[test]
     fn intersection_like_opencv() {

@@ -95,6 +95,48 @@ fn tracker_follows_the_reference_track_exactly() {
     assert!(min > 0.6, "{min}");
 }
 
+/// Back-projecting only around the search gives the whole frame's answer on every frame: the clip in
+/// order from the reference start and from a window half outside the frame, and the clip in jumps of 37
+/// frames (the person is far from where the window was: the search leaves the region and the step falls
+/// back to the whole frame).
+#[test]
+fn searching_around_the_window_equals_the_whole_frame() {
+    let Some(clip) = shared(CLIP) else {
+        return;
+    };
+    let y4m = Y4m::parse(&clip).unwrap();
+    let frames = y4m.frames();
+    let ticks = std::cell::Cell::new(0.0);
+    let clock = || {
+        ticks.set(ticks.get() + 1.0);
+        ticks.get()
+    };
+    let in_order: Vec<usize> = (0..frames.len()).collect();
+    let jumping: Vec<usize> = (0..frames.len()).map(|i| i * 37 % frames.len()).collect();
+    let (mut steps, mut whole_frame_steps) = (0, 0);
+    for (start, order) in [
+        (START, &in_order),
+        (Rect::new(600, -50, 80, 120), &in_order),
+        (START, &jumping),
+    ] {
+        let mut around = Tracker::start(&frames[order[0]], start, TrackerConfig::default()).unwrap();
+        let mut whole = around.clone();
+        whole.set_whole_probability(true);
+        for &i in order {
+            let (step, times) = around.step_timed(&frames[i], clock).unwrap();
+            assert_eq!(step, whole.step(&frames[i]).unwrap(), "frame {i} from {start:?}");
+            // The clock ticks once per reading: 1 per back-projection, 2 when it fell back.
+            steps += 1;
+            whole_frame_steps += usize::from(times.backproject_ms > 1.5);
+        }
+    }
+    assert_eq!(steps, 300);
+    assert!(
+        (1..steps / 2).contains(&whole_frame_steps),
+        "{whole_frame_steps} of {steps} steps needed the whole frame"
+    );
+}
+
 /// A grey scene with a red "person" and, from x = 120, a red "wall" of the same hue.
 fn scene(person_x: Option<usize>, wall: bool) -> Vec<u8> {
     let (width, height) = (240, 120);

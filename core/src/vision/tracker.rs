@@ -19,11 +19,24 @@
 //! The mass factor also falls when the person walks toward the camera and really grows in the image: a
 //! low score means "re-detect to confirm", not "wrong". [`TrackStep::lost`] is set when CAMShift found no
 //! mass at all or the score is below [`TrackerConfig::lost_below`].
+//!
+//! # Only where the search looks
+//! CAMShift reads the back-projection only under its search windows. A step therefore back-projects the
+//! window grown by [`SEARCH_MARGIN_PX`] on each side, searches, and checks that every pixel the search read
+//! (each mean-shift window, the padded moments window, the next window) lies inside that region; when
+//! one does not (the target moved far, or the window grew), it back-projects the whole frame and searches
+//! again. Either way the answer is the one a whole-frame back-projection gives, bit for bit; a person of
+//! 60x120 px in a 640x480 frame costs about a tenth of the frame. [`Tracker::set_whole_probability`] asks
+//! for the whole frame every step (to show the back-projection).
 
 use super::{
     CamShift, ColorFrame, HsvImage, HsvMask, HueHistogram, HueLut, Plane, Rect, TermCriteria, VisionError,
-    back_project_frame, cam_shift, to_hsv,
+    back_project_region, cam_shift::cam_shift_reading, to_hsv,
 };
+
+/// How far around the search window a step back-projects (see the module doc): the target may move this
+/// far between frames before a step needs the whole frame.
+pub const SEARCH_MARGIN_PX: i32 = 32;
 
 /// The tracking recipe (defaults: OpenCV's camshift sample, as the reference track).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,6 +104,8 @@ pub struct Tracker {
     window: Rect,
     prob: Plane,
     reference: Option<Reference>,
+    /// Back-project the whole frame every step, not only around the search.
+    whole_probability: bool,
 }
 
 impl Tracker {
@@ -115,6 +130,7 @@ impl Tracker {
             window,
             prob: Plane::new(frame.width(), frame.height()),
             reference: None,
+            whole_probability: false,
         })
     }
 
@@ -128,9 +144,16 @@ impl Tracker {
         self.window
     }
 
-    /// The last step's masked back-projection (for display).
+    /// The last step's masked back-projection, for display: current around the search, and everywhere
+    /// only after steps with [`Tracker::set_whole_probability`] on (elsewhere it holds older frames').
     pub fn probability(&self) -> &Plane {
         &self.prob
+    }
+
+    /// Whether each step back-projects the whole frame (to show it) or only around the search (the
+    /// default; the track is the same either way).
+    pub fn set_whole_probability(&mut self, whole: bool) {
+        self.whole_probability = whole;
     }
 
     /// Tracks into `frame`, which must have the start frame's size.
@@ -146,18 +169,22 @@ impl Tracker {
         now_ms: impl Fn() -> f64,
     ) -> Result<(TrackStep, StageTimes), VisionError> {
         VisionError::check_size(self.size, (frame.width(), frame.height()))?;
-        let started = now_ms();
-        back_project_frame(frame, &self.lut, self.config.mask, &mut self.prob);
-        let projected = now_ms();
-        let shift = cam_shift(&self.prob, self.window, self.config.criteria)?;
+        let whole = Rect::frame(frame.width(), frame.height());
+        let region = if self.whole_probability {
+            whole
+        } else {
+            self.window.grown(SEARCH_MARGIN_PX, whole)
+        };
+        let mut times = StageTimes::default();
+        let (mut shift, inside) = self.search(frame, region, &now_ms, &mut times)?;
+        if !inside {
+            // The search read outside the region: the whole frame, and the search again.
+            (shift, _) = self.search(frame, whole, &now_ms, &mut times)?;
+        }
         self.window = shift.window();
         let mass = self.prob.sum_in(self.window);
         let quality = self.quality(mass);
         let lost = matches!(shift, CamShift::Lost { .. }) || quality.score < self.config.lost_below;
-        let times = StageTimes {
-            backproject_ms: projected - started,
-            camshift_ms: now_ms() - projected,
-        };
         let step = TrackStep {
             shift,
             mass,
@@ -169,6 +196,24 @@ impl Tracker {
 
     pub fn config(&self) -> &TrackerConfig {
         &self.config
+    }
+
+    /// Back-projects `region` and runs CAMShift from the current window, adding the two stages' times
+    /// to `times`; true when everything the search read (and the next window) lies inside `region`.
+    fn search(
+        &mut self,
+        frame: &impl ColorFrame,
+        region: Rect,
+        now_ms: &impl Fn() -> f64,
+        times: &mut StageTimes,
+    ) -> Result<(CamShift, bool), VisionError> {
+        let started = now_ms();
+        back_project_region(frame, &self.lut, self.config.mask, &mut self.prob, region);
+        let projected = now_ms();
+        let (shift, read) = cam_shift_reading(&self.prob, self.window, self.config.criteria)?;
+        times.backproject_ms += projected - started;
+        times.camshift_ms += now_ms() - projected;
+        Ok((shift, region.contains(read.union(shift.window()))))
     }
 
     fn quality(&mut self, mass: u64) -> TrackQuality {

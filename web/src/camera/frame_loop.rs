@@ -304,7 +304,12 @@ impl LoopState {
                 .on_people(frame, &people, &settings, t_s)
                 .map_err(|e| e.to_string())?;
         }
-        let stepped = self.supervisor.step(frame, now_ms).map_err(|e| e.to_string())?;
+        // The back-projection is computed around the search only, unless it is shown.
+        let show_prob = vision.show_backprojection.get_untracked();
+        let stepped = self
+            .supervisor
+            .step(frame, show_prob, now_ms)
+            .map_err(|e| e.to_string())?;
         let tracked = now_ms();
 
         if let Some(worker) = self.worker.as_ref().filter(|w| !w.busy()) {
@@ -349,7 +354,6 @@ impl LoopState {
             vision.objects.get_untracked(),
             vision.labels.get_untracked(),
         );
-        let show_prob = vision.show_backprojection.get_untracked();
         let scene = Scene {
             track: track.as_ref(),
             people: &people,

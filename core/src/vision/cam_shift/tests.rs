@@ -1,6 +1,7 @@
 use proptest::prelude::*;
 
 use super::*;
+use crate::vision::mean_shift;
 
 /// 255·exp(-½ (u²/σ_long² + v²/σ_short²)) in axes turned by `phi_rad` (from +x toward +y), rounded.
 fn gaussian_blob(size: (usize, usize), center: (f64, f64), sigma: (f64, f64), phi_rad: f64) -> Plane {
