@@ -56,7 +56,15 @@ pub enum HcMode {
 #[derive(Debug, Args)]
 pub struct SensorArgs {
     /// Wiring of the HC-SR04 pair.
-    #[arg(long = "hcsr04-mode", value_enum, default_value = "monostatic")]
+    // `--mode` is how the ultrasonic issue spells it for `sonar`, `--hcsr04-mode` how INTERFACES.md does
+    // for `bridge`: one flag, both names, on every subcommand.
+    #[arg(
+        long = "hcsr04-mode",
+        visible_alias = "mode",
+        value_name = "MODE",
+        value_enum,
+        default_value = "monostatic"
+    )]
     pub hcsr04_mode: HcMode,
     /// Distance between the two HC-SR04 sensors, m.
     #[arg(long, default_value_t = 0.2)]

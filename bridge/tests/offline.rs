@@ -66,6 +66,37 @@ fn sonar_log_to_csv() {
 }
 
 #[test]
+fn sonar_takes_the_issues_mode_flag() {
+    let dir = temp_dir("sonar-mode");
+    let log = dir.join("serial.log");
+    // Object at (0.1, 0.5) m, 20 °C, sensor 2's TRIG blocked: t1 = 2·d1/v, t2 = (d1 + d2)/v.
+    std::fs::write(&log, "HC,1,3138.07,3025.85\n").unwrap();
+    let x_m = |flags: &[&str]| {
+        let csv = dir.join("out.csv");
+        let mut args = vec![
+            "sonar",
+            "--input",
+            log.to_str().unwrap(),
+            "--csv",
+            csv.to_str().unwrap(),
+        ];
+        args.extend_from_slice(flags);
+        cobotsense(&args);
+        rows(&csv)[1][3].parse::<f64>().unwrap()
+    };
+    let bistatic = x_m(&["--mode", "bistatic"]);
+    assert!((bistatic - 0.1).abs() < 1e-4, "{bistatic}");
+    assert_eq!(x_m(&["--hcsr04-mode", "bistatic"]), bistatic);
+    assert!((x_m(&[]) - 0.1).abs() > 0.01, "monostatic is the default");
+    let help = cobotsense(&["sonar", "--help"]);
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(
+        help.contains("--hcsr04-mode") && help.contains("--mode"),
+        "{help}"
+    );
+}
+
+#[test]
 fn pose_log_to_csv_with_and_without_jump_correction() {
     let dir = temp_dir("pose");
     // Facing boards 400 mm apart at 20 °C: t_ij from the geometry, to 0.01 µs as boards send them;
