@@ -157,6 +157,56 @@ fn pose_log_to_csv_with_and_without_jump_correction() {
 }
 
 #[test]
+fn pose_in_the_parts_frames_applies_the_geometry_files_transforms() {
+    let dir = temp_dir("pose-parts");
+    let layout = TofGeometry::default().layout().unwrap();
+    let truth = pose_from_xyz_rpy([10.0, -5.0, 400.0], [180.0, 0.0, 0.0]);
+    let speed_mm_us = speed_of_sound_m_s(20.0) / 1000.0;
+    let times: Vec<String> = distances_at_mm(&layout, &truth)
+        .iter()
+        .map(|l| format!("{:.4}", l / speed_mm_us))
+        .collect();
+    let log = dir.join("serial.log");
+    std::fs::write(&log, format!("TOF,1,{},20.0\n", times.join(","))).unwrap();
+    // T^EB: the emitter board's origin at x = +100 mm in part E's frame.
+    let geometry = dir.join("board.json");
+    std::fs::write(
+        &geometry,
+        r#"{"part_e_from_emitter": [1,0,0,100, 0,1,0,0, 0,0,1,0, 0,0,0,1]}"#,
+    )
+    .unwrap();
+    let pose_row = |frame: &str| {
+        let csv = dir.join(format!("{frame}.csv"));
+        cobotsense(&[
+            "pose",
+            "--input",
+            log.to_str().unwrap(),
+            "--geometry",
+            geometry.to_str().unwrap(),
+            "--frame",
+            frame,
+            "--csv",
+            csv.to_str().unwrap(),
+        ]);
+        let row = rows(&csv).remove(1);
+        assert_eq!(row[8], "true");
+        row[1..7]
+            .iter()
+            .map(|v| v.parse::<f64>().unwrap())
+            .collect::<Vec<_>>()
+    };
+    let (board, parts) = (pose_row("board"), pose_row("parts"));
+    assert!((board[0] - 10.0).abs() < 0.01, "{board:?}");
+    assert!(
+        (parts[0] - board[0] - 100.0).abs() < 1e-6,
+        "{parts:?} vs {board:?}"
+    );
+    for c in 1..6 {
+        assert!((parts[c] - board[c]).abs() < 1e-6, "{parts:?} vs {board:?}");
+    }
+}
+
+#[test]
 fn experiments_write_csv_svg_and_summary() {
     let dir = temp_dir("experiments");
     for name in ["sonar-accuracy", "sonar-step", "tof-static-noise", "tof-sawtooth"] {

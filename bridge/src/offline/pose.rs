@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::{Result, bail};
-use clap::Args;
+use clap::{Args, ValueEnum};
 use cobotsense_core::experiments::csv_field;
 use cobotsense_core::serial::Line;
 use cobotsense_core::ultrasonic::tof::{TofSolver, pose};
@@ -23,11 +23,24 @@ pub struct PoseArgs {
     /// Turn off the one-period (wavelength) jump correction.
     #[arg(long)]
     pub no_unwrap: bool,
+    /// Which pose the columns hold.
+    #[arg(long, value_enum, default_value = "board")]
+    pub frame: PoseFrame,
     /// Sample rate of the board, Hz: the log has no timestamps, so sample n is at n / rate.
     #[arg(long, default_value_t = 60.0)]
     pub rate_hz: f64,
     #[command(flatten)]
     pub sensors: SensorArgs,
+}
+
+/// The frames a pose row is given in.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum PoseFrame {
+    /// The receiver board in the emitter board's frame (`emitter_from_receiver`).
+    Board,
+    /// Part R in part E, T^ER = T^EB · emitter_from_receiver · T^CR (seed 003 eq. 1), with the geometry
+    /// file's `part_e_from_emitter` and `receiver_from_part_r` (identity when not given).
+    Parts,
 }
 
 pub const HEADER: &str = "seq,x_mm,y_mm,z_mm,roll_deg,pitch_deg,yaw_deg,rms_mm,valid";
@@ -51,9 +64,12 @@ pub fn run(args: &PoseArgs) -> Result<()> {
         };
         let fix = solver.solve(&times_us, temp_c, sample as f64 / args.rate_hz);
         sample += 1;
-        let board = fix.emitter_from_receiver;
-        let xyz = board.map(|p| p.translation.vector);
-        let rpy = board.map(|p| pose::roll_pitch_yaw_deg(&p.rotation.to_rotation_matrix()));
+        let reported = match args.frame {
+            PoseFrame::Board => fix.emitter_from_receiver,
+            PoseFrame::Parts => fix.part_e_from_part_r,
+        };
+        let xyz = reported.map(|p| p.translation.vector);
+        let rpy = reported.map(|p| pose::roll_pitch_yaw_deg(&p.rotation.to_rotation_matrix()));
         out.row(&[
             seq.to_string(),
             csv_field(xyz.map(|v| v.x)),

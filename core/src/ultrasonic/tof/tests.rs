@@ -293,6 +293,37 @@ fn the_board_turned_away_is_flagged() {
 }
 
 #[test]
+fn the_parts_pose_composes_the_mounting_transforms() {
+    // T^EB: the emitter board's origin at x = +100 mm in part E's frame.
+    let geometry = TofGeometry {
+        part_e_from_emitter: Some([1., 0., 0., 100., 0., 1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1.]),
+        ..TofGeometry::default()
+    };
+    let layout = geometry.layout().unwrap();
+    let truth = pose_from_xyz_rpy([10.0, -5.0, 400.0], [175.0, 3.0, 20.0]);
+    let fix = solve_distances(&layout, &distances_at_mm(&layout, &truth));
+    let (board, parts) = (
+        fix.emitter_from_receiver.unwrap(),
+        fix.part_e_from_part_r.unwrap(),
+    );
+    let offset = parts.translation.vector - board.translation.vector;
+    assert!((offset - Vector3::new(100.0, 0.0, 0.0)).norm() < 1e-9, "{offset}");
+    assert!(angle_error_deg(&parts, &board) < 1e-9);
+    // T^CR acts on the receiver side: 50 mm along the receiver's own z.
+    let geometry = TofGeometry {
+        receiver_from_part_r: Some([1., 0., 0., 0., 0., 1., 0., 0., 0., 0., 1., 50., 0., 0., 0., 1.]),
+        ..TofGeometry::default()
+    };
+    let fix = solve_distances(&geometry.layout().unwrap(), &distances_at_mm(&layout, &truth));
+    let (board, parts) = (
+        fix.emitter_from_receiver.unwrap(),
+        fix.part_e_from_part_r.unwrap(),
+    );
+    let expected = board.translation.vector + board.rotation * Vector3::new(0.0, 0.0, 50.0);
+    assert!((parts.translation.vector - expected).norm() < 1e-9);
+}
+
+#[test]
 fn calibration_recovers_speed_and_dead_times() {
     let layout = layout();
     let pose = pose_from_xyz_rpy([0.0, 0.0, 350.0], [180.0, 0.0, 0.0]);
