@@ -36,7 +36,7 @@ fn main() {
     bench("tof: closed form only", 20_000, |i| {
         black_box(analytic::solve(&layout, black_box(&noisy[i as usize % 64]), f64::INFINITY).ok());
     });
-    bench("tof: closed form + LM refinement + checks", 20_000, |i| {
+    bench("tof: closed form + damped Newton refinement + checks", 20_000, |i| {
         black_box(solve_distances(&layout, black_box(&noisy[i as usize % 64])));
     });
     let speed_mm_us = 0.3432;

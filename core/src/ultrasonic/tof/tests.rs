@@ -151,11 +151,17 @@ fn covariance_predicts_the_static_scatter() {
     }
 }
 
-/// Seed 003's sawtooth/triangle motion: z = 300..500 mm at `speed_mm_s`, 60 Hz, σ = 0.53 mm noise, with
-/// one-period jumps on random channels (probability per channel and sample). Returns each sample's pose
-/// (`None` when invalid) and how many jumps were injected.
+/// 0 -> 1 -> 0 over `2 · travel_s`, repeating (the seed's sawtooth as a triangle wave).
+fn triangle(t_s: f64, travel_s: f64) -> f64 {
+    let phase = (t_s / travel_s).rem_euclid(2.0);
+    if phase < 1.0 { phase } else { 2.0 - phase }
+}
+
+/// 1200 samples at 60 Hz of the receiver at `truth_at(t_s)`, σ = 0.53 mm noise, with one-period jumps
+/// on random channels (probability per channel and sample). Returns each sample's pose (`None` when
+/// invalid) and how many jumps were injected.
 fn track_with_jumps(
-    speed_mm_s: f64,
+    truth_at: impl Fn(f64) -> Isometry3<f64>,
     jump_probability: f64,
     unwrap: bool,
 ) -> (Vec<Option<Isometry3<f64>>>, usize) {
@@ -165,14 +171,11 @@ fn track_with_jumps(
     let mut jumps_rng = Rng::new(6);
     let period_us = 1e6 / layout.carrier_hz;
     let mut jumps = 0;
-    let travel_s = 200.0 / speed_mm_s;
     let poses = (0..1200)
         .map(|n| {
             let t_s = f64::from(n) / 60.0;
-            let phase = (t_s / travel_s).rem_euclid(2.0);
-            let z = 300.0 + 200.0 * if phase < 1.0 { phase } else { 2.0 - phase };
-            let truth = pose_from_xyz_rpy([5.0, -3.0, z], [180.0, 2.0, 10.0]);
-            let mut times = times_at_us(&layout, &truth, 20.0).map(|t| t + noise.normal() * 0.53 / 0.3432);
+            let mut times =
+                times_at_us(&layout, &truth_at(t_s), 20.0).map(|t| t + noise.normal() * 0.53 / 0.3432);
             for time in times.iter_mut() {
                 if jumps_rng.chance(jump_probability) {
                     *time += period_us;
@@ -184,6 +187,16 @@ fn track_with_jumps(
         })
         .collect();
     (poses, jumps)
+}
+
+/// Seed 003's sawtooth: z = 300..500 mm at `speed_mm_s`.
+fn sawtooth(speed_mm_s: f64) -> impl Fn(f64) -> Isometry3<f64> {
+    move |t_s| {
+        pose_from_xyz_rpy(
+            [5.0, -3.0, 300.0 + 200.0 * triangle(t_s, 200.0 / speed_mm_s)],
+            [180.0, 2.0, 10.0],
+        )
+    }
 }
 
 /// Samples whose pose differs from the jump-free run's by more than 1 µm (or is missing).
@@ -200,12 +213,12 @@ fn disturbed_samples(with: &[Option<Isometry3<f64>>], without: &[Option<Isometry
 #[test]
 fn one_period_jumps_are_corrected_within_and_beyond_the_seeds_speed_limit() {
     for speed_mm_s in [150.0, 240.0, 600.0, 2000.0] {
-        let (clean, _) = track_with_jumps(speed_mm_s, 0.0, true);
+        let (clean, _) = track_with_jumps(sawtooth(speed_mm_s), 0.0, true);
         assert!(
             clean.iter().all(Option::is_some),
             "{speed_mm_s} mm/s: jump-free run has invalid samples"
         );
-        let (jumpy, jumps) = track_with_jumps(speed_mm_s, 0.01, true);
+        let (jumpy, jumps) = track_with_jumps(sawtooth(speed_mm_s), 0.01, true);
         assert!(jumps > 80, "{jumps}");
         let disturbed = disturbed_samples(&jumpy, &clean);
         assert_eq!(
@@ -213,8 +226,8 @@ fn one_period_jumps_are_corrected_within_and_beyond_the_seeds_speed_limit() {
             "{speed_mm_s} mm/s: {disturbed} of 1200 samples not corrected ({jumps} jumps)"
         );
     }
-    let (clean, _) = track_with_jumps(150.0, 0.0, false);
-    let (uncorrected, _) = track_with_jumps(150.0, 0.01, false);
+    let (clean, _) = track_with_jumps(sawtooth(150.0), 0.0, false);
+    let (uncorrected, _) = track_with_jumps(sawtooth(150.0), 0.01, false);
     assert!(
         disturbed_samples(&uncorrected, &clean) > 50,
         "jumps must matter without the correction"
@@ -321,6 +334,33 @@ fn the_parts_pose_composes_the_mounting_transforms() {
     );
     let expected = board.translation.vector + board.rotation * Vector3::new(0.0, 0.0, 50.0);
     assert!((parts.translation.vector - expected).norm() < 1e-9);
+}
+
+#[test]
+fn one_period_jumps_are_corrected_while_tilting_and_turning() {
+    // ±20° triangles at 400 mm: a reversal of a tilt changes the channels differently, which the
+    // prediction misses; tilts are handled up to 70°/s (1.2° per sample), turns about the axis to
+    // 900°/s (15° per sample). At 100°/s of tilt some reversals already move a clean channel.
+    let cases = [(0, 70.0), (1, 70.0), (2, 900.0)];
+    for (axis, rate_deg_s) in cases {
+        let turning = move |t_s: f64| {
+            let mut rpy = [180.0, 0.0, 0.0];
+            rpy[axis] += 40.0 * triangle(t_s, 40.0 / rate_deg_s) - 20.0;
+            pose_from_xyz_rpy([5.0, -3.0, 400.0], rpy)
+        };
+        let (clean, _) = track_with_jumps(turning, 0.0, true);
+        assert!(
+            clean.iter().all(Option::is_some),
+            "axis {axis}: jump-free run has invalid samples"
+        );
+        let (jumpy, jumps) = track_with_jumps(turning, 0.01, true);
+        assert!(jumps > 80, "{jumps}");
+        let disturbed = disturbed_samples(&jumpy, &clean);
+        assert_eq!(
+            disturbed, 0,
+            "axis {axis} at {rate_deg_s}°/s: {disturbed} samples not corrected"
+        );
+    }
 }
 
 #[test]

@@ -9,10 +9,12 @@
 //!
 //! The seed compares each sample with the previous one only, which limits it to λ/2 of motion per
 //! sample (its 240 mm/s at 60 Hz, 257 mm/s with the true λ = 8.58 mm). Here only the motion that makes
-//! the channels *differ* counts: pure approach/retreat at any speed is handled, and rotation up to
-//! about λ/4 of differential path change per sample (~4° per sample for the 48 mm board, ~260°/s at
-//! 60 Hz). Jumps of a single channel are also found from the nine-channel residual by the solver
-//! (`TofSolver`), which needs no history at all.
+//! the channels *differ* counts: pure approach/retreat at any speed is handled (tested to 2000 mm/s),
+//! and so is steady rotation; what breaks it is a reversal of a tilt, which the straight-line fit
+//! misses differently per channel. Tested at 400 mm with ±20° triangles: tilts (roll, pitch) up to
+//! 70°/s (1.2° per sample at 60 Hz), turns about the axis (yaw) to 900°/s
+//! (`one_period_jumps_are_corrected_while_tilting_and_turning`). Jumps of a single channel are also
+//! looked for in the nine-channel residual by the solver (`TofSolver`), which needs no history.
 
 use super::geometry::PAIRS;
 
