@@ -69,6 +69,10 @@ pub struct SensorArgs {
     /// Distance between the two HC-SR04 sensors, m.
     #[arg(long, default_value_t = 0.2)]
     pub baseline_m: f64,
+    /// HC-SR04 pair's ΔD error budget (JSON, e.g. {"timing_us": 2}; fields not given keep their
+    /// defaults; see docs/ultrasonic.md).
+    #[arg(long, value_name = "FILE")]
+    pub error_budget: Option<PathBuf>,
     /// TOF board geometry, dead times and mounting transforms (JSON; see docs/ultrasonic.md).
     #[arg(long, value_name = "FILE")]
     pub geometry: Option<PathBuf>,

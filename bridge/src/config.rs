@@ -1,5 +1,7 @@
 //! Sensor configuration from the command line and the geometry file, checked once at start-up.
 
+use std::path::Path;
+
 use anyhow::{Context, Result, bail};
 use cobotsense_core::pipeline::Pipeline;
 use cobotsense_core::ultrasonic::sonar::{ErrorBudget, Mode, SonarGeometry};
@@ -27,11 +29,15 @@ impl SensorConfig {
         };
         let geometry = match &args.geometry {
             Some(path) => {
-                let text =
-                    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-                TofGeometry::from_json(&text).with_context(|| format!("in {}", path.display()))?
+                TofGeometry::from_json(&read(path)?).with_context(|| format!("in {}", path.display()))?
             }
             None => TofGeometry::default(),
+        };
+        let budget = match &args.error_budget {
+            Some(path) => {
+                ErrorBudget::from_json(&read(path)?).with_context(|| format!("in {}", path.display()))?
+            }
+            None => ErrorBudget::default(),
         };
         let tof = geometry.layout().context("TOF board geometry")?;
         Ok(Self {
@@ -40,7 +46,7 @@ impl SensorConfig {
                 baseline_m: args.baseline_m,
                 ..SonarGeometry::default()
             },
-            budget: ErrorBudget::default(),
+            budget,
             tof,
         })
     }
@@ -48,4 +54,8 @@ impl SensorConfig {
     pub fn pipeline(&self) -> Pipeline {
         Pipeline::new(self.sonar, self.budget, self.tof.clone(), true)
     }
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
 }

@@ -97,6 +97,52 @@ fn sonar_takes_the_issues_mode_flag() {
 }
 
 #[test]
+fn sonar_error_budget_from_a_file() {
+    let dir = temp_dir("sonar-budget");
+    let log = dir.join("serial.log");
+    std::fs::write(&log, "HC,1,2971.3,2971.3\n").unwrap();
+    let d_d_m = |flags: &[&str]| {
+        let csv = dir.join("out.csv");
+        let mut args = vec![
+            "sonar",
+            "--input",
+            log.to_str().unwrap(),
+            "--csv",
+            csv.to_str().unwrap(),
+        ];
+        args.extend_from_slice(flags);
+        cobotsense(&args);
+        rows(&csv)[1][6].parse::<f64>().unwrap()
+    };
+    let default = d_d_m(&[]);
+    // Only the 3 mm resolution left: ΔD = sqrt((d1/2D)² + (d2/2D)²)·3 mm = 2.16 mm at (0, 0.5).
+    let budget = dir.join("budget.json");
+    std::fs::write(
+        &budget,
+        r#"{"timing_us": 0, "baseline_m": 0, "axis_angle_deg": 0, "temp_c": 0}"#,
+    )
+    .unwrap();
+    let resolution_only = d_d_m(&["--error-budget", budget.to_str().unwrap()]);
+    assert!(
+        (resolution_only - 0.003 * 0.509902 / 0.5 / 2f64.sqrt()).abs() < 1e-6,
+        "{resolution_only}"
+    );
+    assert!(resolution_only < default, "{resolution_only} vs {default}");
+    std::fs::write(&budget, r#"{"timing_us": -1}"#).unwrap();
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args(["sonar", "--input", log.to_str().unwrap(), "--csv", "/tmp/x.csv"])
+        .args(["--error-budget", budget.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("timing_us must be a finite number >= 0"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn pose_log_to_csv_with_and_without_jump_correction() {
     let dir = temp_dir("pose");
     // Facing boards 400 mm apart at 20 °C: t_ij from the geometry, to 0.01 µs as boards send them;

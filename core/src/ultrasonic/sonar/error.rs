@@ -9,7 +9,7 @@ use crate::ultrasonic::sound::{speed_of_sound_m_s, speed_of_sound_slope_m_s_per_
 /// One-sigma errors of the inputs (defaults from INTERFACES.md: the HC-SR04's 3 mm resolution, ±1 µs
 /// timing, ±1 mm baseline, ±1.5° axis angle, ±1 °C temperature).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ErrorBudget {
     pub resolution_m: f64,
     pub timing_us: f64,
@@ -26,6 +26,36 @@ impl Default for ErrorBudget {
             baseline_m: 0.001,
             axis_angle_deg: 1.5,
             temp_c: 1.0,
+        }
+    }
+}
+
+/// Why an error budget file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum BudgetError {
+    #[error("error budget file: {0}")]
+    Json(#[from] serde_json::Error),
+    #[error("error budget: {0} must be a finite number >= 0")]
+    Invalid(&'static str),
+}
+
+impl ErrorBudget {
+    /// A budget from JSON (`{"timing_us": 2}`); fields not given keep their defaults.
+    pub fn from_json(text: &str) -> Result<Self, BudgetError> {
+        let budget: Self = serde_json::from_str(text)?;
+        let fields = [
+            ("resolution_m", budget.resolution_m),
+            ("timing_us", budget.timing_us),
+            ("baseline_m", budget.baseline_m),
+            ("axis_angle_deg", budget.axis_angle_deg),
+            ("temp_c", budget.temp_c),
+        ];
+        match fields
+            .iter()
+            .find(|(_, value)| !(value.is_finite() && *value >= 0.0))
+        {
+            Some((name, _)) => Err(BudgetError::Invalid(name)),
+            None => Ok(budget),
         }
     }
 }

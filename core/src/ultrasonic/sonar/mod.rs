@@ -10,7 +10,7 @@ mod error;
 mod median;
 pub mod seed_000;
 
-pub use error::{DistanceError, ErrorBudget};
+pub use error::{BudgetError, DistanceError, ErrorBudget};
 pub use median::ping_median;
 
 use serde::{Deserialize, Serialize};
