@@ -36,9 +36,13 @@ fn main() {
     bench("tof: closed form only", 20_000, |i| {
         black_box(analytic::solve(&layout, black_box(&noisy[i as usize % 64]), f64::INFINITY).ok());
     });
-    bench("tof: closed form + damped Newton refinement + checks", 20_000, |i| {
-        black_box(solve_distances(&layout, black_box(&noisy[i as usize % 64])));
-    });
+    bench(
+        "tof: closed form + damped Newton refinement + checks",
+        20_000,
+        |i| {
+            black_box(solve_distances(&layout, black_box(&noisy[i as usize % 64])));
+        },
+    );
     let speed_mm_us = 0.3432;
     let times: Vec<[f64; 9]> = noisy.iter().map(|d| d.map(|l| l / speed_mm_us)).collect();
     let mut solver = TofSolver::new(layout.clone(), true);
