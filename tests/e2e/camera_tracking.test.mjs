@@ -43,15 +43,17 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     }
     assert.ok(samples.length >= 60, `only ${samples.length} frames sampled`);
     let hits = 0;
+    const misses = [];
     for (const { t, track, people } of samples) {
-      if (!track) continue;
       const row = REFERENCE[Math.round(t * 10) % 100];
-      const box = [track.x, track.y, track.x + track.w, track.y + track.h];
       const reference = [row[6], row[7], row[6] + row[8], row[7] + row[9]];
-      if (overlaps(box, reference) || people.some((p) => overlaps(box, p))) hits++;
+      const box = track && [track.x, track.y, track.x + track.w, track.y + track.h];
+      if (box && (overlaps(box, reference) || people.some((p) => overlaps(box, p)))) hits++;
+      else misses.push({ t, track: track && { ...track }, reference, people });
     }
     const share = hits / samples.length;
-    assert.ok(share >= 0.9, `track on a person in ${(share * 100).toFixed(1)}% of ${samples.length} frames`);
+    assert.ok(share >= 0.9, `track on a person in ${(share * 100).toFixed(1)}% of ${samples.length} frames; ` +
+      `the misses: ${JSON.stringify(misses)}`);
 
     const state = await page.evaluate(() => window.cobotsense.state());
     assert.equal(state.source, "camera");
