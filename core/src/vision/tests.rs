@@ -181,6 +181,25 @@ fn quality_reveals_drift_onto_a_background_of_the_same_hue() {
 }
 
 #[test]
+fn quality_reveals_a_window_collapsed_onto_a_small_patch() {
+    // The person leaves, a 3x3 patch of its colour stays: the window shrinks onto it, dense and light,
+    // and only the size factor says it is no longer the person.
+    let mut patch = scene(None, false);
+    for y in 50..53 {
+        for x in 24..27 {
+            patch[(y * 240 + x) * 3..][..3].copy_from_slice(&[200, 30, 40]);
+        }
+    }
+    let steps = track_scene([patch.clone(), patch.clone(), patch].into_iter());
+    let last = steps.last().unwrap();
+    let window = last.shift.window();
+    assert!(window.area_px() < 24 * 48 / 8, "{last:?}");
+    assert!(last.quality.fill > 0.3, "dense: {last:?}");
+    assert!(last.quality.area_ratio < 0.1, "{last:?}");
+    assert!(last.quality.score < 0.5, "a re-detection is wanted: {last:?}");
+}
+
+#[test]
 fn quality_reveals_loss() {
     // The person steps out of the scene: nothing of its colour is left.
     let steps = track_scene([scene(Some(22), false), scene(None, false)].into_iter());

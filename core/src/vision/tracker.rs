@@ -10,11 +10,17 @@
 //! person walks on. A second failure is loss: the person leaves or is occluded and the window holds
 //! little or no target colour.
 //!
-//! [`TrackQuality::score`] multiplies two ratios against the first step (the target itself):
+//! [`TrackQuality::score`] multiplies three factors, against the first step (the target itself) and the
+//! start window:
 //! - fill: the mean back-projection inside the window relative to the first step's. Loss and occlusion
 //!   make it fall; it is capped at 1.
 //! - mass: the first step's back-projection sum over the current one, capped at 1. Drift makes the window
 //!   swell and gather more target-coloured mass than the person had, so this falls as the window grows.
+//!
+//! - size: the window's area relative to the start window's, times 4, capped at 1. A third failure is
+//!   collapse: the window shrinks onto a few pixels of the target's colours (a patch of a jacket, a far-off
+//!   sign) that are dense and light, so fill and mass both look fine; this factor falls once the window is
+//!   under a quarter of the area the track started with (a person walking away from the camera halves it).
 //!
 //! The mass factor also falls when the person walks toward the camera and really grows in the image: a
 //! low score means "re-detect to confirm", not "wrong". [`TrackStep::lost`] is set when CAMShift found no
@@ -69,7 +75,12 @@ pub struct TrackQuality {
     pub fill: f32,
     /// Back-projection sum inside the window relative to the first step's.
     pub mass_ratio: f32,
+    /// The window's area relative to the start window's (inside the frame).
+    pub area_ratio: f32,
 }
+
+/// Below this share of the start window's area the size factor of [`TrackQuality::score`] falls.
+const COLLAPSED_BELOW: f64 = 0.25;
 
 /// One frame's result.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,6 +115,8 @@ pub struct Tracker {
     window: Rect,
     prob: Plane,
     reference: Option<Reference>,
+    /// Pixels of the start window inside the frame (at least 1), the yardstick of the size factor.
+    start_area_px: f64,
     /// Back-project the whole frame every step, not only around the search.
     whole_probability: bool,
 }
@@ -130,6 +143,10 @@ impl Tracker {
             window,
             prob: Plane::new(frame.width(), frame.height()),
             reference: None,
+            start_area_px: window
+                .intersect(Rect::frame(frame.width(), frame.height()))
+                .area_px()
+                .max(1) as f64,
             whole_probability: false,
         })
     }
@@ -223,18 +240,23 @@ impl Tracker {
         if mass > 0.0 && self.reference.is_none() {
             self.reference = Some(Reference { fill, mass });
         }
+        let area_ratio = area / self.start_area_px;
         let Some(reference) = self.reference.filter(|_| mass > 0.0) else {
             return TrackQuality {
                 score: 0.0,
                 fill: fill as f32,
                 mass_ratio: 0.0,
+                area_ratio: area_ratio as f32,
             };
         };
-        let score = (fill / reference.fill).min(1.0) * (reference.mass / mass).min(1.0);
+        let score = (fill / reference.fill).min(1.0)
+            * (reference.mass / mass).min(1.0)
+            * (area_ratio / COLLAPSED_BELOW).min(1.0);
         TrackQuality {
             score: score as f32,
             fill: fill as f32,
             mass_ratio: (mass / reference.mass) as f32,
+            area_ratio: area_ratio as f32,
         }
     }
 }
