@@ -1,7 +1,9 @@
 // The camera path end to end: Chromium's fake webcam plays the reference clip (vtest frames 30-129,
 // 640x480, 10 fps, looping); the worker loads the three models, the person detector starts the CAMShift
 // track, and the track box overlaps a person (cv2's reference track for that frame, or one of the
-// detector's people) on at least 90% of the frames. The overlay is really drawn, and the page's own
+// detector's people where they can be now: a detection up to 2.5 s old (the page re-detects every 2 s), its
+// box grown by the 5 px a walker in this clip covers per frame since, at most 60 px) on at least 90% of the
+// frames. The overlay is really drawn, and the page's own
 // numbers (main-thread ms per frame, FPS, frame-to-overlay latency) are written to artifacts/.
 // Frames come as WebCodecs video frames copied in their own I420 layout. A second test serves the app
 // without its models and without WebCodecs: the page says what to do, frames come through the canvas,
@@ -19,6 +21,12 @@ const REFERENCE = readFileSync(join(SHARED, "camshift/vtest_f030_camshift_cv4.cs
   .trim().split("\n").slice(1).map((line) => line.split(",").map(Number));
 
 const overlaps = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+/** How far a person of the clip walks, at most, px per second (the reference track: 3-5 px a frame at 10 fps). */
+const WALK_PX_PER_S = 50;
+/** Detections older than this do not count (the page re-detects every 2 s; a detection takes ~0.1-0.3 s). */
+const DETECTION_MAX_AGE_S = 2.5;
+/** The most a detection's box is grown by. */
+const DETECTION_MAX_GROW_PX = 60;
 
 test("the fake camera's person is detected and tracked on >= 90% of frames", async () => {
   const bridge = await startBridge(["--simulate"]);
@@ -42,12 +50,24 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
       await new Promise((r) => setTimeout(r, 60));
     }
     assert.ok(samples.length >= 60, `only ${samples.length} frames sampled`);
+    // Each list of people the page showed, with the media time it first appeared (a detection's answer).
+    const detections = [];
+    for (const { t, people } of samples) {
+      if (JSON.stringify(people) !== JSON.stringify(detections.at(-1)?.people)) detections.push({ t, people });
+    }
     let hits = 0;
     const misses = [];
-    for (const { t, track, people } of samples) {
+    for (const { t, track } of samples) {
       const row = REFERENCE[Math.round(t * 10) % 100];
       const reference = [row[6], row[7], row[6] + row[8], row[7] + row[9]];
       const box = track && [track.x, track.y, track.x + track.w, track.y + track.h];
+      // Where the detected people can be now: their boxes grown by how far they can have walked.
+      const people = detections
+        .filter((d) => d.t <= t && t - d.t <= DETECTION_MAX_AGE_S)
+        .flatMap((d) => d.people.map(([x0, y0, x1, y1]) => {
+          const grow = Math.min(WALK_PX_PER_S * (t - d.t), DETECTION_MAX_GROW_PX);
+          return [x0 - grow, y0 - grow, x1 + grow, y1 + grow];
+        }));
       if (box && (overlaps(box, reference) || people.some((p) => overlaps(box, p)))) hits++;
       else misses.push({ t, track: track && { ...track }, reference, people });
     }

@@ -49,7 +49,7 @@ impl TrackSettings {
 }
 
 /// Re-detect this often even when the track looks fine (drift is silent), s.
-pub const REDETECT_EVERY_S: f64 = 3.0;
+pub const REDETECT_EVERY_S: f64 = 2.0;
 /// Below this quality the track asks for a detection (it is flagged lost further down).
 pub const DOUBTFUL_QUALITY: f32 = 0.5;
 
@@ -287,7 +287,7 @@ mod tests {
         assert_eq!(view.started_by, "detector");
         assert!(!view.lost);
         assert!(!supervisor.wants_detection(1.0), "good track, detection not due");
-        assert!(supervisor.wants_detection(3.5), "due after {REDETECT_EVERY_S} s");
+        assert!(supervisor.wants_detection(2.5), "due after {REDETECT_EVERY_S} s");
         for (n, x) in (44..=64).step_by(4).enumerate() {
             let pixels = frame_with_block(x);
             let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
