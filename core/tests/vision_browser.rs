@@ -19,6 +19,10 @@ wasm_bindgen_test_configure!(run_in_browser);
 /// reference track looks at in those frames (padding included) lies inside, so the track is the same.
 /// `bridge/tests/track.rs` checks the crop against the clip and the track against cv2's.
 const CROP: &[u8] = include_bytes!("fixtures/vtest_f030-034_crop488x184.y4m");
+
+#[path = "common/tiled.rs"]
+mod tiled;
+use tiled::tiled_frame;
 const CROP_ORIGIN: (i32, i32) = (488, 184);
 
 /// cv2's reference track for frames 0..=4, rows of `vtest_f030_camshift_cv4.csv` (full-frame pixels):
@@ -117,26 +121,6 @@ fn follows_a_moving_blob() {
     }
 }
 
-/// The reference crop tiled to 640x480, as I420.
-fn tiled_frame() -> Vec<u8> {
-    let clip = Y4m::parse(CROP).unwrap();
-    let [y, u, v] = clip.frames()[0].planes();
-    let (cw, ch) = (clip.width(), clip.height());
-    let (width, height) = (640, 480);
-    let mut i420 = vec![0u8; width * height * 3 / 2];
-    let (luma, chroma) = i420.split_at_mut(width * height);
-    let (tu, tv) = chroma.split_at_mut(width * height / 4);
-    for (i, l) in luma.iter_mut().enumerate() {
-        *l = y[(i / width) % ch * cw + (i % width) % cw];
-    }
-    for i in 0..width * height / 4 {
-        let (x, row) = (i % (width / 2), i / (width / 2));
-        let source = row % (ch / 2) * (cw / 2) + x % (cw / 2);
-        (tu[i], tv[i]) = (u[source], v[source]);
-    }
-    i420
-}
-
 /// Median milliseconds of `runs` calls, after as many unmeasured ones (V8 first runs wasm in its
 /// baseline compiler and tiers up to the optimising one while it runs).
 fn median_ms<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
@@ -160,7 +144,7 @@ fn median_ms<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
 /// search (the tracker's default); and checks all give the same track.
 #[wasm_bindgen_test]
 fn times_the_640x480_step_from_each_format() {
-    let i420 = tiled_frame();
+    let i420 = tiled_frame(CROP);
     let i420 = I420Frame::from_bytes(640, 480, &i420).unwrap();
     let (mut bgr, mut rgba) = (Vec::new(), Vec::new());
     i420.to_packed(PixelFormat::Bgr, &mut bgr);
