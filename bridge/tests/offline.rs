@@ -65,25 +65,28 @@ fn sonar_log_to_csv() {
     assert_eq!(&rows[2][3..], ["", "", "", "", "false"]);
 }
 
+/// `cobotsense sonar --input log --csv dir/out.csv flags...`: column `column` of the first data row.
+fn sonar_first_row(dir: &Path, log: &Path, flags: &[&str], column: usize) -> f64 {
+    let csv = dir.join("out.csv");
+    let mut args = vec![
+        "sonar",
+        "--input",
+        log.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    args.extend_from_slice(flags);
+    cobotsense(&args);
+    rows(&csv)[1][column].parse().unwrap()
+}
+
 #[test]
 fn sonar_takes_the_issues_mode_flag() {
     let dir = temp_dir("sonar-mode");
     let log = dir.join("serial.log");
     // Object at (0.1, 0.5) m, 20 °C, sensor 2's TRIG blocked: t1 = 2·d1/v, t2 = (d1 + d2)/v.
     std::fs::write(&log, "HC,1,3138.07,3025.85\n").unwrap();
-    let x_m = |flags: &[&str]| {
-        let csv = dir.join("out.csv");
-        let mut args = vec![
-            "sonar",
-            "--input",
-            log.to_str().unwrap(),
-            "--csv",
-            csv.to_str().unwrap(),
-        ];
-        args.extend_from_slice(flags);
-        cobotsense(&args);
-        rows(&csv)[1][3].parse::<f64>().unwrap()
-    };
+    let x_m = |flags: &[&str]| sonar_first_row(&dir, &log, flags, 3);
     let bistatic = x_m(&["--mode", "bistatic"]);
     assert!((bistatic - 0.1).abs() < 1e-4, "{bistatic}");
     assert_eq!(x_m(&["--hcsr04-mode", "bistatic"]), bistatic);
@@ -101,19 +104,7 @@ fn sonar_error_budget_from_a_file() {
     let dir = temp_dir("sonar-budget");
     let log = dir.join("serial.log");
     std::fs::write(&log, "HC,1,2971.3,2971.3\n").unwrap();
-    let d_d_m = |flags: &[&str]| {
-        let csv = dir.join("out.csv");
-        let mut args = vec![
-            "sonar",
-            "--input",
-            log.to_str().unwrap(),
-            "--csv",
-            csv.to_str().unwrap(),
-        ];
-        args.extend_from_slice(flags);
-        cobotsense(&args);
-        rows(&csv)[1][6].parse::<f64>().unwrap()
-    };
+    let d_d_m = |flags: &[&str]| sonar_first_row(&dir, &log, flags, 6);
     let default = d_d_m(&[]);
     // Only the 3 mm resolution left: ΔD = sqrt((d1/2D)² + (d2/2D)²)·3 mm = 2.16 mm at (0, 0.5).
     let budget = dir.join("budget.json");
