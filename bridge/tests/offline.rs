@@ -120,8 +120,15 @@ fn sonar_error_budget_from_a_file() {
     );
     assert!(resolution_only < default, "{resolution_only} vs {default}");
     std::fs::write(&budget, r#"{"timing_us": -1}"#).unwrap();
+    let refused_csv = dir.join("refused.csv");
     let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["sonar", "--input", log.to_str().unwrap(), "--csv", "/tmp/x.csv"])
+        .args([
+            "sonar",
+            "--input",
+            log.to_str().unwrap(),
+            "--csv",
+            refused_csv.to_str().unwrap(),
+        ])
         .args(["--error-budget", budget.to_str().unwrap()])
         .output()
         .unwrap();
