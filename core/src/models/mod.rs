@@ -17,6 +17,8 @@ pub mod output;
 pub mod resize;
 pub mod ssd;
 pub mod tensor;
+#[cfg(all(feature = "models", target_arch = "wasm32", target_feature = "simd128"))]
+pub mod wasm_gemm;
 
 pub use card::{ModelCard, Task};
 #[cfg(feature = "models")]

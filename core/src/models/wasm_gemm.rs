@@ -1,0 +1,315 @@
+//! Our f32 matrix-product kernels for wasm32 + SIMD128, registered in tract's own kernel dispatch.
+//!
+//! Why: in the browser tract's 1x1 convolutions are ~80 % of a MobileNetV2 run, and its wasm GEMM
+//! kernel (`wasm_f32_8x8`) keeps 16 accumulators live, as many as V8 has SIMD registers on x86-64
+//! (xmm0-15, one of them V8's scratch), so every k step spills; and it stores a tile lane by lane
+//! (64 extracts and scalar stores per 8x8 tile), which dominates the small-k products
+//! (`k` = 16..27 at 150x150 in the detectors). These kernels keep `ROWS` x 8 accumulators
+//! (`ROWS` <= 5: at most 10 live plus 2 of B, 1 splat of A and 1 product, all in registers), splat A
+//! with `v128.load32_splat`, and store a tile whose columns are contiguous with two `v128.store`s per
+//! row, a tile whose rows are contiguous by 4x4 transposes.
+//!
+//! How: tract-linalg's public extension points, the same ones its own kernels use: each kernel is a
+//! `DynKernel` (packings `f32::packing(ROWS)` for A, `f32::packing(8)` for B, tract packs the
+//! operands) submitted as an `MmmRoutine`, and an `MmmTier` above tract's wasm tier names ours for
+//! every f32 product with n > 1 (matrix-vector products stay tract's `wasm_f32_*x1`). The kernel
+//! interprets tract's whole fused-op list (`FusedKerSpec`), so every fusion tract makes still holds.
+//! `use_ours(false)` hands the choice back to tract (for comparisons; models optimised after the call).
+
+use std::arch::wasm32::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use tract_onnx::prelude::tract_linalg;
+use tract_onnx::prelude::{DatumType, Datum};
+use tract_onnx::tract_core::internal::inventory;
+use tract_linalg::isa::{Arch, IsaSet};
+use tract_linalg::mmm::{DynKernel, FusedKerSpec, MatMatMul, OutputStoreKer, Query, Suitable};
+use tract_linalg::mmm_routines::MmmRoutine;
+use tract_linalg::mmm_tiers::MmmTier;
+use tract_linalg::pack::Packing;
+
+/// Columns of every tile (two `v128` per row).
+const COLS: usize = 8;
+
+/// Rows of the kernel tract is told to prefer.
+const PREFERRED_ROWS: usize = 4;
+
+static USE_OURS: AtomicBool = AtomicBool::new(true);
+
+/// Whether models optimised from now on run products with our kernel (default) or tract's own.
+pub fn use_ours(ours: bool) {
+    USE_OURS.store(ours, Ordering::Relaxed);
+}
+
+/// The name of the kernel `preferred` picks, as tract reports it in a node's description.
+pub fn kernel_name() -> &'static str {
+    NAMES[PREFERRED_ROWS]
+}
+
+const NAMES: [&str; 6] = [
+    "",
+    "cobotsense_f32_1x8",
+    "cobotsense_f32_2x8",
+    "cobotsense_f32_3x8",
+    "cobotsense_f32_4x8",
+    "cobotsense_f32_5x8",
+];
+
+/// Makes sure the linker keeps the registrations (wasm-ld drops an object nothing references, and
+/// inventory's entries with it).
+pub fn link() {
+    std::hint::black_box((kernel::<PREFERRED_ROWS> as *const (), preferred as *const ()));
+}
+
+fn make<const ROWS: usize>() -> Box<dyn MatMatMul> {
+    let mut k = DynKernel::<ROWS, COLS, f32>::new(
+        NAMES[ROWS],
+        kernel::<ROWS>,
+        f32::packing(ROWS).align(4 * ROWS),
+        f32::packing(COLS).align(4 * COLS),
+    );
+    k.arch = Some(Arch::Wasm32Simd128);
+    k.mmm()
+}
+
+inventory::submit! { MmmRoutine { make: make::<4> } }
+inventory::submit! { MmmRoutine { make: make::<5> } }
+
+fn preferred(_isa: &IsaSet, dt: DatumType, query: &Query, _suitable: &[Suitable]) -> Option<&'static str> {
+    if !USE_OURS.load(Ordering::Relaxed) || dt != f32::datum_type() || query.n == Some(1) {
+        return None;
+    }
+    Some(kernel_name())
+}
+
+inventory::submit! {
+    MmmTier {
+        arch: Some(Arch::Wasm32Simd128),
+        // tract's own wasm tier is at 1: asked first, and where we have no opinion it answers.
+        precedence: 2,
+        name: "cobotsense-wasm-simd128",
+        applies: |_| true,
+        preferred,
+    }
+}
+
+/// The element-wise operations tract fuses into a product.
+#[derive(Clone, Copy)]
+enum Bin {
+    Min,
+    Max,
+    Add,
+    Mul,
+    Sub,
+}
+
+impl Bin {
+    #[inline(always)]
+    fn apply(self, a: v128, b: v128) -> v128 {
+        match self {
+            Bin::Min => f32x4_min(a, b),
+            Bin::Max => f32x4_max(a, b),
+            Bin::Add => f32x4_add(a, b),
+            Bin::Mul => f32x4_mul(a, b),
+            Bin::Sub => f32x4_sub(a, b),
+        }
+    }
+}
+
+/// A `ROWS` x 8 tile of accumulators, row `r` in `lo[r]` (columns 0-3) and `hi[r]` (columns 4-7).
+struct Tile<const ROWS: usize> {
+    lo: [v128; ROWS],
+    hi: [v128; ROWS],
+}
+
+impl<const ROWS: usize> Tile<ROWS> {
+    #[inline(always)]
+    fn zero() -> Self {
+        Tile { lo: [f32x4_splat(0.0); ROWS], hi: [f32x4_splat(0.0); ROWS] }
+    }
+
+    /// `acc = f(acc, row, half)` for every accumulator; `half` 0 is `lo`.
+    #[inline(always)]
+    fn each(&mut self, f: impl Fn(v128, usize, usize) -> v128) {
+        for r in 0..ROWS {
+            self.lo[r] = f(self.lo[r], r, 0);
+            self.hi[r] = f(self.hi[r], r, 1);
+        }
+    }
+
+    /// `acc = op(s, acc)` (`operand_first`) or `op(acc, s)`, one `s` for every accumulator.
+    #[inline(always)]
+    fn with_scalar(&mut self, s: f32, op: Bin, operand_first: bool) {
+        let s = f32x4_splat(s);
+        self.each(|acc, _, _| if operand_first { op.apply(s, acc) } else { op.apply(acc, s) });
+    }
+
+    /// Per-row operand: row `r` against `values[r]`.
+    #[inline(always)]
+    unsafe fn with_rows(&mut self, values: *const f32, op: Bin, operand_first: bool) {
+        for r in 0..ROWS {
+            let s = f32x4_splat(unsafe { *values.add(r) });
+            (self.lo[r], self.hi[r]) = if operand_first {
+                (op.apply(s, self.lo[r]), op.apply(s, self.hi[r]))
+            } else {
+                (op.apply(self.lo[r], s), op.apply(self.hi[r], s))
+            };
+        }
+    }
+
+    /// Per-column operand: column `c` against `values[c]`.
+    #[inline(always)]
+    unsafe fn with_cols(&mut self, values: *const f32, op: Bin, operand_first: bool) {
+        let (lo, hi) = unsafe { (v128_load(values as *const v128), v128_load(values.add(4) as *const v128)) };
+        for r in 0..ROWS {
+            (self.lo[r], self.hi[r]) = if operand_first {
+                (op.apply(lo, self.lo[r]), op.apply(hi, self.hi[r]))
+            } else {
+                (op.apply(self.lo[r], lo), op.apply(self.hi[r], hi))
+            };
+        }
+    }
+
+    /// `acc += A·B` over `k`: A packed `[k][ROWS]`, B packed `[k][8]`.
+    #[inline(always)]
+    unsafe fn add_mat_mul(&mut self, k: usize, a: *const f32, b: *const f32) {
+        for i in 0..k {
+            unsafe {
+                let b_lo = v128_load(b.add(COLS * i) as *const v128);
+                let b_hi = v128_load(b.add(COLS * i + 4) as *const v128);
+                let a = a.add(ROWS * i);
+                for r in 0..ROWS {
+                    let s = v128_load32_splat(a.add(r) as *const u32);
+                    self.lo[r] = f32x4_add(self.lo[r], f32x4_mul(s, b_lo));
+                    self.hi[r] = f32x4_add(self.hi[r], f32x4_mul(s, b_hi));
+                }
+            }
+        }
+    }
+
+    /// Reads a tile of C (`add`: adds it to the accumulators).
+    #[inline(always)]
+    unsafe fn add_tile(&mut self, tile: &OutputStoreKer) {
+        unsafe {
+            for r in 0..ROWS {
+                let row = tile.ptr.offset(tile.row_byte_stride * r as isize);
+                let (lo, hi) = if tile.col_byte_stride == 4 {
+                    (v128_load(row as *const v128), v128_load(row.add(16) as *const v128))
+                } else {
+                    let at = |c: isize| *(row.offset(tile.col_byte_stride * c) as *const f32);
+                    (f32x4(at(0), at(1), at(2), at(3)), f32x4(at(4), at(5), at(6), at(7)))
+                };
+                self.lo[r] = f32x4_add(self.lo[r], lo);
+                self.hi[r] = f32x4_add(self.hi[r], hi);
+            }
+        }
+    }
+
+    /// Writes the tile to C: rows `row_byte_stride` apart, columns `col_byte_stride` apart.
+    #[inline(always)]
+    unsafe fn store(&self, tile: &OutputStoreKer) {
+        unsafe {
+            if tile.col_byte_stride == 4 {
+                for r in 0..ROWS {
+                    let row = tile.ptr.offset(tile.row_byte_stride * r as isize);
+                    v128_store(row as *mut v128, self.lo[r]);
+                    v128_store(row.add(16) as *mut v128, self.hi[r]);
+                }
+            } else if ROWS == 4 && tile.row_byte_stride == 4 {
+                // Column-contiguous C: transpose each 4x4 half and store it a column at a time.
+                for (half, offset) in [(&self.lo, 0isize), (&self.hi, 4)] {
+                    let t0 = i32x4_shuffle::<0, 4, 1, 5>(half[0], half[1]);
+                    let t1 = i32x4_shuffle::<0, 4, 1, 5>(half[2], half[3]);
+                    let t2 = i32x4_shuffle::<2, 6, 3, 7>(half[0], half[1]);
+                    let t3 = i32x4_shuffle::<2, 6, 3, 7>(half[2], half[3]);
+                    let columns = [
+                        i32x4_shuffle::<0, 1, 4, 5>(t0, t1),
+                        i32x4_shuffle::<2, 3, 6, 7>(t0, t1),
+                        i32x4_shuffle::<0, 1, 4, 5>(t2, t3),
+                        i32x4_shuffle::<2, 3, 6, 7>(t2, t3),
+                    ];
+                    for (c, column) in columns.into_iter().enumerate() {
+                        let at = tile.ptr.offset(tile.col_byte_stride * (offset + c as isize));
+                        v128_store(at as *mut v128, column);
+                    }
+                }
+            } else {
+                for r in 0..ROWS {
+                    let row = tile.ptr.offset(tile.row_byte_stride * r as isize);
+                    let put = |c: isize, v: f32| *(row.offset(tile.col_byte_stride * c) as *mut f32) = v;
+                    let (lo, hi) = (self.lo[r], self.hi[r]);
+                    put(0, f32x4_extract_lane::<0>(lo));
+                    put(1, f32x4_extract_lane::<1>(lo));
+                    put(2, f32x4_extract_lane::<2>(lo));
+                    put(3, f32x4_extract_lane::<3>(lo));
+                    put(4, f32x4_extract_lane::<0>(hi));
+                    put(5, f32x4_extract_lane::<1>(hi));
+                    put(6, f32x4_extract_lane::<2>(hi));
+                    put(7, f32x4_extract_lane::<3>(hi));
+                }
+            }
+        }
+    }
+}
+
+/// Runs tract's fused-op list for one `ROWS` x 8 tile. Returns 0 (tract's "done"); every op of the
+/// list is one this kernel knows.
+unsafe fn kernel<const ROWS: usize>(ops: &[FusedKerSpec<f32>]) -> isize {
+    use FusedKerSpec as S;
+    let mut t = Tile::<ROWS>::zero();
+    for op in ops {
+        unsafe {
+            match *op {
+                S::Done => break,
+                S::Clear => t = Tile::zero(),
+                S::LoadTile(_cols, rows) => {
+                    for r in 0..ROWS {
+                        t.lo[r] = v128_load(rows.add(COLS * r) as *const v128);
+                        t.hi[r] = v128_load(rows.add(COLS * r + 4) as *const v128);
+                    }
+                }
+                S::ScalarMin(s) => t.with_scalar(s, Bin::Min, true),
+                S::ScalarMax(s) => t.with_scalar(s, Bin::Max, true),
+                S::ScalarAdd(s) => t.with_scalar(s, Bin::Add, true),
+                S::ScalarMul(s) => t.with_scalar(s, Bin::Mul, true),
+                S::ScalarSub(s) => t.with_scalar(s, Bin::Sub, true),
+                S::ScalarSubF(s) => t.with_scalar(s, Bin::Sub, false),
+                S::LeakyRelu(alpha) => {
+                    let alpha = f32x4_splat(alpha);
+                    let zero = f32x4_splat(0.0);
+                    t.each(|acc, _, _| v128_bitselect(acc, f32x4_mul(alpha, acc), f32x4_gt(acc, zero)));
+                }
+                S::PerRowMin(v) => t.with_rows(v, Bin::Min, true),
+                S::PerRowMax(v) => t.with_rows(v, Bin::Max, true),
+                S::PerRowAdd(v) => t.with_rows(v, Bin::Add, true),
+                S::PerRowMul(v) => t.with_rows(v, Bin::Mul, true),
+                S::PerRowSub(v) => t.with_rows(v, Bin::Sub, true),
+                S::PerRowSubF(v) => t.with_rows(v, Bin::Sub, false),
+                S::PerColMin(v) => t.with_cols(v, Bin::Min, true),
+                S::PerColMax(v) => t.with_cols(v, Bin::Max, true),
+                S::PerColAdd(v) => t.with_cols(v, Bin::Add, true),
+                S::PerColMul(v) => t.with_cols(v, Bin::Mul, true),
+                S::PerColSub(v) => t.with_cols(v, Bin::Sub, true),
+                S::PerColSubF(v) => t.with_cols(v, Bin::Sub, false),
+                S::QScale(shift, policy, mult) => {
+                    let scale = tract_linalg::Scaler::from_fuse_params(shift, policy, mult).scale;
+                    t.with_scalar(scale, Bin::Mul, true)
+                }
+                S::RoundingShiftRight(shift, _) => t.with_scalar(2f32.powi(-(shift as i32)), Bin::Mul, true),
+                S::ShiftLeft(shift) => t.with_scalar(2f32.powi(shift as i32), Bin::Mul, true),
+                S::AddUnicast(tile) => t.add_tile(&tile),
+                S::AddRowColProducts(rows, cols) => {
+                    let (lo, hi) = (v128_load(cols as *const v128), v128_load(cols.add(4) as *const v128));
+                    for r in 0..ROWS {
+                        let s = f32x4_splat(*rows.add(r));
+                        t.lo[r] = f32x4_add(t.lo[r], f32x4_mul(s, lo));
+                        t.hi[r] = f32x4_add(t.hi[r], f32x4_mul(s, hi));
+                    }
+                }
+                S::Store(tile) => t.store(&tile),
+                S::AddMatMul { k, pa, pb, packing: _ } => t.add_mat_mul(k, pa as *const f32, pb as *const f32),
+            }
+        }
+    }
+    0
+}
