@@ -1,85 +1,72 @@
-//! Our f32 matrix-product kernels for wasm32 + SIMD128, registered in tract's own kernel dispatch.
+//! Our f32 matrix-product kernel for wasm32 + SIMD128, registered in tract's own kernel dispatch.
 //!
-//! Why: in the browser tract's 1x1 convolutions are ~80 % of a MobileNetV2 run, and its wasm GEMM
-//! kernel (`wasm_f32_8x8`) keeps 16 accumulators live, as many as V8 has SIMD registers on x86-64
-//! (xmm0-15, one of them V8's scratch), so every k step spills; and it stores a tile lane by lane
-//! (64 extracts and scalar stores per 8x8 tile), which dominates the small-k products
-//! (`k` = 16..27 at 150x150 in the detectors). These kernels keep `ROWS` x 8 accumulators
-//! (`ROWS` <= 5: at most 10 live plus 2 of B, 1 splat of A and 1 product, all in registers), splat A
-//! with `v128.load32_splat`, and store a tile whose columns are contiguous with two `v128.store`s per
-//! row, a tile whose rows are contiguous by 4x4 transposes.
+//! Why: in the browser the 1x1 convolutions' products are ~80 % of a MobileNetV2 run, and tract's wasm
+//! GEMM kernel (`wasm_f32_8x8`) keeps 16 accumulators live, as many as V8 has SIMD registers on
+//! x86-64 (xmm0-15, one of them V8's scratch), so every k step spills; it also stores a tile lane by
+//! lane (64 extracts and scalar stores per 8x8 tile). This kernel keeps a 4 x 8 tile (8 accumulators,
+//! plus 2 vectors of B, a splat of A and a product: 12 registers), splats A with `v128.load32_splat`,
+//! and stores a tile whose columns are contiguous with two `v128.store`s per row, one whose rows are
+//! contiguous by two 4x4 transposes. Measured in Chromium (BENCHMARKS.md): the products of the OIDv4
+//! detector 65.3 -> 55-58 ms; a 5 x 8 tile was slower, an 8 x 8 one (spilling) much slower.
 //!
-//! How: tract-linalg's public extension points, the same ones its own kernels use: each kernel is a
-//! `DynKernel` (packings `f32::packing(ROWS)` for A, `f32::packing(8)` for B, tract packs the
-//! operands) submitted as an `MmmRoutine`, and an `MmmTier` above tract's wasm tier names ours for
-//! every f32 product with n > 1 (matrix-vector products stay tract's `wasm_f32_*x1`). The kernel
-//! interprets tract's whole fused-op list (`FusedKerSpec`), so every fusion tract makes still holds.
-//! `use_ours(false)` hands the choice back to tract (for comparisons; models optimised after the call).
+//! How: tract-linalg's public extension points, the ones its own kernels use: the kernel is a
+//! `DynKernel` (packings `f32::packing(4)` for A and `f32::packing(8)` for B: tract packs the
+//! operands) submitted as an `MmmRoutine`, and an `MmmTier` above tract's wasm tier names it for every
+//! f32 product with n > 1 (matrix-vector products stay tract's `wasm_f32_*x1`). It runs tract's whole
+//! fused-op list (`FusedKerSpec`), so every fusion tract makes still holds. `use_ours(false)` hands the
+//! choice back to tract (comparisons; it applies to models optimised after the call).
 
 use std::arch::wasm32::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use tract_onnx::prelude::tract_linalg;
-use tract_onnx::prelude::{DatumType, Datum};
-use tract_onnx::tract_core::internal::inventory;
 use tract_linalg::isa::{Arch, IsaSet};
 use tract_linalg::mmm::{DynKernel, FusedKerSpec, MatMatMul, OutputStoreKer, Query, Suitable};
 use tract_linalg::mmm_routines::MmmRoutine;
 use tract_linalg::mmm_tiers::MmmTier;
 use tract_linalg::pack::Packing;
+use tract_onnx::prelude::tract_linalg;
+use tract_onnx::prelude::{Datum, DatumType};
+use tract_onnx::tract_core::internal::inventory;
 
-/// Columns of every tile (two `v128` per row).
-const COLS: usize = 8;
+/// Rows of a tile (the m side: four accumulators per half).
+pub const ROWS: usize = 4;
+/// Columns of a tile (two `v128` per row).
+pub const COLS: usize = 8;
 
-/// Rows of the kernel tract is told to prefer.
-const PREFERRED_ROWS: usize = 4;
+/// The kernel's name, as tract reports it in a product's description.
+pub const KERNEL_NAME: &str = "cobotsense_f32_4x8";
 
 static USE_OURS: AtomicBool = AtomicBool::new(true);
 
-/// Whether models optimised from now on run products with our kernel (default) or tract's own.
+/// Whether models optimised from now on run their products with our kernel (the default) or tract's.
 pub fn use_ours(ours: bool) {
     USE_OURS.store(ours, Ordering::Relaxed);
 }
 
-/// The name of the kernel `preferred` picks, as tract reports it in a node's description.
-pub fn kernel_name() -> &'static str {
-    NAMES[PREFERRED_ROWS]
-}
-
-const NAMES: [&str; 6] = [
-    "",
-    "cobotsense_f32_1x8",
-    "cobotsense_f32_2x8",
-    "cobotsense_f32_3x8",
-    "cobotsense_f32_4x8",
-    "cobotsense_f32_5x8",
-];
-
 /// Makes sure the linker keeps the registrations (wasm-ld drops an object nothing references, and
 /// inventory's entries with it).
 pub fn link() {
-    std::hint::black_box((kernel::<PREFERRED_ROWS> as *const (), preferred as *const ()));
+    std::hint::black_box((run_tile as *const (), preferred as *const ()));
 }
 
-fn make<const ROWS: usize>() -> Box<dyn MatMatMul> {
-    let mut k = DynKernel::<ROWS, COLS, f32>::new(
-        NAMES[ROWS],
-        kernel::<ROWS>,
-        f32::packing(ROWS).align(4 * ROWS),
-        f32::packing(COLS).align(4 * COLS),
+fn make() -> Box<dyn MatMatMul> {
+    let mut kernel = DynKernel::<ROWS, COLS, f32>::new(
+        KERNEL_NAME,
+        run_tile,
+        f32::packing(ROWS).align(16),
+        f32::packing(COLS).align(16),
     );
-    k.arch = Some(Arch::Wasm32Simd128);
-    k.mmm()
+    kernel.arch = Some(Arch::Wasm32Simd128);
+    kernel.mmm()
 }
 
-inventory::submit! { MmmRoutine { make: make::<4> } }
-inventory::submit! { MmmRoutine { make: make::<5> } }
+inventory::submit! { MmmRoutine { make } }
 
 fn preferred(_isa: &IsaSet, dt: DatumType, query: &Query, _suitable: &[Suitable]) -> Option<&'static str> {
     if !USE_OURS.load(Ordering::Relaxed) || dt != f32::datum_type() || query.n == Some(1) {
         return None;
     }
-    Some(kernel_name())
+    Some(KERNEL_NAME)
 }
 
 inventory::submit! {
@@ -116,24 +103,27 @@ impl Bin {
     }
 }
 
-/// A `ROWS` x 8 tile of accumulators, row `r` in `lo[r]` (columns 0-3) and `hi[r]` (columns 4-7).
-struct Tile<const ROWS: usize> {
+/// A 4 x 8 tile of accumulators, row `r` in `lo[r]` (columns 0-3) and `hi[r]` (columns 4-7).
+struct Tile {
     lo: [v128; ROWS],
     hi: [v128; ROWS],
 }
 
-impl<const ROWS: usize> Tile<ROWS> {
+impl Tile {
     #[inline(always)]
     fn zero() -> Self {
-        Tile { lo: [f32x4_splat(0.0); ROWS], hi: [f32x4_splat(0.0); ROWS] }
+        Tile {
+            lo: [f32x4_splat(0.0); ROWS],
+            hi: [f32x4_splat(0.0); ROWS],
+        }
     }
 
-    /// `acc = f(acc, row, half)` for every accumulator; `half` 0 is `lo`.
+    /// `acc = f(acc)` for every accumulator.
     #[inline(always)]
-    fn each(&mut self, f: impl Fn(v128, usize, usize) -> v128) {
+    fn each(&mut self, f: impl Fn(v128) -> v128) {
         for r in 0..ROWS {
-            self.lo[r] = f(self.lo[r], r, 0);
-            self.hi[r] = f(self.hi[r], r, 1);
+            self.lo[r] = f(self.lo[r]);
+            self.hi[r] = f(self.hi[r]);
         }
     }
 
@@ -141,7 +131,13 @@ impl<const ROWS: usize> Tile<ROWS> {
     #[inline(always)]
     fn with_scalar(&mut self, s: f32, op: Bin, operand_first: bool) {
         let s = f32x4_splat(s);
-        self.each(|acc, _, _| if operand_first { op.apply(s, acc) } else { op.apply(acc, s) });
+        self.each(|acc| {
+            if operand_first {
+                op.apply(s, acc)
+            } else {
+                op.apply(acc, s)
+            }
+        });
     }
 
     /// Per-row operand: row `r` against `values[r]`.
@@ -160,7 +156,12 @@ impl<const ROWS: usize> Tile<ROWS> {
     /// Per-column operand: column `c` against `values[c]`.
     #[inline(always)]
     unsafe fn with_cols(&mut self, values: *const f32, op: Bin, operand_first: bool) {
-        let (lo, hi) = unsafe { (v128_load(values as *const v128), v128_load(values.add(4) as *const v128)) };
+        let (lo, hi) = unsafe {
+            (
+                v128_load(values as *const v128),
+                v128_load(values.add(4) as *const v128),
+            )
+        };
         for r in 0..ROWS {
             (self.lo[r], self.hi[r]) = if operand_first {
                 (op.apply(lo, self.lo[r]), op.apply(hi, self.hi[r]))
@@ -194,10 +195,16 @@ impl<const ROWS: usize> Tile<ROWS> {
             for r in 0..ROWS {
                 let row = tile.ptr.offset(tile.row_byte_stride * r as isize);
                 let (lo, hi) = if tile.col_byte_stride == 4 {
-                    (v128_load(row as *const v128), v128_load(row.add(16) as *const v128))
+                    (
+                        v128_load(row as *const v128),
+                        v128_load(row.add(16) as *const v128),
+                    )
                 } else {
                     let at = |c: isize| *(row.offset(tile.col_byte_stride * c) as *const f32);
-                    (f32x4(at(0), at(1), at(2), at(3)), f32x4(at(4), at(5), at(6), at(7)))
+                    (
+                        f32x4(at(0), at(1), at(2), at(3)),
+                        f32x4(at(4), at(5), at(6), at(7)),
+                    )
                 };
                 self.lo[r] = f32x4_add(self.lo[r], lo);
                 self.hi[r] = f32x4_add(self.hi[r], hi);
@@ -215,7 +222,7 @@ impl<const ROWS: usize> Tile<ROWS> {
                     v128_store(row as *mut v128, self.lo[r]);
                     v128_store(row.add(16) as *mut v128, self.hi[r]);
                 }
-            } else if ROWS == 4 && tile.row_byte_stride == 4 {
+            } else if tile.row_byte_stride == 4 {
                 // Column-contiguous C: transpose each 4x4 half and store it a column at a time.
                 for (half, offset) in [(&self.lo, 0isize), (&self.hi, 4)] {
                     let t0 = i32x4_shuffle::<0, 4, 1, 5>(half[0], half[1]);
@@ -252,11 +259,14 @@ impl<const ROWS: usize> Tile<ROWS> {
     }
 }
 
-/// Runs tract's fused-op list for one `ROWS` x 8 tile. Returns 0 (tract's "done"); every op of the
-/// list is one this kernel knows.
-unsafe fn kernel<const ROWS: usize>(ops: &[FusedKerSpec<f32>]) -> isize {
+/// Runs tract's fused-op list for one 4 x 8 tile of C, as tract calls a kernel: returns 0 when done,
+/// 1 for a tile of C that is not f32 (tract then fails with "Kernel ... returned error 1").
+///
+/// # Safety
+/// Every pointer in `ops` must be valid for the tile it describes, as tract's scratch space makes them.
+pub unsafe fn run_tile(ops: &[FusedKerSpec<f32>]) -> isize {
     use FusedKerSpec as S;
-    let mut t = Tile::<ROWS>::zero();
+    let mut t = Tile::zero();
     for op in ops {
         unsafe {
             match *op {
@@ -277,7 +287,7 @@ unsafe fn kernel<const ROWS: usize>(ops: &[FusedKerSpec<f32>]) -> isize {
                 S::LeakyRelu(alpha) => {
                     let alpha = f32x4_splat(alpha);
                     let zero = f32x4_splat(0.0);
-                    t.each(|acc, _, _| v128_bitselect(acc, f32x4_mul(alpha, acc), f32x4_gt(acc, zero)));
+                    t.each(|acc| v128_bitselect(acc, f32x4_mul(alpha, acc), f32x4_gt(acc, zero)));
                 }
                 S::PerRowMin(v) => t.with_rows(v, Bin::Min, true),
                 S::PerRowMax(v) => t.with_rows(v, Bin::Max, true),
@@ -297,17 +307,27 @@ unsafe fn kernel<const ROWS: usize>(ops: &[FusedKerSpec<f32>]) -> isize {
                 }
                 S::RoundingShiftRight(shift, _) => t.with_scalar(2f32.powi(-(shift as i32)), Bin::Mul, true),
                 S::ShiftLeft(shift) => t.with_scalar(2f32.powi(shift as i32), Bin::Mul, true),
+                S::AddUnicast(tile) if tile.item_size != 4 => return 1,
                 S::AddUnicast(tile) => t.add_tile(&tile),
                 S::AddRowColProducts(rows, cols) => {
-                    let (lo, hi) = (v128_load(cols as *const v128), v128_load(cols.add(4) as *const v128));
+                    let (lo, hi) = (
+                        v128_load(cols as *const v128),
+                        v128_load(cols.add(4) as *const v128),
+                    );
                     for r in 0..ROWS {
                         let s = f32x4_splat(*rows.add(r));
                         t.lo[r] = f32x4_add(t.lo[r], f32x4_mul(s, lo));
                         t.hi[r] = f32x4_add(t.hi[r], f32x4_mul(s, hi));
                     }
                 }
+                S::Store(tile) if tile.item_size != 4 => return 1,
                 S::Store(tile) => t.store(&tile),
-                S::AddMatMul { k, pa, pb, packing: _ } => t.add_mat_mul(k, pa as *const f32, pb as *const f32),
+                S::AddMatMul {
+                    k,
+                    pa,
+                    pb,
+                    packing: _,
+                } => t.add_mat_mul(k, pa as *const f32, pb as *const f32),
             }
         }
     }
