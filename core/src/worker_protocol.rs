@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::models::{Detection, NodeTime, OpTime, Prediction};
+use crate::vision::{AnyFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
 
 /// What a model is used for in the app.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -49,6 +50,19 @@ pub enum FrameLayout {
     Rgba,
     /// Planar 4:2:0, Y then U then V, tightly packed (a WebCodecs `VideoFrame` copied in its own format).
     I420,
+}
+
+impl FrameLayout {
+    /// `pixels` read as a `width` x `height` frame of this layout; a buffer that does not hold one is an
+    /// error saying why.
+    pub fn frame(self, width: usize, height: usize, pixels: &[u8]) -> Result<AnyFrame<'_>, VisionError> {
+        Ok(match self {
+            FrameLayout::Rgba => {
+                AnyFrame::Packed(PackedFrame::new(width, height, PixelFormat::Rgba, pixels)?)
+            }
+            FrameLayout::I420 => AnyFrame::I420(I420Frame::from_bytes(width, height, pixels)?),
+        })
+    }
 }
 
 /// Page -> worker.
@@ -140,6 +154,49 @@ pub enum FromWorker {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+    use crate::vision::ColorFrame;
+
+    #[test]
+    fn a_layout_reads_its_pixels_as_the_frame_it_names() {
+        let (width, height) = (6, 4);
+        let rgba: Vec<u8> = (0..width * height * 4).map(|i| (i * 37 % 251) as u8).collect();
+        let i420: Vec<u8> = (0..width * height * 3 / 2)
+            .map(|i| (i * 53 % 241) as u8)
+            .collect();
+        let rows = |frame: &dyn Fn(usize, &mut [[u8; 3]])| {
+            (0..height)
+                .map(|y| {
+                    let mut row = vec![[0u8; 3]; width];
+                    frame(y, &mut row);
+                    row
+                })
+                .collect::<Vec<_>>()
+        };
+        let any = FrameLayout::Rgba.frame(width, height, &rgba).unwrap();
+        let packed = PackedFrame::new(width, height, PixelFormat::Rgba, &rgba).unwrap();
+        assert_eq!((any.width(), any.height()), (width, height));
+        assert_eq!(
+            rows(&|y, out| any.rgb_row(y, 0, out)),
+            rows(&|y, out| packed.rgb_row(y, 0, out))
+        );
+        let any = FrameLayout::I420.frame(width, height, &i420).unwrap();
+        let planar = I420Frame::from_bytes(width, height, &i420).unwrap();
+        assert_eq!(
+            rows(&|y, out| any.rgb_row(y, 0, out)),
+            rows(&|y, out| planar.rgb_row(y, 0, out))
+        );
+        let (mut packed_out, mut any_out) = (Vec::new(), Vec::new());
+        planar.to_packed(PixelFormat::Bgr, &mut packed_out);
+        any.to_packed(PixelFormat::Bgr, &mut any_out);
+        assert_eq!(any_out, packed_out);
+        // A buffer of the other layout's length is refused, saying what it expected.
+        let error = FrameLayout::I420
+            .frame(width, height, &rgba)
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("I420"), "{error}");
+        assert!(FrameLayout::Rgba.frame(width, height, &i420).is_err());
+    }
 
     #[test]
     fn messages_round_trip_as_tagged_json() {

@@ -206,6 +206,53 @@ impl ColorFrame for PackedFrame<'_> {
     }
 }
 
+/// A packed or an I420 frame, known only at run time (the page's frames come as either, from a canvas or
+/// a video frame); it reads as the frame it holds.
+#[derive(Debug, Clone, Copy)]
+pub enum AnyFrame<'a> {
+    Packed(PackedFrame<'a>),
+    I420(I420Frame<'a>),
+}
+
+impl ColorFrame for AnyFrame<'_> {
+    fn width(&self) -> usize {
+        match self {
+            AnyFrame::Packed(frame) => frame.width(),
+            AnyFrame::I420(frame) => frame.width(),
+        }
+    }
+
+    fn height(&self) -> usize {
+        match self {
+            AnyFrame::Packed(frame) => frame.height(),
+            AnyFrame::I420(frame) => frame.height(),
+        }
+    }
+
+    #[inline(always)]
+    fn planar_row(&self, y: usize, x0: usize, r: &mut [u8], g: &mut [u8], b: &mut [u8]) {
+        match self {
+            AnyFrame::Packed(frame) => frame.planar_row(y, x0, r, g, b),
+            AnyFrame::I420(frame) => frame.planar_row(y, x0, r, g, b),
+        }
+    }
+
+    #[inline(always)]
+    fn map_row<T>(&self, y: usize, x0: usize, out: &mut [T], f: impl FnMut(u8, u8, u8) -> T) {
+        match self {
+            AnyFrame::Packed(frame) => frame.map_row(y, x0, out, f),
+            AnyFrame::I420(frame) => frame.map_row(y, x0, out, f),
+        }
+    }
+
+    fn rgb_row(&self, y: usize, x0: usize, out: &mut [[u8; 3]]) {
+        match self {
+            AnyFrame::Packed(frame) => frame.rgb_row(y, x0, out),
+            AnyFrame::I420(frame) => frame.rgb_row(y, x0, out),
+        }
+    }
+}
+
 /// Packed pixels of `C` channels (red at `R`, blue at `B`) to `[r, g, b]`.
 #[inline(always)]
 fn repack<const C: usize, const R: usize, const B: usize>(row: &[u8], out: &mut [[u8; 3]]) {

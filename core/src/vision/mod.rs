@@ -26,7 +26,7 @@ mod yuv;
 pub use backproject::{HueLut, back_project, back_project_frame, back_project_region};
 pub use cam_shift::{CamShift, cam_shift};
 pub use error::VisionError;
-pub use frame::{ColorFrame, I420Frame, MAX_SIDE_PX, PackedFrame, PixelFormat};
+pub use frame::{AnyFrame, ColorFrame, I420Frame, MAX_SIDE_PX, PackedFrame, PixelFormat};
 pub use histogram::{HUE_RANGE, HueHistogram};
 pub use hsv::{Hsv, hsv_from_rgb, to_hsv};
 pub use image::{HsvImage, Plane};

@@ -9,7 +9,7 @@ use crate::clock::now_ms;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, Rect};
+use cobotsense_core::vision::{ColorFrame, PixelFormat, Rect};
 use cobotsense_core::worker_protocol::{FrameLayout, Role};
 use js_sys::{Function, Reflect};
 use leptos::prelude::*;
@@ -253,14 +253,11 @@ impl LoopState {
         let bytes = std::mem::take(&mut self.bytes);
         let copied = now_ms();
         let (width, height) = (begun.size.0 as usize, begun.size.1 as usize);
-        let done = match captured.layout {
-            FrameLayout::Rgba => PackedFrame::new(width, height, PixelFormat::Rgba, &bytes)
-                .map_err(|e| JsValue::from_str(&e.to_string()))
-                .and_then(|frame| self.track_and_draw(&frame, &captured, &begun, (resumed, copied), drag)),
-            FrameLayout::I420 => I420Frame::from_bytes(width, height, &bytes)
-                .map_err(|e| JsValue::from_str(&e.to_string()))
-                .and_then(|frame| self.track_and_draw(&frame, &captured, &begun, (resumed, copied), drag)),
-        };
+        let done = captured
+            .layout
+            .frame(width, height, &bytes)
+            .map_err(|e| JsValue::from_str(&e.to_string()))
+            .and_then(|frame| self.track_and_draw(&frame, &captured, &begun, (resumed, copied), drag));
         self.bytes = bytes;
         done
     }

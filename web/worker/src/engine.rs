@@ -5,7 +5,7 @@ use cobotsense_core::models::{
     ClassDetector, ImageClassifier, Labels, ModelCard, ModelError, output::DEFAULT_TOP,
 };
 use cobotsense_core::models::{Profile, Timed};
-use cobotsense_core::vision::{ColorFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
+use cobotsense_core::vision::{ColorFrame, VisionError};
 use cobotsense_core::worker_protocol::{FrameLayout, FromWorker, Outcome, Role, RoleResult};
 
 /// How many of a model's slowest nodes a profile names.
@@ -56,12 +56,9 @@ impl Engine {
         threshold: f32,
         now_ms: impl Fn() -> f64,
     ) -> FromWorker {
-        let outcomes = match layout {
-            FrameLayout::Rgba => PackedFrame::new(width, height, PixelFormat::Rgba, pixels)
-                .map(|frame| self.run_roles(&frame, roles, threshold, now_ms)),
-            FrameLayout::I420 => I420Frame::from_bytes(width, height, pixels)
-                .map(|frame| self.run_roles(&frame, roles, threshold, now_ms)),
-        };
+        let outcomes = layout
+            .frame(width, height, pixels)
+            .map(|frame| self.run_roles(&frame, roles, threshold, now_ms));
         FromWorker::Result {
             id,
             outcomes: outcomes.unwrap_or_else(|error: VisionError| {
