@@ -273,23 +273,20 @@ fn experiments_write_csv_svg_and_summary() {
 }
 
 #[test]
-fn bad_arguments_are_clear_errors() {
+fn bad_arguments_are_clear_errors_and_write_nothing() {
+    let csv = temp_dir("bad-arguments").join("out.csv");
     let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["sonar", "--input", "/nonexistent.log", "--csv", "/tmp/x.csv"])
+        .args(["sonar", "--input", "/nonexistent.log", "--csv"])
+        .arg(&csv)
         .output()
         .unwrap();
     assert!(!output.status.success());
     assert!(String::from_utf8_lossy(&output.stderr).contains("cannot open /nonexistent.log"));
     let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args([
-            "pose",
-            "--input",
-            "/dev/null",
-            "--csv",
-            "/tmp/x.csv",
-            "--baseline-m=-1",
-        ])
+        .args(["pose", "--input", "/dev/null", "--baseline-m=-1", "--csv"])
+        .arg(&csv)
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&output.stderr).contains("--baseline-m must be a positive"));
+    assert!(!csv.exists(), "a refused run wrote {}", csv.display());
 }

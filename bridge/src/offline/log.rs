@@ -7,13 +7,30 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use cobotsense_core::serial::{Line, parse_line};
 
-/// Calls `on_line` for each line starting with `prefix` that parses; returns (used, skipped).
-pub fn for_each_line(
+/// A serial log, opened (so a missing file fails before any output is created).
+pub struct SerialLog<'a> {
+    path: &'a Path,
+    file: std::fs::File,
+}
+
+impl<'a> SerialLog<'a> {
+    pub fn open(path: &'a Path) -> Result<Self> {
+        let file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        Ok(SerialLog { path, file })
+    }
+
+    /// Calls `on_line` for each line starting with `prefix` that parses; returns (used, skipped).
+    pub fn for_each_line(self, prefix: &str, on_line: impl FnMut(Line) -> Result<()>) -> Result<(u64, u64)> {
+        for_each_line(self.path, self.file, prefix, on_line)
+    }
+}
+
+fn for_each_line(
     path: &Path,
+    file: std::fs::File,
     prefix: &str,
     mut on_line: impl FnMut(Line) -> Result<()>,
 ) -> Result<(u64, u64)> {
-    let file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     let (mut used, mut skipped, mut malformed) = (0u64, 0u64, 0u64);
     for (number, bytes) in std::io::BufReader::new(file).split(b'\n').enumerate() {
         let bytes = bytes.with_context(|| format!("reading {}", path.display()))?;

@@ -51,9 +51,10 @@ pub fn run(args: &PoseArgs) -> Result<()> {
     }
     let config = SensorConfig::from_args(&args.sensors)?;
     let mut solver = TofSolver::new(config.tof, !args.no_unwrap);
+    let log = super::log::SerialLog::open(&args.input)?;
     let mut out = CsvWriter::create(&args.csv, HEADER)?;
     let mut sample = 0u64;
-    super::log::for_each_line(&args.input, "TOF,", |line| {
+    log.for_each_line("TOF,", |line| {
         let Line::Tof {
             seq,
             times_us,

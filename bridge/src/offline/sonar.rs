@@ -28,8 +28,9 @@ pub const HEADER: &str = "seq,d1_m,d2_m,x_m,y_m,D_m,dD_m,valid";
 
 pub fn run(args: &SonarArgs) -> Result<()> {
     let config = SensorConfig::from_args(&args.sensors)?;
+    let log = super::log::SerialLog::open(&args.input)?;
     let mut out = CsvWriter::create(&args.csv, HEADER)?;
-    super::log::for_each_line(&args.input, "HC,", |line| {
+    log.for_each_line("HC,", |line| {
         let Line::Hcsr04 {
             seq,
             t1_us,
