@@ -62,6 +62,8 @@ fn make() -> Box<dyn MatMatMul> {
 
 inventory::submit! { MmmRoutine { make } }
 
+/// Our tier's answer: our kernel for every f32 matrix product (n > 1, or not known yet); no opinion (tract's
+/// wasm tier answers) for matrix-vector products, other types, or after `use_ours(false)`.
 fn preferred(_isa: &IsaSet, dt: DatumType, query: &Query, _suitable: &[Suitable]) -> Option<&'static str> {
     if !USE_OURS.load(Ordering::Relaxed) || dt != f32::datum_type() || query.n == Some(1) {
         return None;
@@ -188,7 +190,7 @@ impl Tile {
         }
     }
 
-    /// Reads a tile of C (`add`: adds it to the accumulators).
+    /// Adds a tile of another matrix laid out like C (tract's `AddUnicast`) to the accumulators.
     #[inline(always)]
     unsafe fn add_tile(&mut self, tile: &OutputStoreKer) {
         unsafe {
