@@ -103,6 +103,16 @@ impl Bin {
             Bin::Sub => f32x4_sub(a, b),
         }
     }
+
+    /// `op(operand, acc)`, or `op(acc, operand)` when not `operand_first` (tract's `*SubF` order).
+    #[inline(always)]
+    fn combine(self, operand: v128, acc: v128, operand_first: bool) -> v128 {
+        if operand_first {
+            self.apply(operand, acc)
+        } else {
+            self.apply(acc, operand)
+        }
+    }
 }
 
 /// A 4 x 8 tile of accumulators, row `r` in `lo[r]` (columns 0-3) and `hi[r]` (columns 4-7).
@@ -133,13 +143,7 @@ impl Tile {
     #[inline(always)]
     fn with_scalar(&mut self, s: f32, op: Bin, operand_first: bool) {
         let s = f32x4_splat(s);
-        self.each(|acc| {
-            if operand_first {
-                op.apply(s, acc)
-            } else {
-                op.apply(acc, s)
-            }
-        });
+        self.each(|acc| op.combine(s, acc, operand_first));
     }
 
     /// Per-row operand: row `r` against `values[r]`.
@@ -147,11 +151,8 @@ impl Tile {
     unsafe fn with_rows(&mut self, values: *const f32, op: Bin, operand_first: bool) {
         for r in 0..ROWS {
             let s = f32x4_splat(unsafe { *values.add(r) });
-            (self.lo[r], self.hi[r]) = if operand_first {
-                (op.apply(s, self.lo[r]), op.apply(s, self.hi[r]))
-            } else {
-                (op.apply(self.lo[r], s), op.apply(self.hi[r], s))
-            };
+            self.lo[r] = op.combine(s, self.lo[r], operand_first);
+            self.hi[r] = op.combine(s, self.hi[r], operand_first);
         }
     }
 
@@ -165,11 +166,19 @@ impl Tile {
             )
         };
         for r in 0..ROWS {
-            (self.lo[r], self.hi[r]) = if operand_first {
-                (op.apply(lo, self.lo[r]), op.apply(hi, self.hi[r]))
-            } else {
-                (op.apply(self.lo[r], lo), op.apply(self.hi[r], hi))
-            };
+            self.lo[r] = op.combine(lo, self.lo[r], operand_first);
+            self.hi[r] = op.combine(hi, self.hi[r], operand_first);
+        }
+    }
+
+    /// `acc += row · (lo, hi)`, the rank-1 update: row `r`'s value splatted by `row(r)`, the 8 columns'
+    /// in `lo` and `hi` (multiply, then add: no fused multiply-add, as tract's reference).
+    #[inline(always)]
+    fn add_outer(&mut self, row: impl Fn(usize) -> v128, lo: v128, hi: v128) {
+        for r in 0..ROWS {
+            let s = row(r);
+            self.lo[r] = f32x4_add(self.lo[r], f32x4_mul(s, lo));
+            self.hi[r] = f32x4_add(self.hi[r], f32x4_mul(s, hi));
         }
     }
 
@@ -178,14 +187,12 @@ impl Tile {
     unsafe fn add_mat_mul(&mut self, k: usize, a: *const f32, b: *const f32) {
         for i in 0..k {
             unsafe {
-                let b_lo = v128_load(b.add(COLS * i) as *const v128);
-                let b_hi = v128_load(b.add(COLS * i + 4) as *const v128);
                 let a = a.add(ROWS * i);
-                for r in 0..ROWS {
-                    let s = v128_load32_splat(a.add(r) as *const u32);
-                    self.lo[r] = f32x4_add(self.lo[r], f32x4_mul(s, b_lo));
-                    self.hi[r] = f32x4_add(self.hi[r], f32x4_mul(s, b_hi));
-                }
+                self.add_outer(
+                    |r| v128_load32_splat(a.add(r) as *const u32),
+                    v128_load(b.add(COLS * i) as *const v128),
+                    v128_load(b.add(COLS * i + 4) as *const v128),
+                );
             }
         }
     }
@@ -311,17 +318,11 @@ pub unsafe fn run_tile(ops: &[FusedKerSpec<f32>]) -> isize {
                 S::ShiftLeft(shift) => t.with_scalar(2f32.powi(shift as i32), Bin::Mul, true),
                 S::AddUnicast(tile) if tile.item_size != 4 => return 1,
                 S::AddUnicast(tile) => t.add_tile(&tile),
-                S::AddRowColProducts(rows, cols) => {
-                    let (lo, hi) = (
-                        v128_load(cols as *const v128),
-                        v128_load(cols.add(4) as *const v128),
-                    );
-                    for r in 0..ROWS {
-                        let s = f32x4_splat(*rows.add(r));
-                        t.lo[r] = f32x4_add(t.lo[r], f32x4_mul(s, lo));
-                        t.hi[r] = f32x4_add(t.hi[r], f32x4_mul(s, hi));
-                    }
-                }
+                S::AddRowColProducts(rows, cols) => t.add_outer(
+                    |r| f32x4_splat(*rows.add(r)),
+                    v128_load(cols as *const v128),
+                    v128_load(cols.add(4) as *const v128),
+                ),
                 S::Store(tile) if tile.item_size != 4 => return 1,
                 S::Store(tile) => t.store(&tile),
                 S::AddMatMul {
