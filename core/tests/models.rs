@@ -6,6 +6,8 @@
 
 #[path = "common/npy.rs"]
 mod npy;
+#[path = "common/reference.rs"]
+mod reference;
 
 use std::path::{Path, PathBuf};
 
@@ -118,16 +120,9 @@ fn classifier_logits_match_onnxruntime_on_the_reference_tensors() {
     let (card, onnx, labels) = model("efficientnet_lite0");
     let classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
     for (stem, ..) in images() {
-        let (shape, input) = npy::read_f32(&read(&refs_dir().join(format!("{stem}.cls_in.npy"))));
-        assert_eq!(shape, [1, 224, 224, 3]);
-        let (_, expected) = npy::read_f32(&read(&refs_dir().join(format!("{stem}.cls_logits.npy"))));
-        let logits = classifier.scores(&input).unwrap();
-        let diff = logits
-            .iter()
-            .zip(&expected)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f32::max);
-        assert!(diff <= 1e-4, "{stem}: max |logit diff| {diff}");
+        let input = read(&refs_dir().join(format!("{stem}.cls_in.npy")));
+        let logits = read(&refs_dir().join(format!("{stem}.cls_logits.npy")));
+        reference::assert_logits_match(&classifier, &stem, &input, &logits);
     }
 }
 
@@ -248,11 +243,7 @@ fn generated_ssd_anchors_are_the_shipped_ones() {
             anchor.y + anchor.h / 2.0,
             anchor.x + anchor.w / 2.0,
         ];
-        let diff = ours
-            .iter()
-            .zip(yxyx)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f32::max);
+        let diff = reference::max_abs_diff(&ours, yxyx);
         assert!(diff < 1e-5, "anchor {i}: ours {ours:?}, shipped {yxyx:?}");
     }
 }

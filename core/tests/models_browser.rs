@@ -13,6 +13,8 @@ use wasm_bindgen_test::*;
 
 #[path = "common/npy.rs"]
 mod npy;
+#[path = "common/reference.rs"]
+mod reference;
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -43,7 +45,6 @@ macro_rules! reference_file {
 
 const CLASSIFIER_CARD: &str = include_str!("../../public/models/efficientnet_lite0.json");
 const PERSON_CARD: &str = include_str!("../../public/models/person_ssdlite_mbv2.json");
-const OBJECTS_CARD: &str = include_str!("../../public/models/ssd_mbv2_oidv4.json");
 
 /// A reference photo with onnxruntime's answers for it (`refs/models/<image>.json`).
 struct Case {
@@ -120,28 +121,23 @@ fn classifier_logits_match_onnxruntime_on_its_input_tensors_in_the_browser() {
         ),
     ];
     for (stem, input, logits) in references {
-        let (shape, input) = npy::read_f32(input);
-        assert_eq!(shape, [1, 224, 224, 3]);
-        let (_, expected) = npy::read_f32(logits);
-        let ours = classifier.scores(&input).unwrap();
-        assert_eq!(ours.len(), expected.len());
-        let diff = ours
-            .iter()
-            .zip(&expected)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f32::max);
-        assert!(diff <= 1e-4, "{stem}: max |logit diff| {diff}");
+        reference::assert_logits_match(&classifier, stem, input, logits);
     }
 }
+
+#[cfg(target_feature = "simd128")]
+#[path = "common/public_models.rs"]
+mod public_models;
 
 #[cfg(target_feature = "simd128")]
 mod gemm {
     //! `models::wasm_gemm`: each fused op on one tile against a scalar reference written from tract's
     //! generic kernel's definitions, and the three models with our kernel against tract's own.
 
+    use super::public_models::Models;
     use super::*;
     use cobotsense_core::models::network::Network;
-    use cobotsense_core::models::wasm_gemm::{self, COLS, KERNEL_NAME, ROWS, run_tile};
+    use cobotsense_core::models::wasm_gemm::{COLS, KERNEL_NAME, ROWS, run_tile};
     use tract_onnx::prelude::tract_linalg::mmm::{FusedKerSpec, OutputStoreKer, RoundingPolicy};
 
     type Tile = [[f32; COLS]; ROWS];
@@ -421,59 +417,6 @@ mod gemm {
         assert!(c.iter().all(|&v| v == 0));
     }
 
-    /// The three models, loaded with our kernel or with tract's.
-    struct Models {
-        classifier: ImageClassifier,
-        person: ClassDetector,
-        objects: ClassDetector,
-    }
-
-    impl Models {
-        fn load(ours: bool) -> Self {
-            wasm_gemm::use_ours(ours);
-            let card = ModelCard::from_json(CLASSIFIER_CARD).unwrap();
-            let labels = Labels::parse(include_str!("../../public/models/imagenet_labels.txt")).unwrap();
-            let classifier =
-                ImageClassifier::new(&card, model_file!("efficientnet_lite0.onnx"), labels).unwrap();
-            let card = ModelCard::from_json(PERSON_CARD).unwrap();
-            let labels = Labels::from_source(&card.labels, None).unwrap();
-            let person =
-                ClassDetector::person(&card, model_file!("person_ssdlite_mbv2.onnx"), labels).unwrap();
-            let card = ModelCard::from_json(OBJECTS_CARD).unwrap();
-            let labels = include_str!("../../public/models/oidv4_labelmap.txt");
-            let labels = Labels::from_source(&card.labels, Some(labels)).unwrap();
-            let objects = ClassDetector::objects(&card, model_file!("ssd_mbv2_oidv4.onnx"), labels).unwrap();
-            wasm_gemm::use_ours(true);
-            Models {
-                classifier,
-                person,
-                objects,
-            }
-        }
-
-        /// Each network with its input's shape.
-        fn networks(&self) -> [(&'static str, &Network, [usize; 4]); 3] {
-            let shape = |card: &ModelCard| card.input.shape();
-            [
-                (
-                    "classifier",
-                    self.classifier.network(),
-                    shape(self.classifier.card()),
-                ),
-                (
-                    "person",
-                    self.person.detector().network(),
-                    shape(self.person.detector().card()),
-                ),
-                (
-                    "objects",
-                    self.objects.detector().network(),
-                    shape(self.objects.detector().card()),
-                ),
-            ]
-        }
-    }
-
     #[wasm_bindgen_test]
     fn the_three_models_give_tracts_own_outputs_with_our_kernel() {
         let uses = |network: &Network, input: &[f32]| {
@@ -502,7 +445,7 @@ mod gemm {
             let (a, b) = (ours.run(&input).unwrap(), theirs.run(&input).unwrap());
             for (output, (a, b)) in a.iter().zip(&b).enumerate() {
                 let scale = b.iter().fold(1e-6_f32, |m, v| m.max(v.abs()));
-                let diff = a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f32::max);
+                let diff = super::reference::max_abs_diff(a, b);
                 assert!(
                     diff <= 1e-5 * scale,
                     "{name} output {output}: max diff {diff} (scale {scale})"
