@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # CAMShift step time, ours against OpenCV's, on the same 640x480 frames in the same run: OpenCV is
-# ../shared/testdata/camshift/bench_camshift.py (cv2 4.14, opencv-python-headless 4.14.0.94 in a venv under
+# tests/data/camshift/bench_camshift.py (cv2 4.14, opencv-python-headless 4.14.0.94 in a venv under
 # ~/.cache/cobotsense/bench-venv, made on first use from PyPI), ours `cargo bench --bench camshift`. Prints
 # both and the ratio ours/OpenCV (issue target: <= 1.0 for the full step).
 #
@@ -10,7 +10,8 @@ set -euo pipefail
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 
-TESTDATA="${COBOTSENSE_SHARED_TESTDATA:-$ROOT/../shared/testdata}"
+TESTDATA="$ROOT/tests/data"
+scripts/testdata.sh
 CLIP="$(realpath "${1:-$TESTDATA/video/vtest_f030-129_640x480.y4m}")"
 VENV="$HOME/.cache/cobotsense/bench-venv"
 OPENCV=opencv-python-headless==4.14.0.94

@@ -27,6 +27,24 @@ for crate in cobotsense_web cobotsense_worker; do
 done
 cp index.html "$dist/"
 cp -r public/. "$dist/"
+# Precompressed copies for the browsers that ask (the bridge serves X.br / X.gz for X, embedded or from
+# the folder; never compressed per request). Brotli quality 9: 1.5 s on the 8 MB page wasm where the
+# default 11 takes ~25 s (and ~50 s on the 17 MB worker) for ~12 % smaller files. Models and media are
+# left as they are (float weights and VP9 hardly compress).
+compress() {
+  local file
+  while IFS= read -r -d '' file; do
+    gzip -9 -n -k -f "$file"
+    brotli -q 9 -k -f "$file"
+    # Both tools copy the file's time to the copy; the bridge's build embeds a copy only when it is not
+    # older than its file (a stale copy would serve old content).
+    touch "$file.gz" "$file.br"
+  done < <(find "$dist" \( -path "$dist/models" -o -path "$dist/media" \) -prune -o -type f \
+    \( -name '*.wasm' -o -name '*.js' -o -name '*.html' -o -name '*.css' -o -name '*.json' -o -name '*.txt' \
+    -o -name '*.svg' \) -print0)
+}
+command -v brotli >/dev/null || { echo "web: brotli not found (run scripts/setup.sh)" >&2; exit 1; }
+compress
 size_kib() { echo $(( $(stat -c %s "$dist/pkg/$1_bg.wasm") / 1024 )); }
 printf 'web: built %s (page %s KiB, worker %s KiB wasm)\n' "$dist" "$(size_kib cobotsense_web)" \
   "$(size_kib cobotsense_worker)" >&2

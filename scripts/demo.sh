@@ -11,5 +11,6 @@ scripts/setup.sh demo
 scripts/models.sh
 scripts/media.sh
 scripts/build-web.sh
-cargo build --quiet --release -p cobotsense-bridge
-exec "$CARGO_TARGET_DIR/release/cobotsense" bridge --static "$ROOT/dist" "$@"
+bin="$(scripts/build-bridge.sh)"
+# The app is inside the binary; the models and the demo video are files (public/).
+exec "$bin" bridge --models "$ROOT/public/models" --media "$ROOT/public/media" "$@"

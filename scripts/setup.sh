@@ -8,10 +8,12 @@ PURPOSE="${1:-test}"
 case "$PURPOSE" in demo|test) ;; *) echo "usage: scripts/setup.sh [demo|test]" >&2; exit 2 ;; esac
 
 WASM_BINDGEN_VERSION=0.2.130
-WASM_PACK_VERSION=0.15.1
-APT_PACKAGES=(pkg-config libudev-dev ffmpeg)
+# brotli precompresses the app at build time (scripts/build-web.sh).
+APT_PACKAGES=(pkg-config libudev-dev ffmpeg brotli)
 # Tests: the browser, virtual serial ports, and the Arduino toolchain the firmware is compiled with.
 [ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat g++ arduino-mk arduino-core-avr gcc-avr avr-libc)
+# npm installs the pinned wasm-opt (and, for the tests, playwright-core): Debian's Node.js where none is there.
+command -v npm >/dev/null || APT_PACKAGES+=(nodejs npm)
 
 SCRIPT_PREFIX=setup
 # shellcheck source=scripts/lib.sh
@@ -44,14 +46,12 @@ if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
 fi
 
 if ! wasm-bindgen --version 2>/dev/null | grep -q " $WASM_BINDGEN_VERSION"; then
-  say "cargo install wasm-bindgen-cli $WASM_BINDGEN_VERSION (about 10 minutes on 2 cores)"
+  say "cargo install wasm-bindgen-cli $WASM_BINDGEN_VERSION (3-10 minutes on 2 cores)"
   cargo install --quiet wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
 fi
 
-if [ "$PURPOSE" = test ] && ! wasm-pack --version 2>/dev/null | grep -q " $WASM_PACK_VERSION"; then
-  say "cargo install wasm-pack $WASM_PACK_VERSION (about 9 minutes on 2 cores)"
-  cargo install --quiet --locked wasm-pack --version "$WASM_PACK_VERSION"
-fi
+# The wasm tests run through wasm-bindgen-test-runner, cargo's runner for wasm32 (.cargo/config.toml):
+# no wasm-pack needed.
 
 # playwright-core (drives Debian's Chromium) and a working wasm-opt, pinned by tests/package-lock.json.
 if [ ! -x tests/node_modules/.bin/wasm-opt ] || [ ! -d tests/node_modules/playwright-core ] ||

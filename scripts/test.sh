@@ -34,25 +34,32 @@ step() {
   printf '==== %s: ok (%d s)\n' "$name" "$((SECONDS - started))"
 }
 
-# Chromium flags for the wasm browser tests (WebGPU/WebGL2 under SwiftShader, as root).
+# The wasm tests in headless Chromium: cargo's wasm32 runner is wasm-bindgen-test-runner
+# (.cargo/config.toml), with Debian's chromedriver and the Chromium flags of webdriver.json (WebGPU/WebGL2
+# under SwiftShader, as root). `wasm-pack test --headless --chrome` runs the same tests where it is installed.
 export WASM_BINDGEN_TEST_WEBDRIVER_JSON="$ROOT/webdriver.json"
-WASM_TEST=(wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install)
+export CHROMEDRIVER=/usr/bin/chromedriver
+wasm_test() { local crate=$1 test=$2; cargo test --quiet --release -p "$crate" --target wasm32-unknown-unknown --test "$test"; }
 
 step setup scripts/setup.sh test
+step testdata scripts/testdata.sh
 step models scripts/models.sh
 step media scripts/media.sh
 step fmt cargo fmt --all -- --check
+# The app first: the bridge built by the native steps then carries it inside (bridge/build.rs), as the
+# binary a user copies does.
+step build-web scripts/build-web.sh
+export COBOTSENSE_WEB_DIST="$ROOT/dist"
 step clippy cargo clippy --quiet --workspace --all-targets -- -D warnings
 step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web -p cobotsense-worker --target wasm32-unknown-unknown \
   --all-targets -- -D warnings
 step native-tests cargo test --workspace
 step firmware scripts/firmware.sh
-step wasm-core-tests "${WASM_TEST[@]}" core --test browser
-step wasm-vision-tests "${WASM_TEST[@]}" core --test vision_browser
-step wasm-models-tests "${WASM_TEST[@]}" core --test models_browser
-step wasm-web-tests "${WASM_TEST[@]}" web --test web
-step wasm-offscreen-tests "${WASM_TEST[@]}" web --test offscreen
-step build-web scripts/build-web.sh
+step wasm-core-tests wasm_test cobotsense-core browser
+step wasm-vision-tests wasm_test cobotsense-core vision_browser
+step wasm-models-tests wasm_test cobotsense-core models_browser
+step wasm-web-tests wasm_test cobotsense-web web
+step wasm-offscreen-tests wasm_test cobotsense-web offscreen
 mkdir -p tests/artifacts
 step e2e-tests env COBOTSENSE_BIN="$CARGO_TARGET_DIR/debug/cobotsense" COBOTSENSE_DIST="$ROOT/dist" \
   bash -c 'cd tests && node --test --test-reporter=tap e2e/'

@@ -1,5 +1,5 @@
 //! Per-frame cost of CAMShift tracking at 640x480 on the real clip, timed as
-//! `../shared/testdata/camshift/bench_camshift.py` times cv2 (issue target: full step <= OpenCV's).
+//! `tests/data/camshift/bench_camshift.py` times cv2 (issue target: full step <= OpenCV's).
 //! `cargo bench -p cobotsense-bridge --bench camshift [-- CLIP.y4m]`; `scripts/bench_camshift.sh` runs
 //! both and prints the ratio. Prints medians and p95 over 20 passes of the clip, then one JSON line.
 //!
@@ -18,10 +18,10 @@ use cobotsense_core::vision::{
     back_project_frame, cam_shift,
 };
 
-const DEFAULT_CLIP: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/testdata/video/vtest_f030-129_640x480.y4m"
-);
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
+
+const DEFAULT_CLIP: &str = "video/vtest_f030-129_640x480.y4m";
 const START: Rect = Rect::new(512, 199, 55, 111);
 const PASSES: usize = 20;
 
@@ -66,7 +66,7 @@ fn main() {
     let path = std::env::args()
         .skip(1)
         .find(|a| !a.starts_with('-'))
-        .unwrap_or(DEFAULT_CLIP.into());
+        .unwrap_or_else(|| testdata::path(DEFAULT_CLIP).display().to_string());
     let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
     let clip = Y4m::parse(&bytes).expect("a Y4M clip");
     let i420 = clip.frames();

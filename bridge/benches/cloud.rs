@@ -3,11 +3,12 @@
 //! frame (every pixel a point). `cargo bench -p cobotsense-bridge --bench cloud`: medians and p95 of 200 runs.
 
 use std::hint::black_box;
-use std::path::Path;
 
 use cobotsense_core::cloud::{ColorFrameDyn, DepthImage, Intrinsics, PointCloud, from_depth, pseudo_depth};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
 #[path = "common/timing.rs"]
 mod timing;
 
@@ -16,7 +17,7 @@ fn timed(run: impl FnMut()) -> (f64, f64) {
 }
 
 fn main() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/testdata/rgbd/mrpt_openni2_bookshelf");
+    let dir = testdata::path("rgbd/mrpt_openni2_bookshelf");
     let intrinsics =
         Intrinsics::from_json(&std::fs::read_to_string(dir.join("intrinsics.json")).unwrap()).unwrap();
     let depth = image::open(dir.join("depth_mm.png")).unwrap().to_luma16();

@@ -45,6 +45,8 @@ fn npy_f32(path: &Path) -> Vec<f32> {
         .collect()
 }
 
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
 #[path = "common/timing.rs"]
 mod timing;
 
@@ -95,7 +97,7 @@ fn main() {
         .unwrap_or_else(|| root().join("target"))
         .join("bench-models");
     std::fs::create_dir_all(&out).unwrap();
-    let photo = root().join("../shared/testdata/images/skimage_astronaut.png");
+    let photo = testdata::path("images/skimage_astronaut.png");
     let rgb = image::open(&photo).unwrap().to_rgb8();
     let frame = PackedFrame::new(
         rgb.width() as usize,
@@ -108,7 +110,7 @@ fn main() {
 
     let (card, onnx, labels, path) = load("efficientnet_lite0");
     let classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
-    let tensor = npy_f32(&root().join("../shared/testdata/refs/models/skimage_astronaut.cls_in.npy"));
+    let tensor = npy_f32(&testdata::path("refs/models/skimage_astronaut.cls_in.npy"));
     let (median, p95) = timed(|| {
         black_box(classifier.scores(black_box(&tensor)).unwrap());
     });

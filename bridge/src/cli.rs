@@ -56,8 +56,8 @@ pub enum HcMode {
 #[derive(Debug, Args)]
 pub struct SensorArgs {
     /// Wiring of the HC-SR04 pair.
-    // `--mode` is how the ultrasonic issue spells it for `sonar`, `--hcsr04-mode` how INTERFACES.md does
-    // for `bridge`: one flag, both names, on every subcommand.
+    // `--mode` is how the ultrasonic issue spells it for `sonar`, `--hcsr04-mode` how the bridge's flags do
+    // (docs/cli.md): one flag, both names, on every subcommand.
     #[arg(
         long = "hcsr04-mode",
         visible_alias = "mode",
@@ -90,9 +90,20 @@ pub struct ServeArgs {
     /// Extra page origin allowed to open `/ws` (e.g. http://192.168.1.20:8080); repeatable.
     #[arg(long = "allow-origin", value_name = "ORIGIN")]
     pub allow_origins: Vec<String>,
-    /// Folder with the built web app (index.html, pkg/, models/); `make web` builds it into dist/.
-    #[arg(long = "static", value_name = "DIR", default_value = "dist")]
-    pub static_dir: PathBuf,
+    /// Serve the web app from this folder (index.html, pkg/; `make web` builds it into dist/) instead
+    /// of the app built into this binary [default: the built-in app; without one, ./dist if it holds
+    /// an app].
+    #[arg(long = "static", value_name = "DIR")]
+    pub static_dir: Option<PathBuf>,
+    /// Folder of the models served at /models/* [default: the first folder found of $COBOTSENSE_MODELS,
+    /// <--static DIR>/models, ./public/models, ./dist/models, <folder of the binary>/models].
+    #[arg(long, value_name = "DIR")]
+    pub models: Option<PathBuf>,
+    /// Folder of the demo video served at /media/* [default: the first folder found of
+    /// $COBOTSENSE_MEDIA, <--static DIR>/media, ./public/media, ./dist/media, <folder of the
+    /// binary>/media].
+    #[arg(long, value_name = "DIR")]
+    pub media: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -1,5 +1,6 @@
 //! `cobotsense`: the sensor bridge, the many-cell hub and the offline tools, one binary.
 
+mod assets;
 mod bus;
 mod channels;
 mod cli;

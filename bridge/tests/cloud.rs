@@ -4,9 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn testdata() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/testdata")
-}
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
 
 fn cobotsense(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cobotsense"))
@@ -39,7 +38,7 @@ fn ply(path: &Path) -> (usize, Vec<u8>) {
 fn depth_png_to_ply_like_open3d_and_pseudo_depth_has_a_point_per_pixel() {
     let dir = std::env::temp_dir().join(format!("cobotsense-cloud-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let frame = testdata().join("rgbd/mrpt_openni2_bookshelf");
+    let frame = testdata::root().join("rgbd/mrpt_openni2_bookshelf");
     let out = dir.join("bookshelf.ply");
     let run = cobotsense(&[
         "cloud",
@@ -64,7 +63,7 @@ fn depth_png_to_ply_like_open3d_and_pseudo_depth_has_a_point_per_pixel() {
     );
     assert_ne!(&body[12..15], &[255, 255, 255], "coloured from color.png");
 
-    let photo = testdata().join("images/skimage_astronaut.png");
+    let photo = testdata::root().join("images/skimage_astronaut.png");
     let pseudo = dir.join("pseudo.ply");
     let run = cobotsense(&[
         "cloud",

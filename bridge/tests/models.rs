@@ -1,5 +1,5 @@
 //! `cobotsense classify` and `detect` on the reference photos: JSON Lines in the documented shape, the
-//! same top-1 class and person boxes as onnxruntime (`../shared/testdata/refs/models/`), the OIDv4 model
+//! same top-1 class and person boxes as onnxruntime (`tests/data/refs/models/`), the OIDv4 model
 //! by `--model`, and clear errors for a missing card or a model of the wrong kind.
 
 use std::path::{Path, PathBuf};
@@ -11,19 +11,15 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
+
 fn image(name: &str) -> String {
-    root()
-        .join("../shared/testdata/images")
-        .join(name)
-        .display()
-        .to_string()
+    testdata::path(&format!("images/{name}")).display().to_string()
 }
 
 fn reference(stem: &str, suffix: &str) -> Value {
-    let path = root()
-        .join("../shared/testdata/refs/models")
-        .join(format!("{stem}{suffix}"));
-    serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap()
+    serde_json::from_slice(&testdata::read(&format!("refs/models/{stem}{suffix}"))).unwrap()
 }
 
 /// Runs `cobotsense` in the repository root, so the default `public/models` is found.

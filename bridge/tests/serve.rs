@@ -4,6 +4,7 @@ mod common;
 
 use std::io::{Read, Write};
 use std::net::TcpStream;
+use std::path::Path;
 use std::process::Command;
 
 use cobotsense_core::protocol::Message as Protocol;
@@ -39,6 +40,123 @@ fn serves_the_app_and_404s_missing_files() {
     // No client-side routes: a missing file (a model not made yet) is a 404, never index.html.
     let missing = http_get(&bridge.address, "/models/person_ssdlite_mbv2.onnx");
     assert!(missing.starts_with("HTTP/1.1 404"), "{missing}");
+}
+
+/// A raw HTTP/1.1 GET with extra header lines; the response as bytes (bodies may be compressed).
+fn http_get_with(address: &str, path: &str, headers: &[&str]) -> (String, Vec<u8>) {
+    let mut stream = TcpStream::connect(address).unwrap();
+    let extra: String = headers.iter().map(|h| format!("{h}\r\n")).collect();
+    write!(
+        stream,
+        "GET {path} HTTP/1.1\r\nHost: {address}\r\nConnection: close\r\n{extra}\r\n"
+    )
+    .unwrap();
+    let mut response = Vec::new();
+    stream.read_to_end(&mut response).unwrap();
+    let end = response
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .expect("a header block")
+        + 4;
+    let head = String::from_utf8_lossy(&response[..end]).to_ascii_lowercase();
+    (head, response[end..].to_vec())
+}
+
+fn header<'a>(head: &'a str, name: &str) -> Option<&'a str> {
+    head.lines()
+        .find_map(|line| line.strip_prefix(name)?.strip_prefix(':'))
+        .map(str::trim)
+}
+
+#[test]
+fn the_app_built_into_the_binary_is_served_from_any_folder() {
+    // An empty working folder: no dist/, no public/; the models from --models.
+    let dir = temp_dir("embedded");
+    let cwd = dir.join("empty");
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    std::fs::create_dir_all(&cwd).unwrap();
+    std::fs::write(dir.join("models/card.json"), "{}").unwrap();
+    let models = dir.join("models");
+    let bridge = common::start_bridge_in(&cwd, [std::ffi::OsStr::new("--models"), models.as_os_str()]);
+    let (head, page) = http_get_with(&bridge.address, "/", &[]);
+    assert!(head.starts_with("http/1.1 200"), "{head}");
+    let page = String::from_utf8_lossy(&page);
+    match option_env!("COBOTSENSE_WEB_DIST") {
+        // Built as `make test`, `make demo` and scripts/build-bridge.sh build it: the real app.
+        Some(dist) => {
+            let index = std::fs::read_to_string(Path::new(dist).join("index.html")).unwrap();
+            assert_eq!(page, index);
+            let wasm = "/pkg/cobotsense_worker_bg.wasm";
+            let (plain, body) = http_get_with(&bridge.address, wasm, &[]);
+            assert_eq!(header(&plain, "content-type"), Some("application/wasm"));
+            assert_eq!(header(&plain, "content-encoding"), None);
+            assert_eq!(
+                body,
+                std::fs::read(Path::new(dist).join("pkg/cobotsense_worker_bg.wasm")).unwrap()
+            );
+            let (br, compressed) = http_get_with(&bridge.address, wasm, &["Accept-Encoding: gzip, br"]);
+            assert_eq!(header(&br, "content-encoding"), Some("br"));
+            assert!(
+                compressed.len() * 3 < body.len(),
+                "{} of {} bytes",
+                compressed.len(),
+                body.len()
+            );
+            assert_eq!(header(&br, "vary"), Some("accept-encoding"));
+            let (gzip, _) = http_get_with(&bridge.address, wasm, &["Accept-Encoding: gzip"]);
+            assert_eq!(header(&gzip, "content-encoding"), Some("gzip"));
+            // A reload: the ETag comes back and nothing is sent again.
+            let etag = header(&br, "etag").expect("an ETag").to_owned();
+            assert_ne!(Some(etag.as_str()), header(&plain, "etag"));
+            let if_none_match = format!("If-None-Match: {etag}");
+            let (again, body) =
+                http_get_with(&bridge.address, wasm, &["Accept-Encoding: br", &if_none_match]);
+            assert!(again.starts_with("http/1.1 304"), "{again}");
+            assert!(body.is_empty());
+            assert_eq!(header(&again, "cache-control"), Some("no-cache"));
+        }
+        None => {
+            assert!(page.contains("built without the web app"), "{page}");
+            assert!(page.contains("scripts/build-bridge.sh"), "{page}");
+        }
+    }
+    // The models come from --models, revalidated by Last-Modified; a missing file is a 404.
+    let (card, body) = http_get_with(&bridge.address, "/models/card.json", &[]);
+    assert!(card.starts_with("http/1.1 200"), "{card}");
+    assert_eq!(body, b"{}");
+    let last_modified = header(&card, "last-modified").expect("Last-Modified").to_owned();
+    let (again, _) = http_get_with(
+        &bridge.address,
+        "/models/card.json",
+        &[&format!("If-Modified-Since: {last_modified}")],
+    );
+    assert!(again.starts_with("http/1.1 304"), "{again}");
+    let (missing, _) = http_get_with(&bridge.address, "/models/none.onnx", &[]);
+    assert!(missing.starts_with("http/1.1 404"), "{missing}");
+    // No media folder anywhere: /media says what makes it.
+    let (media, body) = http_get_with(&bridge.address, "/media/demo.webm", &[]);
+    assert!(media.starts_with("http/1.1 404"), "{media}");
+    assert!(String::from_utf8_lossy(&body).contains("scripts/media.sh"));
+}
+
+#[test]
+fn a_named_models_folder_that_does_not_exist_is_an_error() {
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args([
+            "bridge",
+            "--listen",
+            "127.0.0.1:0",
+            "--models",
+            "/nonexistent/models",
+        ])
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("--models /nonexistent/models: no such folder"),
+        "{stderr}"
+    );
 }
 
 #[tokio::test]

@@ -1,4 +1,4 @@
-//! `cobotsense track` against cv2: the real clip (`../shared/testdata/`) tracked by the real CLI, frame
+//! `cobotsense track` against cv2: the real clip (`tests/data/`) tracked by the real CLI, frame
 //! by frame against `cv2.CamShift`'s track; and the crop embedded in the wasm test, checked to be the
 //! clip's pixels and to give the same track.
 
@@ -7,14 +7,11 @@ use std::process::Command;
 
 use cobotsense_core::vision::y4m::Y4m;
 
-const CLIP: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/testdata/video/vtest_f030-129_640x480.y4m"
-);
-const REFERENCE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/testdata/camshift/vtest_f030_camshift_cv4.csv"
-);
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
+
+const CLIP: &str = "video/vtest_f030-129_640x480.y4m";
+const REFERENCE: &str = "camshift/vtest_f030_camshift_cv4.csv";
 /// The wasm test's fixture (`core/tests/vision_browser.rs`) and where it was cut from.
 const CROP: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -30,14 +27,9 @@ fn temp_dir(name: &str) -> PathBuf {
     dir
 }
 
-/// The shared clip and reference, or `None` (with a note) where this checkout has none.
-fn shared() -> Option<(PathBuf, String)> {
-    let (clip, reference) = (Path::new(CLIP), Path::new(REFERENCE));
-    if !clip.exists() || !reference.exists() {
-        eprintln!("skipped: {CLIP} or {REFERENCE} is absent");
-        return None;
-    }
-    Some((clip.to_owned(), std::fs::read_to_string(reference).unwrap()))
+/// The real clip and cv2's track of it (`tests/data/`).
+fn reference_clip() -> (PathBuf, String) {
+    (testdata::path(CLIP), testdata::read_string(REFERENCE))
 }
 
 fn track(y4m: &Path, window: &str, out: &Path, extra: &[&str]) -> std::process::Output {
@@ -89,9 +81,7 @@ fn iou(a: (i64, i64, i64, i64), b: (i64, i64, i64, i64)) -> f64 {
 
 #[test]
 fn track_matches_cv2_frame_by_frame() {
-    let Some((clip, reference)) = shared() else {
-        return;
-    };
+    let (clip, reference) = reference_clip();
     let dir = temp_dir("clip");
     let out = dir.join("track.csv");
     let output = track(&clip, "512,199,55,111", &out, &[]);
@@ -154,9 +144,7 @@ fn crop(clip: &Y4m, (x, y, w, h): (usize, usize, usize, usize), frames: usize) -
 
 #[test]
 fn browser_fixture_is_a_crop_of_the_clip_with_the_same_track() {
-    let Some((clip, reference)) = shared() else {
-        return;
-    };
+    let (clip, reference) = reference_clip();
     let bytes = std::fs::read(&clip).unwrap();
     let cut = crop(&Y4m::parse(&bytes).unwrap(), CROP_RECT, CROP_FRAMES);
     if std::env::var_os("COBOTSENSE_WRITE_FIXTURES").is_some() {
@@ -205,9 +193,7 @@ fn browser_fixture_is_a_crop_of_the_clip_with_the_same_track() {
 
 #[test]
 fn start_and_frames_select_a_span() {
-    let Some((clip, reference)) = shared() else {
-        return;
-    };
+    let (clip, reference) = reference_clip();
     let dir = temp_dir("span");
     let out = dir.join("track.csv");
     // Start at frame 0 but stop after 3: the first rows of the reference, frame numbers from the file.

@@ -12,11 +12,9 @@ mod wasm {
     use cobotsense_core::vision::{PackedFrame, PixelFormat};
     use wasm_bindgen_test::{Criterion, wasm_bindgen_bench};
 
-    const DEPTH_PNG: &[u8] =
-        include_bytes!("../../../shared/testdata/rgbd/mrpt_openni2_bookshelf/depth_mm.png");
-    const COLOR_PNG: &[u8] = include_bytes!("../../../shared/testdata/rgbd/mrpt_openni2_bookshelf/color.png");
-    const INTRINSICS: &str =
-        include_str!("../../../shared/testdata/rgbd/mrpt_openni2_bookshelf/intrinsics.json");
+    const DEPTH_PNG: &[u8] = include_bytes!("../../tests/data/rgbd/mrpt_openni2_bookshelf/depth_mm.png");
+    const COLOR_PNG: &[u8] = include_bytes!("../../tests/data/rgbd/mrpt_openni2_bookshelf/color.png");
+    const INTRINSICS: &str = include_str!("../../tests/data/rgbd/mrpt_openni2_bookshelf/intrinsics.json");
 
     #[wasm_bindgen_bench]
     fn clouds(c: &mut Criterion) {

@@ -1,4 +1,4 @@
-//! Point clouds from the real RGB-D frames in `../shared/testdata/rgbd/` against Open3D 0.20
+//! Point clouds from the real RGB-D frames in `tests/data/rgbd/` against Open3D 0.20
 //! (`refs/open3d_ref.json`: point counts, bounds, mean, first points) and MRPT's own cloud of the
 //! bookshelf frame (every point within 1e-5 m).
 #![cfg(not(target_arch = "wasm32"))]
@@ -8,17 +8,14 @@ mod npy;
 #[path = "common/npz.rs"]
 mod npz;
 
-use std::path::{Path, PathBuf};
-
 use cobotsense_core::cloud::{DepthImage, Intrinsics, PointCloud, from_depth};
 use serde_json::Value;
 
-fn testdata() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/testdata")
-}
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
 
 fn cloud_of(frame: &str) -> PointCloud {
-    let dir = testdata().join("rgbd").join(frame);
+    let dir = testdata::root().join("rgbd").join(frame);
     let intrinsics =
         Intrinsics::from_json(&std::fs::read_to_string(dir.join("intrinsics.json")).unwrap()).unwrap();
     let depth = image::open(dir.join("depth_mm.png")).unwrap().to_luma16();
@@ -33,9 +30,10 @@ fn cloud_of(frame: &str) -> PointCloud {
 }
 
 fn open3d(frame: &str) -> Value {
-    let refs: Value =
-        serde_json::from_str(&std::fs::read_to_string(testdata().join("refs/open3d_ref.json")).unwrap())
-            .unwrap();
+    let refs: Value = serde_json::from_str(
+        &std::fs::read_to_string(testdata::root().join("refs/open3d_ref.json")).unwrap(),
+    )
+    .unwrap();
     refs[frame].clone()
 }
 
@@ -96,7 +94,8 @@ fn bookshelf_cloud_matches_open3d_and_every_point_matches_mrpt() {
     let cloud = cloud_of("mrpt_openni2_bookshelf");
     assert_like_open3d("mrpt_openni2_bookshelf", &cloud);
     let archive =
-        std::fs::read(testdata().join("rgbd/mrpt_openni2_bookshelf/mrpt_embedded_points_xyz.npz")).unwrap();
+        std::fs::read(testdata::root().join("rgbd/mrpt_openni2_bookshelf/mrpt_embedded_points_xyz.npz"))
+            .unwrap();
     let (shape, mrpt) = npy::read_f32(&npz::first_member(&archive));
     assert_eq!(shape, [cloud.len(), 3], "MRPT has as many points");
     // MRPT axes: X = z, Y = -x, Z = -y (intrinsics.json).

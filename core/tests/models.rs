@@ -1,4 +1,4 @@
-//! The models against onnxruntime's reference outputs (`../shared/testdata/refs/models/`): logits from
+//! The models against onnxruntime's reference outputs (`tests/data/refs/models/`): logits from
 //! the exact reference input tensors, our Pillow-exact resize against those tensors, top-1 and person
 //! boxes end to end from the image files, the OIDv4 detector's detections, the SSD anchors against the
 //! shipped ones, and clear errors for mismatched models, cards and labels.
@@ -22,12 +22,15 @@ fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../public/models")
 }
 
+#[path = "../../tests/support/testdata.rs"]
+mod testdata;
+
 fn refs_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/testdata/refs/models")
+    testdata::path("refs/models")
 }
 
 fn images_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/testdata/images")
+    testdata::path("images")
 }
 
 fn read(path: &Path) -> Vec<u8> {
@@ -233,7 +236,7 @@ fn object_detector_matches_onnxruntime_end_to_end() {
 
 #[test]
 fn generated_ssd_anchors_are_the_shipped_ones() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/models/ssd300_anchors_yxyx.npy");
+    let path = testdata::path("models/ssd300_anchors_yxyx.npy");
     let (shape, shipped) = npy::read_f32(&read(&path));
     assert_eq!(shape, [1917, 4]);
     for (i, (anchor, yxyx)) in ssd300_anchors().iter().zip(shipped.chunks_exact(4)).enumerate() {

@@ -1,6 +1,6 @@
 //! The models compiled to wasm32 and run in headless Chromium: the classifier's logits on onnxruntime's
 //! own input tensors, its top-1 and the person detector's boxes on two reference photos match
-//! onnxruntime's (`../shared/testdata/refs/models/`); our GEMM kernel (`models::wasm_gemm`) runs every
+//! onnxruntime's (`tests/data/refs/models/`); our GEMM kernel (`models::wasm_gemm`) runs every
 //! fused op of tract's as tract's reference kernel defines it, and the three models give tract's own
 //! kernel's outputs with it.
 //! `wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install
@@ -27,7 +27,7 @@ macro_rules! image_file {
     ($name:literal) => {
         include_bytes!(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../shared/testdata/images/",
+            "/../tests/data/images/",
             $name
         ))
     };
@@ -37,7 +37,7 @@ macro_rules! reference_file {
     ($name:literal) => {
         include_bytes!(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../shared/testdata/refs/models/",
+            "/../tests/data/refs/models/",
             $name
         ))
     };

@@ -2,7 +2,7 @@
 // SIMD128) against onnxruntime-web (npm, wasm backend, one thread) on the same ONNX files, in one headless
 // Chromium run. Serves a throw-away folder with the real bridge: the built app's worker, wasm and models
 // from dist/, onnxruntime-web's files, tests/bench/page/, and one real photo plus onnxruntime's input and
-// logits for it from ../shared/testdata (so onnxruntime-web's answer is checked against onnxruntime's).
+// logits for it from tests/data (so onnxruntime-web's answer is checked against onnxruntime's).
 // Prints medians, p95 and the ratio ours/onnxruntime-web; writes tests/artifacts/models_browser.json.
 //
 // Run through scripts/bench_models_browser.sh (it builds and installs what this needs). Extra Chromium
@@ -16,7 +16,7 @@ import { CHROMIUM_ARGS, openPage, startBridge } from "../e2e/harness.mjs";
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = process.env.COBOTSENSE_DIST ?? resolve(here, "../../dist");
 const ortDist = join(here, "node_modules/onnxruntime-web/dist");
-const testdata = resolve(here, "../../../shared/testdata");
+const testdata = resolve(here, "../data");
 const IMAGE = "skimage_astronaut";
 for (const needed of [join(dist, "worker.js"), ortDist, join(testdata, "images", `${IMAGE}.png`)]) {
   if (!existsSync(needed)) throw new Error(`${needed} is missing: run scripts/bench_models_browser.sh`);

@@ -13,11 +13,10 @@ import assert from "node:assert/strict";
 import { readFileSync, writeFileSync, mkdtempSync, readdirSync, symlinkSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
-import { startBridge, openPage, fakeCameraArgs } from "./harness.mjs";
+import { startBridge, openPage, fakeCameraArgs, testdata } from "./harness.mjs";
 
-const SHARED = resolve(import.meta.dirname, "../../../shared/testdata");
-const CLIP = join(SHARED, "video/vtest_f030-129_640x480.y4m");
-const REFERENCE = readFileSync(join(SHARED, "camshift/vtest_f030_camshift_cv4.csv"), "utf8")
+const CLIP = testdata("video/vtest_f030-129_640x480.y4m");
+const REFERENCE = readFileSync(testdata("camshift/vtest_f030_camshift_cv4.csv"), "utf8")
   .trim().split("\n").slice(1).map((line) => line.split(",").map(Number));
 
 const overlaps = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];

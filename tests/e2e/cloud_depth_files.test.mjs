@@ -4,9 +4,8 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
 import { deflateSync } from "node:zlib";
-import { startBridge, openPage, pixelStats } from "./harness.mjs";
+import { startBridge, openPage, pixelStats, testdata } from "./harness.mjs";
 
-const SHARED = new URL("../../../shared/testdata/", import.meta.url);
 
 const CRC_TABLE = Array.from({ length: 256 }, (_, n) => {
   let c = n;
@@ -52,11 +51,11 @@ async function openView() {
 test("a real RGB-D frame loaded into the view gives Open3D's point count", async () => {
   const { bridge, browser, page, errors } = await openView();
   try {
-    const frame = new URL("rgbd/mrpt_openni2_bookshelf/", SHARED);
-    const open3d = JSON.parse(readFileSync(new URL("refs/open3d_ref.json", SHARED))).mrpt_openni2_bookshelf;
+    const frame = testdata("rgbd/mrpt_openni2_bookshelf");
+    const open3d = JSON.parse(readFileSync(testdata("refs/open3d_ref.json"))).mrpt_openni2_bookshelf;
     await page.locator("#cloud select").first().selectOption("1");
     await page.locator("#cloud input.depth-files").setInputFiles(
-      ["depth_mm.png", "intrinsics.json", "color.png"].map((name) => new URL(name, frame).pathname),
+      ["depth_mm.png", "intrinsics.json", "color.png"].map((name) => `${frame}/${name}`),
     );
     await page.waitForFunction(() => window.cobotsense.state().cloud.source === "depth", null, { timeout: 20_000 });
     await page.waitForFunction(() => window.cobotsense.state().cloud.points > 0, null, { timeout: 20_000 });

@@ -1,8 +1,20 @@
 // Shared end-to-end harness: starts the real bridge binary on a free port serving the real built app,
-// and launches Debian's Chromium through playwright-core with the flags from ../shared/TOOLCHAIN.md.
+// and launches Debian's Chromium through playwright-core with the flags of docs/toolchain.md; finds the
+// project's test data (tests/data/).
 import { spawn } from "node:child_process";
+import { existsSync } from "node:fs";
+import { resolve } from "node:path";
 import { createInterface } from "node:readline";
 import { chromium } from "playwright-core";
+
+/** `tests/data/<relative>`; throws, naming the command that makes it, when the file is missing. */
+export function testdata(relative) {
+  const path = resolve(import.meta.dirname, "../data", relative);
+  if (!existsSync(path)) {
+    throw new Error(`test data ${path} is missing: run scripts/testdata.sh (tests/data/README.md says what it is)`);
+  }
+  return path;
+}
 
 export const CHROMIUM_ARGS = [
   "--no-sandbox", "--disable-dev-shm-usage", "--disable-background-networking",
@@ -17,14 +29,19 @@ function required(name) {
   return value;
 }
 
-/** Starts `cobotsense bridge` (or `subcommand`, e.g. `hub`) and resolves once it prints the URL it serves. */
+/**
+ * Starts `cobotsense bridge` (or `subcommand`, e.g. `hub`) and resolves once it prints the URL it serves.
+ * `staticDir: null` serves the app built into the binary; `cwd` is the bridge's working folder.
+ */
 export async function startBridge(
   extraArgs = [],
-  { staticDir = required("COBOTSENSE_DIST"), listen = "127.0.0.1:0", subcommand = "bridge" } = {},
+  { staticDir = required("COBOTSENSE_DIST"), listen = "127.0.0.1:0", subcommand = "bridge", cwd } = {},
 ) {
   const bin = required("COBOTSENSE_BIN");
-  const child = spawn(bin, [subcommand, "--listen", listen, "--static", staticDir, ...extraArgs], {
+  const staticArgs = staticDir === null ? [] : ["--static", staticDir];
+  const child = spawn(bin, [subcommand, "--listen", listen, ...staticArgs, ...extraArgs], {
     stdio: ["ignore", "pipe", "pipe"],
+    cwd,
   });
   const stderr = [];
   child.stderr.on("data", (chunk) => stderr.push(chunk));

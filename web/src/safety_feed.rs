@@ -1,5 +1,5 @@
 //! The safety view's inputs from what the page already has: the sonar's latest sample (the pair sits at
-//! the robot base, INTERFACES.md) and the tracked person's distance from the camera (person height in
+//! the robot base, docs/safety.md) and the tracked person's distance from the camera (person height in
 //! pixels: the last person box, scaled with the track's size since). Plain state, tested natively.
 
 use cobotsense_core::models::Detection;

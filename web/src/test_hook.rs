@@ -12,7 +12,7 @@ use crate::safety_feed::SafetyState;
 use crate::video_source::VideoSource;
 use leptos::prelude::*;
 
-/// The state as JSON; the shape is fixed by INTERFACES.md and grows with each feature.
+/// The state as JSON; the shape is fixed by docs/test-hook.md and grows with each feature.
 pub fn snapshot(
     live: &Live,
     video: &VideoSource,

@@ -1,5 +1,5 @@
 //! Zenoh, the distributed engine many cells share: key names, the session options on the command line,
-//! and a bridge's publishing side. Keys (INTERFACES.md): `cobotsense/<cell>/<stream>` with stream
+//! and a bridge's publishing side. Keys (docs/zenoh.md): `cobotsense/<cell>/<stream>` with stream
 //! `hcsr04` | `tof` | `status`, payload = the `/ws` JSON; a cell is online while its liveliness token
 //! `cobotsense/<cell>/alive` is.
 

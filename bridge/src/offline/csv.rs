@@ -1,5 +1,5 @@
 //! CSV output shared by the offline tools, row by row; fields that cannot be computed are empty
-//! (INTERFACES.md, `cobotsense_core::experiments::csv_field`).
+//! (docs/cli.md, `cobotsense_core::experiments::csv_field`).
 
 use std::io::Write;
 use std::path::Path;

@@ -1,6 +1,7 @@
 //! Finding and reading a model for the offline tools: `--model` names a folder (the default card of the
 //! task inside it), a card (`.json`) or an ONNX file with its card beside it; without `--model`,
-//! `$COBOTSENSE_MODELS`, then `public/models` and `dist/models` under the working directory.
+//! `$COBOTSENSE_MODELS`, then `public/models` and `dist/models` under the working directory, then `models`
+//! beside the binary (`crate::assets`).
 
 use std::path::{Path, PathBuf};
 
@@ -8,6 +9,8 @@ use anyhow::{Context, Result, bail};
 use cobotsense_core::models::card::LabelSource;
 use cobotsense_core::models::{Labels, ModelCard, Task};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
+
+use crate::assets::AssetKind;
 
 /// A model's card, weights and labels, read from disk.
 pub struct ModelFiles {
@@ -26,17 +29,10 @@ fn default_card(task: Task) -> &'static str {
 }
 
 fn default_dir() -> Result<PathBuf> {
-    if let Some(dir) = std::env::var_os("COBOTSENSE_MODELS") {
-        return Ok(PathBuf::from(dir));
-    }
-    ["public/models", "dist/models"]
-        .into_iter()
-        .map(PathBuf::from)
-        .find(|dir| dir.is_dir())
-        .context(
-            "no models folder found (looked for $COBOTSENSE_MODELS, public/models, dist/models): \
-             pass --model DIR_OR_FILE, or make the models with scripts/models.sh",
-        )
+    crate::assets::find(AssetKind::Models, None, None)?.context(
+        "no models folder found (looked for $COBOTSENSE_MODELS, ./public/models, ./dist/models, \
+         <folder of the binary>/models): pass --model DIR_OR_FILE, or make the models with scripts/models.sh",
+    )
 }
 
 fn card_path(model: Option<&Path>, task: Task) -> Result<PathBuf> {

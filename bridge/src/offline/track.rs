@@ -1,5 +1,5 @@
 //! `cobotsense track`: CAMShift person tracking on a Y4M clip -> CSV with the columns of the cv2
-//! reference track (`../shared/testdata/camshift/vtest_f030_camshift_cv4.csv`), numbers printed as it
+//! reference track (`tests/data/camshift/vtest_f030_camshift_cv4.csv`), numbers printed as it
 //! prints them (`%.6f`), so the two files can be compared line by line.
 
 use std::path::PathBuf;

@@ -31,7 +31,7 @@ pub struct HubArgs {
 }
 
 pub fn run(args: HubArgs) -> Result<()> {
-    let index = serve::check_serve_args(&args.serve)?;
+    let app = serve::check_serve_args(&args.serve)?;
     let session_id = serve::session_id()?;
     let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
     runtime.block_on(async move {
@@ -106,7 +106,7 @@ pub fn run(args: HubArgs) -> Result<()> {
                 args.zenoh.connect,
                 args.zenoh.listen
             ),
-            index_html: index,
+            app,
             foxglove: false,
         });
         let served = serve::serve(listener, state, &args.serve).await;

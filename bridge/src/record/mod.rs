@@ -1,7 +1,7 @@
 //! Recording to MCAP (Foxglove opens it) and to a plain serial log, and replaying a recording through the
 //! live pipeline.
 //!
-//! Channels (INTERFACES.md): `/serial/<port>` carries every raw line as received (`{"line","t_ns"}`);
+//! Channels (docs/recordings.md): `/serial/<port>` carries every raw line as received (`{"line","t_ns"}`);
 //! `/hcsr04`, `/tof`, `/status` carry the `/ws` JSON, `/sonar/position` and `/tof/transform` the
 //! Foxglove views of them ([`crate::channels`]). Each has a JSON Schema. Replay re-parses the raw
 //! channels, so a replay is computed exactly as the live run was.

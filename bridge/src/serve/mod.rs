@@ -1,7 +1,10 @@
-//! The bridge's server: the built web app as static files, the `/ws` WebSocket and the Foxglove
-//! WebSocket protocol, on one port, fed by the sample sources (serial ports, simulator or replay).
+//! The bridge's server: the web app (embedded or a folder) with the models and media, the `/ws`
+//! WebSocket and the Foxglove WebSocket protocol, on one port, fed by the sample sources (serial
+//! ports, simulator or replay).
 
+mod connection;
 mod origin;
+mod web_app;
 mod ws;
 
 use std::sync::Arc;
@@ -9,25 +12,24 @@ use std::sync::Arc;
 use anyhow::{Context, Result, bail};
 use axum::Router;
 use axum::routing::get;
-use axum::serve::ListenerExt;
 use cobotsense_core::protocol::{Hello, PROTOCOL_VERSION, Source, Stream};
 use cobotsense_core::sim::{Scenario, SimConfig, Simulator};
 use tokio::sync::mpsc;
-use tower_http::services::ServeDir;
 
 use std::time::Duration;
 
 use cobotsense_core::ultrasonic::sonar::Mode;
+
+use crate::assets::AssetKind;
 
 use crate::cli::{BridgeArgs, ServeArgs};
 use crate::config::SensorConfig;
 use crate::hub::Hub;
 use crate::ingest::Ingest;
 use crate::serial::{PortReader, ReaderSettings};
+use connection::Connection;
 pub use origin::OriginPolicy;
-
-/// Kernel send buffer per connection (Linux doubles it): about a second of both boards' samples.
-const SEND_BUFFER_BYTES: usize = 32 * 1024;
+pub use web_app::AppFiles;
 
 /// Keep-alive pings on every WebSocket (pages and Foxglove clients).
 pub const PING_EVERY: Duration = Duration::from_secs(15);
@@ -44,8 +46,8 @@ pub struct ServerState {
     pub simulator_control: Option<mpsc::Sender<Scenario>>,
     /// Said to each page right after hello.
     pub greeting: String,
-    /// The app's page, served at `/` (where Foxglove clients also connect).
-    pub index_html: std::path::PathBuf,
+    /// The app's files; its page is served at `/` (where Foxglove clients also connect).
+    pub app: AppFiles,
     /// Foxglove clients are served (a bridge; not the hub, whose cells would mix on one channel).
     pub foxglove: bool,
 }
@@ -54,7 +56,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
     if args.list_ports {
         return crate::serial::list_ports();
     }
-    let index = check_serve_args(&args.serve)?;
+    let app = check_serve_args(&args.serve)?;
     let sensors = SensorConfig::from_args(&args.sensors)?;
     let session_id = session_id()?;
     let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;
@@ -78,7 +80,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             hub: hub.clone(),
             simulator_control: sources.simulator_control,
             greeting: sources.greeting,
-            index_html: index,
+            app,
             foxglove: true,
         });
         let served = serve(listener, state, &args.serve).await;
@@ -87,8 +89,8 @@ pub fn run(args: BridgeArgs) -> Result<()> {
     })
 }
 
-/// Refuses what must not be served; the app's `index.html`.
-pub fn check_serve_args(args: &ServeArgs) -> Result<std::path::PathBuf> {
+/// Refuses what must not be served; where the app's files come from.
+pub fn check_serve_args(args: &ServeArgs) -> Result<AppFiles> {
     if !args.listen.ip().is_loopback() && !args.allow_remote {
         bail!(
             "refusing to listen on {} (not loopback): anyone on that network could read the sensors; \
@@ -96,14 +98,16 @@ pub fn check_serve_args(args: &ServeArgs) -> Result<std::path::PathBuf> {
             args.listen
         );
     }
-    let index = args.static_dir.join("index.html");
-    if !index.is_file() {
+    if let Some(dir) = &args.static_dir
+        && !dir.join("index.html").is_file()
+    {
         bail!(
-            "no web app at {}: build it with `make web` (or pass --static DIR)",
-            index.display()
+            "--static {}: no index.html there (build the app with `make web`, or leave --static out to \
+             serve the app built into this binary)",
+            dir.display()
         );
     }
-    Ok(index)
+    Ok(AppFiles::choose(args.static_dir.as_deref()))
 }
 
 pub async fn bind(args: &ServeArgs) -> Result<tokio::net::TcpListener> {
@@ -125,23 +129,25 @@ pub async fn serve(
     args: &ServeArgs,
 ) -> Result<()> {
     let address = listener.local_addr()?;
+    let models = crate::assets::find(AssetKind::Models, args.models.as_deref(), state.app.folder())?;
+    let media = crate::assets::find(AssetKind::Media, args.media.as_deref(), state.app.folder())?;
+    tracing::info!(
+        app = %state.app.describe(),
+        models = %folder_or_none(models.as_deref()),
+        media = %folder_or_none(media.as_deref()),
+        "serving"
+    );
     let app = Router::new()
         .route("/ws", get(ws::upgrade))
         .route("/", get(ws::root))
-        // Missing files are 404s (the app has no client-side routes): a missing model then reads as
-        // "not found" in the page, not as a model card made of HTML.
-        .fallback_service(ServeDir::new(&args.static_dir))
-        .with_state(state);
-    tracing::info!(static_dir = %args.static_dir.display(), "serving the web app");
+        .merge(web_app::routes(&state.app, models.as_deref(), media.as_deref()))
+        .with_state(state)
+        .into_make_service_with_connect_info::<Connection>();
     // The one line a user looks for: stdout, so scripts can read the URL.
     println!("cobotsense: open http://{address}/");
-    let listener = listener.tap_io(|tcp| {
-        // Samples are small and latency matters: no Nagle delay. A small kernel send buffer keeps
-        // a stalled page's backlog in our bounded queue (where it is dropped and reported) instead of
-        // megabytes of kernel memory per page.
-        let _ = tcp.set_nodelay(true);
-        let _ = socket2::SockRef::from(&*tcp).set_send_buffer_size(SEND_BUFFER_BYTES);
-    });
+    // (The WebSockets' small send buffer is set at the upgrade: on plain HTTP it would cap file
+    // transfers at a few MB/s.)
+    let listener = connection::NoDelayListener(listener);
     // Ctrl-C or SIGTERM stops accepting; open WebSockets (pages, Foxglove) would hold a graceful
     // shutdown for ever, so they get `SHUTDOWN_GRACE` to go before the server returns anyway.
     let (stopping, mut stopped) = tokio::sync::watch::channel(false);
@@ -156,6 +162,10 @@ pub async fn serve(
             tokio::time::sleep(SHUTDOWN_GRACE).await;
         } => Ok(()),
     }
+}
+
+fn folder_or_none(dir: Option<&std::path::Path>) -> String {
+    dir.map_or_else(|| "none found".to_owned(), |dir| dir.display().to_string())
 }
 
 /// The running sample sources and what the pages are told about them.

@@ -4,18 +4,19 @@
 
 use std::sync::Arc;
 
-use axum::extract::State;
 use axum::extract::ws::rejection::WebSocketUpgradeRejection;
 use axum::extract::ws::{Message as WsMessage, WebSocket, WebSocketUpgrade};
-use axum::http::{HeaderMap, StatusCode, header};
+use axum::extract::{ConnectInfo, State};
+use axum::http::{HeaderMap, Method, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use cobotsense_core::protocol::{DecodeError, Level, Message};
 use tokio::sync::broadcast::error::RecvError;
 
-use super::{PING_EVERY, ServerState};
+use super::{Connection, PING_EVERY, ServerState};
 
 pub async fn upgrade(
     State(state): State<Arc<ServerState>>,
+    ConnectInfo(connection): ConnectInfo<Connection>,
     headers: HeaderMap,
     ws: WebSocketUpgrade,
 ) -> Response {
@@ -28,6 +29,7 @@ pub async fn upgrade(
         )
             .into_response();
     }
+    connection.use_websocket_send_buffer();
     let ws = ws.protocols([crate::foxglove::SUBPROTOCOL]);
     if ws.selected_protocol().is_some() && !state.foxglove {
         return (
@@ -46,20 +48,15 @@ pub async fn upgrade(
 /// otherwise the app's page.
 pub async fn root(
     State(state): State<Arc<ServerState>>,
+    connection: ConnectInfo<Connection>,
+    method: Method,
     headers: HeaderMap,
     ws: Result<WebSocketUpgrade, WebSocketUpgradeRejection>,
 ) -> Response {
     if let Ok(ws) = ws {
-        return upgrade(State(state), headers, ws).await;
+        return upgrade(State(state), connection, headers, ws).await;
     }
-    match tokio::fs::read(&state.index_html).await {
-        Ok(page) => ([(header::CONTENT_TYPE, "text/html; charset=utf-8")], page).into_response(),
-        Err(error) => (
-            StatusCode::NOT_FOUND,
-            format!("cannot read {}: {error}", state.index_html.display()),
-        )
-            .into_response(),
-    }
+    super::web_app::index(&state.app, method, &headers).await
 }
 
 async fn send(socket: &mut WebSocket, message: &Message) -> bool {

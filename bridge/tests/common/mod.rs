@@ -57,10 +57,34 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<OsStr>,
 {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cobotsense"));
+    command
         .args([subcommand, "--listen", "127.0.0.1:0", "--static"])
         .arg(dir.join("static"))
+        .args(args);
+    spawn_server(command)
+}
+
+/// Starts `cobotsense bridge --listen 127.0.0.1:0 ARGS...` in the folder `cwd`, serving the app built
+/// into the binary (no `--static`).
+pub fn start_bridge_in<I, S>(cwd: &Path, args: I) -> Bridge
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let mut command = Command::new(env!("CARGO_BIN_EXE_cobotsense"));
+    command
+        .args(["bridge", "--listen", "127.0.0.1:0"])
         .args(args)
+        .current_dir(cwd)
+        .env_remove("COBOTSENSE_MODELS")
+        .env_remove("COBOTSENSE_MEDIA");
+    spawn_server(command)
+}
+
+/// Spawns the server and waits for the URL it prints.
+fn spawn_server(mut command: Command) -> Bridge {
+    let mut child = command
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()

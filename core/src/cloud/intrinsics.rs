@@ -1,5 +1,5 @@
 //! Camera intrinsics for depth images: the flat JSON `{"width","height","fx","fy","cx","cy",
-//! "depth_scale","depth_trunc_m"}` (INTERFACES.md), or a file with them in a `"depth"` object.
+//! "depth_scale","depth_trunc_m"}` (docs/cli.md), or a file with them in a `"depth"` object.
 
 use serde::Deserialize;
 

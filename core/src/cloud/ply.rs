@@ -1,4 +1,4 @@
-//! Binary PLY (`binary_little_endian 1.0`, `float x y z`, `uchar red green blue`), as INTERFACES.md fixes
+//! Binary PLY (`binary_little_endian 1.0`, `float x y z`, `uchar red green blue`), as docs/cli.md states
 //! it; opens in Open3D, MeshLab, CloudCompare.
 
 use super::PointCloud;

@@ -1,4 +1,4 @@
-//! A CSV table built in memory (fields that cannot be computed are empty, INTERFACES.md), and the
+//! A CSV table built in memory (fields that cannot be computed are empty, docs/cli.md), and the
 //! mean/standard deviation every experiment needs.
 
 #[derive(Debug, Clone, PartialEq)]

@@ -1,7 +1,7 @@
 //! The tracked person's distance from the camera by the pinhole model: a person of known height H that
 //! spans h pixels on a camera with focal length f (pixels) stands at Z = f·H/h.
 
-/// Assumed height of a standing adult (INTERFACES.md: 1.7 m).
+/// Assumed height of a standing adult (docs/safety.md: 1.7 m).
 pub const PERSON_HEIGHT_M: f64 = 1.7;
 
 /// Focal length in pixels of a camera whose image is `width_px` wide with horizontal field of view

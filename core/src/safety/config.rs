@@ -1,4 +1,4 @@
-//! The cell's zone model and the assumptions behind it, with defaults from INTERFACES.md and the
+//! The cell's zone model and the assumptions behind it, with the project's defaults and those of the
 //! standards (documented in `docs/safety.md`). Serde, so the page can save and load it as JSON.
 
 use serde::{Deserialize, Serialize};
@@ -18,7 +18,7 @@ pub enum ZoneModel {
 #[serde(default)]
 pub struct SafetyConfig {
     pub model: ZoneModel,
-    /// Robot speed toward the person, m/s (INTERFACES.md default 0.25).
+    /// Robot speed toward the person, m/s (default 0.25, docs/safety.md).
     pub robot_speed_m_s: f64,
     /// Person approach speed used while none is measured, m/s (ISO 13855's 1.6 m/s walking speed).
     pub person_speed_assumed_m_s: f64,

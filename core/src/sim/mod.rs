@@ -35,7 +35,7 @@ pub enum Truth {
     Tof(TofTruth),
 }
 
-/// Simulator settings (defaults: INTERFACES.md).
+/// Simulator settings (defaults: docs/cli.md, `cobotsense bridge`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct SimConfig {

@@ -1,4 +1,4 @@
-//! Motion scenarios for the simulator (INTERFACES.md): where the sonar's object and the TOF receiver
+//! Motion scenarios for the simulator (docs/cli.md): where the sonar's object and the TOF receiver
 //! are at a given time or sample.
 
 use serde::{Deserialize, Serialize};

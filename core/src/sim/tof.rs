@@ -15,7 +15,7 @@ use crate::ultrasonic::tof::{Layout, PAIRS};
 pub const PERIOD_NS: u64 = 16_666_667;
 /// One-sigma noise of one distance (seed 003 Fig. 3a).
 const DISTANCE_NOISE_MM: f64 = 0.53;
-/// Facing boards: the receiver turned half a turn about x (INTERFACES.md).
+/// Facing boards: the receiver turned half a turn about x (docs/ultrasonic.md).
 const FACING_RPY_DEG: [f64; 3] = [180.0, 0.0, 0.0];
 
 #[derive(Debug, Clone)]

@@ -4,34 +4,17 @@
 use super::y4m::Y4m;
 use super::*;
 
-const CLIP: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/testdata/video/vtest_f030-129_640x480.y4m"
-);
-const PARAMS: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/testdata/camshift/vtest_f030_camshift_cv4.params.json"
-);
-const TRACK: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../shared/testdata/camshift/vtest_f030_camshift_cv4.csv"
-);
-const START: Rect = Rect::new(512, 199, 55, 111);
+#[path = "../../../tests/support/testdata.rs"]
+mod testdata;
 
-/// The shared test data, or `None` (with a note) where this checkout has none.
-fn shared(path: &str) -> Option<Vec<u8>> {
-    let bytes = std::fs::read(path).ok();
-    if bytes.is_none() {
-        eprintln!("skipped: {path} is absent");
-    }
-    bytes
-}
+const CLIP: &str = "video/vtest_f030-129_640x480.y4m";
+const PARAMS: &str = "camshift/vtest_f030_camshift_cv4.params.json";
+const TRACK: &str = "camshift/vtest_f030_camshift_cv4.csv";
+const START: Rect = Rect::new(512, 199, 55, 111);
 
 #[test]
 fn reference_histogram_of_frame_0() {
-    let (Some(clip), Some(params)) = (shared(CLIP), shared(PARAMS)) else {
-        return;
-    };
+    let (clip, params) = (testdata::read(CLIP), testdata::read(PARAMS));
     let params: serde_json::Value = serde_json::from_slice(&params).unwrap();
     let want: Vec<f64> = params["hist_values"]
         .as_array()
@@ -55,9 +38,7 @@ fn reference_histogram_of_frame_0() {
 
 #[test]
 fn tracker_follows_the_reference_track_exactly() {
-    let (Some(clip), Some(track)) = (shared(CLIP), shared(TRACK)) else {
-        return;
-    };
+    let (clip, track) = (testdata::read(CLIP), testdata::read(TRACK));
     let y4m = Y4m::parse(&clip).unwrap();
     let frames = y4m.frames();
     let mut tracker = Tracker::start(&frames[0], START, TrackerConfig::default()).unwrap();
@@ -101,9 +82,7 @@ fn tracker_follows_the_reference_track_exactly() {
 /// back to the whole frame).
 #[test]
 fn searching_around_the_window_equals_the_whole_frame() {
-    let Some(clip) = shared(CLIP) else {
-        return;
-    };
+    let clip = testdata::read(CLIP);
     let y4m = Y4m::parse(&clip).unwrap();
     let frames = y4m.frames();
     let ticks = std::cell::Cell::new(0.0);

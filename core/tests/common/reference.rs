@@ -1,4 +1,4 @@
-//! Comparisons with onnxruntime's reference outputs (`../shared/testdata/refs/models/`), native and wasm.
+//! Comparisons with onnxruntime's reference outputs (`tests/data/refs/models/`), native and wasm.
 //! Needs the including test's `npy` module (`common/npy.rs`).
 
 use cobotsense_core::models::ImageClassifier;

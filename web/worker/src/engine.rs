@@ -231,8 +231,8 @@ mod tests {
     fn a_frame_gets_each_asked_role_and_a_clear_failure_for_a_missing_one() {
         let mut engine = Engine::default();
         load(&mut engine, Role::Person, "person_ssdlite_mbv2");
-        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../../shared/testdata/images/skimage_astronaut.png");
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/images/skimage_astronaut.png");
         let rgba = image::open(path).unwrap().to_rgba8();
         let size = (rgba.width() as usize, rgba.height() as usize);
         let clock = std::time::Instant::now();
