@@ -1,16 +1,33 @@
 #!/usr/bin/env bash
 # The main job: installs what it needs, builds the web app and the bridge, and runs the bridge serving
-# the app at a printed http://127.0.0.1 URL. Extra arguments go to `cobotsense bridge`
-# (e.g. `scripts/demo.sh --listen 127.0.0.1:9000`).
+# the app at a printed http://127.0.0.1 URL, with the simulated sensors and the demo video. Extra
+# arguments go to `cobotsense bridge` (e.g. `scripts/demo.sh --listen 127.0.0.1:9000`).
+#
+# The web app (wasm32, release) and the bridge (native, the `demo` profile: dependencies at opt-level 1)
+# build at the same time, so both cores stay busy; the bridge serves dist/ as a folder. Step times go to
+# stderr. The binary to copy next to the hardware, with the app inside, is scripts/build-bridge.sh's.
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 
-scripts/setup.sh demo
-scripts/models.sh
-scripts/media.sh
-scripts/build-web.sh
-bin="$(scripts/build-bridge.sh)"
-# The app is inside the binary; the models and the demo video are files (public/).
-exec "$bin" bridge --models "$ROOT/public/models" --media "$ROOT/public/media" "$@"
+started=$SECONDS
+timed() { # timed NAME COMMAND...: runs it, then says how long it took
+  local name=$1 t0=$SECONDS; shift
+  "$@"
+  printf 'demo: %s took %d s\n' "$name" "$((SECONDS - t0))" >&2
+}
+timed setup scripts/setup.sh demo
+timed models scripts/models.sh
+timed media scripts/media.sh
+# Both builds hold different cargo locks (target/demo vs target/release and target/wasm32-...), so they
+# run side by side.
+timed bridge cargo build --quiet --profile demo -p cobotsense-bridge &
+bridge_build=$!
+if ! timed web scripts/build-web.sh --no-opt; then
+  kill "$bridge_build" 2>/dev/null || true
+  exit 1
+fi
+wait "$bridge_build"
+printf 'demo: ready in %d s\n' "$((SECONDS - started))" >&2
+exec "$CARGO_TARGET_DIR/demo/cobotsense" bridge --static "$ROOT/dist" "$@"

@@ -130,7 +130,7 @@ mod tests {
         let here = std::env::temp_dir();
         let found =
             lookup(Some(&here), Some("/elsewhere"), Some(Path::new("/srv"))).candidates(AssetKind::Models);
-        assert_eq!(found.unwrap(), [here.clone()]);
+        assert_eq!(found.unwrap(), std::slice::from_ref(&here));
         let error = lookup(Some(Path::new("/nonexistent/media")), None, None).candidates(AssetKind::Media);
         assert_eq!(
             error.unwrap_err().to_string(),

@@ -90,6 +90,10 @@ pub struct ServeArgs {
     /// Extra page origin allowed to open `/ws` (e.g. http://192.168.1.20:8080); repeatable.
     #[arg(long = "allow-origin", value_name = "ORIGIN")]
     pub allow_origins: Vec<String>,
+    /// Extra host name the bridge answers to (e.g. cell4.lan, when opened by that name); repeatable.
+    /// Loopback names and addresses and the listen address are always answered (a DNS-rebinding guard).
+    #[arg(long = "allow-host", value_name = "NAME")]
+    pub allow_hosts: Vec<String>,
     /// Serve the web app from this folder (index.html, pkg/; `make web` builds it into dist/) instead
     /// of the app built into this binary [default: the built-in app; without one, ./dist if it holds
     /// an app].

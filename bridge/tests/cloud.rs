@@ -1,7 +1,7 @@
 //! `cobotsense cloud` on the real RGB-D frame and in seed 004's pseudo-depth mode: binary PLY with the fixed
 //! header, Open3D's point count and first point, colours from the colour image; clear errors.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 #[path = "../../tests/support/testdata.rs"]

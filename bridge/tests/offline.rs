@@ -65,6 +65,37 @@ fn sonar_log_to_csv() {
     assert_eq!(&rows[2][3..], ["", "", "", "", "false"]);
 }
 
+#[test]
+fn the_offline_tools_read_lines_by_the_live_bridges_rules() {
+    // A line the bridge drops (over 256 bytes, here an HC line padded with spaces before its newline) is
+    // malformed offline too, counted, and the count line names the kind without a stray comma.
+    let dir = temp_dir("line-rules");
+    let log = dir.join("serial.log");
+    let long = format!("HC,2,2971.3,2971.3{}\n", " ".repeat(300));
+    std::fs::write(
+        &log,
+        format!("HC,1,2971.3,2971.3\n{long}TOF,1,2,3\nHC,3,2971.3,2971.3"),
+    )
+    .unwrap();
+    let csv = dir.join("out.csv");
+    let output = cobotsense(&[
+        "sonar",
+        "--input",
+        log.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("line longer than 256 bytes"), "{stderr}");
+    assert!(
+        stderr.contains(": 2 HC lines used, 1 other lines skipped, 1 malformed"),
+        "{stderr}"
+    );
+    // The last line, without its newline, is read.
+    let seqs: Vec<String> = rows(&csv).iter().skip(1).map(|row| row[0].clone()).collect();
+    assert_eq!(seqs, ["1", "3"]);
+}
+
 /// `cobotsense sonar --input log --csv dir/out.csv flags...`: column `column` of the first data row.
 fn sonar_first_row(dir: &Path, log: &Path, flags: &[&str], column: usize) -> f64 {
     let csv = dir.join("out.csv");

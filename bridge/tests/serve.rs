@@ -58,14 +58,16 @@ fn http_get_with(address: &str, path: &str, headers: &[&str]) -> (String, Vec<u8
         .position(|w| w == b"\r\n\r\n")
         .expect("a header block")
         + 4;
-    let head = String::from_utf8_lossy(&response[..end]).to_ascii_lowercase();
+    let head = String::from_utf8_lossy(&response[..end]).into_owned();
     (head, response[end..].to_vec())
 }
 
+/// A header's value in a response head (names compared without case).
 fn header<'a>(head: &'a str, name: &str) -> Option<&'a str> {
-    head.lines()
-        .find_map(|line| line.strip_prefix(name)?.strip_prefix(':'))
-        .map(str::trim)
+    head.lines().find_map(|line| {
+        let (key, value) = line.split_once(':')?;
+        key.eq_ignore_ascii_case(name).then(|| value.trim())
+    })
 }
 
 #[test]
@@ -79,7 +81,7 @@ fn the_app_built_into_the_binary_is_served_from_any_folder() {
     let models = dir.join("models");
     let bridge = common::start_bridge_in(&cwd, [std::ffi::OsStr::new("--models"), models.as_os_str()]);
     let (head, page) = http_get_with(&bridge.address, "/", &[]);
-    assert!(head.starts_with("http/1.1 200"), "{head}");
+    assert!(head.starts_with("HTTP/1.1 200"), "{head}");
     let page = String::from_utf8_lossy(&page);
     match option_env!("COBOTSENSE_WEB_DIST") {
         // Built as `make test`, `make demo` and scripts/build-bridge.sh build it: the real app.
@@ -111,7 +113,7 @@ fn the_app_built_into_the_binary_is_served_from_any_folder() {
             let if_none_match = format!("If-None-Match: {etag}");
             let (again, body) =
                 http_get_with(&bridge.address, wasm, &["Accept-Encoding: br", &if_none_match]);
-            assert!(again.starts_with("http/1.1 304"), "{again}");
+            assert!(again.starts_with("HTTP/1.1 304"), "{again}");
             assert!(body.is_empty());
             assert_eq!(header(&again, "cache-control"), Some("no-cache"));
         }
@@ -122,7 +124,7 @@ fn the_app_built_into_the_binary_is_served_from_any_folder() {
     }
     // The models come from --models, revalidated by Last-Modified; a missing file is a 404.
     let (card, body) = http_get_with(&bridge.address, "/models/card.json", &[]);
-    assert!(card.starts_with("http/1.1 200"), "{card}");
+    assert!(card.starts_with("HTTP/1.1 200"), "{card}");
     assert_eq!(body, b"{}");
     let last_modified = header(&card, "last-modified").expect("Last-Modified").to_owned();
     let (again, _) = http_get_with(
@@ -130,12 +132,12 @@ fn the_app_built_into_the_binary_is_served_from_any_folder() {
         "/models/card.json",
         &[&format!("If-Modified-Since: {last_modified}")],
     );
-    assert!(again.starts_with("http/1.1 304"), "{again}");
+    assert!(again.starts_with("HTTP/1.1 304"), "{again}");
     let (missing, _) = http_get_with(&bridge.address, "/models/none.onnx", &[]);
-    assert!(missing.starts_with("http/1.1 404"), "{missing}");
+    assert!(missing.starts_with("HTTP/1.1 404"), "{missing}");
     // No media folder anywhere: /media says what makes it.
     let (media, body) = http_get_with(&bridge.address, "/media/demo.webm", &[]);
-    assert!(media.starts_with("http/1.1 404"), "{media}");
+    assert!(media.starts_with("HTTP/1.1 404"), "{media}");
     assert!(String::from_utf8_lossy(&body).contains("scripts/media.sh"));
 }
 
@@ -250,6 +252,178 @@ async fn ws_refuses_foreign_origins_with_403() {
         .headers_mut()
         .insert("Origin", format!("http://localhost:{port}").parse().unwrap());
     assert!(tokio_tungstenite::connect_async(request).await.is_ok());
+}
+
+/// A raw WebSocket upgrade of `/ws` with these header lines; the response's status line.
+fn upgrade_status(address: &str, headers: &[&[u8]]) -> String {
+    let mut stream = TcpStream::connect(address).unwrap();
+    let mut request = b"GET /ws HTTP/1.1\r\nConnection: Upgrade\r\nUpgrade: websocket\r\n\
+        Sec-WebSocket-Version: 13\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+        .to_vec();
+    for header in headers {
+        request.extend_from_slice(header);
+        request.extend_from_slice(b"\r\n");
+    }
+    request.extend_from_slice(b"\r\n");
+    stream.write_all(&request).unwrap();
+    let mut line = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(stream), &mut line).unwrap();
+    line.trim().to_owned()
+}
+
+#[test]
+fn origins_fail_closed_a_non_ascii_origin_and_a_second_origin_are_refused() {
+    let bridge = start_bridge("origin-closed");
+    let host = format!("Host: {}", bridge.address);
+    let own = format!("Origin: http://{}", bridge.address);
+    let ok = upgrade_status(&bridge.address, &[host.as_bytes(), own.as_bytes()]);
+    assert!(ok.starts_with("HTTP/1.1 101"), "{ok}");
+    let non_ascii = upgrade_status(
+        &bridge.address,
+        &[host.as_bytes(), b"Origin: http://\xe9vil.example"],
+    );
+    assert!(non_ascii.starts_with("HTTP/1.1 403"), "{non_ascii}");
+    let two = upgrade_status(
+        &bridge.address,
+        &[host.as_bytes(), own.as_bytes(), b"Origin: http://evil.example"],
+    );
+    assert!(two.starts_with("HTTP/1.1 403"), "{two}");
+}
+
+#[test]
+fn foreign_host_names_are_refused_everywhere_a_dns_rebinding_guard() {
+    let dir = temp_dir("hosts");
+    let bridge = common::start_bridge(&dir, ["--allow-host", "cell4.lan"]);
+    let port = bridge.address.rsplit(':').next().unwrap();
+    for (host, allowed) in [
+        (format!("evil.example:{port}"), false),
+        (format!("localhost.evil.example:{port}"), false),
+        (format!("localhost:{port}"), true),
+        (bridge.address.clone(), true),
+        (format!("cell4.lan:{port}"), true),
+    ] {
+        for path in ["/", "/style.css"] {
+            let (head, _) = http_get_host(&bridge.address, path, &host);
+            let expected = if allowed { "http/1.1 200" } else { "http/1.1 403" };
+            assert!(head.starts_with(expected), "{host} {path}: {head}");
+        }
+        let line = format!("Host: {host}");
+        let upgrade = upgrade_status(&bridge.address, &[line.as_bytes()]);
+        let expected = if allowed { "HTTP/1.1 101" } else { "HTTP/1.1 403" };
+        assert!(upgrade.starts_with(expected), "{host} /ws: {upgrade}");
+        let foxglove = upgrade_status(
+            &bridge.address,
+            &[line.as_bytes(), b"Sec-WebSocket-Protocol: foxglove.websocket.v1"],
+        );
+        assert!(foxglove.starts_with(expected), "{host} Foxglove: {foxglove}");
+    }
+}
+
+/// GET with a chosen `Host` header.
+fn http_get_host(address: &str, path: &str, host: &str) -> (String, Vec<u8>) {
+    let mut stream = TcpStream::connect(address).unwrap();
+    write!(
+        stream,
+        "GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut response = Vec::new();
+    stream.read_to_end(&mut response).unwrap();
+    let text = String::from_utf8_lossy(&response).to_ascii_lowercase();
+    (text, response)
+}
+
+#[tokio::test]
+async fn an_oversized_message_closes_the_connection_with_1009() {
+    use tokio_tungstenite::tungstenite::protocol::frame::coding::CloseCode;
+    let bridge = start_bridge("too-big");
+    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
+        .await
+        .unwrap();
+    // 1 MiB of text, far over the 64 KiB a page may send (a 64 MiB one in fragments is refused at the
+    // first 64 KiB the same way: the frame limit).
+    let big = "x".repeat(1 << 20);
+    let _ = socket.send(Message::Text(big.into())).await;
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
+    loop {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the bridge did not close the connection"
+        );
+        match tokio::time::timeout(
+            std::time::Duration::from_secs(10),
+            futures_util::StreamExt::next(&mut socket),
+        )
+        .await
+        {
+            Ok(Some(Ok(Message::Close(Some(frame))))) => {
+                assert_eq!(frame.code, CloseCode::Size, "{frame:?}");
+                break;
+            }
+            Ok(Some(Ok(_))) => continue,
+            other => panic!("no close frame with 1009: {other:?}"),
+        }
+    }
+    // The bridge goes on serving other pages.
+    let (mut again, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
+        .await
+        .unwrap();
+    assert!(matches!(next_message(&mut again).await, Protocol::Hello(_)));
+}
+
+#[tokio::test]
+async fn a_message_sent_in_fragments_is_capped_too() {
+    use tokio_tungstenite::tungstenite::protocol::frame::coding::{CloseCode, Data, OpCode};
+    use tokio_tungstenite::tungstenite::protocol::frame::{Frame, FrameHeader};
+    let bridge = start_bridge("fragments");
+    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{}/ws", bridge.address))
+        .await
+        .unwrap();
+    // Continuation frames of 16 KiB each, never finished: the bridge must stop buffering at 64 KiB.
+    let piece = vec![b'x'; 16 * 1024];
+    let mut closed = None;
+    for index in 0..4096 {
+        let header = FrameHeader {
+            is_final: false,
+            opcode: if index == 0 {
+                OpCode::Data(Data::Text)
+            } else {
+                OpCode::Data(Data::Continue)
+            },
+            ..FrameHeader::default()
+        };
+        if socket
+            .send(Message::Frame(Frame::from_payload(header, piece.clone().into())))
+            .await
+            .is_err()
+        {
+            break;
+        }
+        if let Ok(Some(Ok(Message::Close(frame)))) = tokio::time::timeout(
+            std::time::Duration::from_millis(1),
+            futures_util::StreamExt::next(&mut socket),
+        )
+        .await
+        {
+            closed = frame;
+            break;
+        }
+    }
+    if closed.is_none() {
+        while let Ok(Some(message)) = tokio::time::timeout(
+            std::time::Duration::from_secs(10),
+            futures_util::StreamExt::next(&mut socket),
+        )
+        .await
+        {
+            if let Ok(Message::Close(frame)) = message {
+                closed = frame;
+                break;
+            }
+        }
+    }
+    let frame = closed.expect("the bridge closed the fragmented message with a close frame");
+    assert_eq!(frame.code, CloseCode::Size, "{frame:?}");
 }
 
 #[test]

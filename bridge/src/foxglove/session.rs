@@ -10,7 +10,7 @@ use tokio::sync::broadcast::error::RecvError;
 use super::protocol::{self, StatusLevel};
 use super::subscriptions::Subscriptions;
 use crate::channels::channel_messages;
-use crate::serve::{PING_EVERY, ServerState};
+use crate::serve::{PING_EVERY, ServerState, close_too_big};
 
 async fn text(socket: &mut WebSocket, text: String) -> bool {
     socket.send(WsMessage::Text(text.into())).await.is_ok()
@@ -80,7 +80,11 @@ pub async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
                         return;
                     }
                 }
-                Some(Ok(WsMessage::Close(_))) | None | Some(Err(_)) => return,
+                Some(Err(error)) => {
+                    close_too_big(&mut socket, &error).await;
+                    return;
+                }
+                Some(Ok(WsMessage::Close(_))) | None => return,
                 Some(Ok(_)) => {}
             },
             _ = ping.tick() => {

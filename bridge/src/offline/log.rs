@@ -1,11 +1,12 @@
-//! Reading a serial log (one line as received per line, what `bridge --raw-log` writes): the lines of
-//! one kind are parsed, the rest are skipped and counted on stderr.
+//! Reading a serial log (one line as received per line, what `bridge --raw-log` writes) with the live
+//! bridge's line rules (`cobotsense_core::serial`: framing, length limit, grammar): the lines of one kind
+//! are parsed, the rest are skipped and counted on stderr.
 
 use std::io::BufRead;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use cobotsense_core::serial::{Line, parse_line};
+use cobotsense_core::serial::{FrameError, Line, LineFramer, parse_line};
 
 /// A serial log, opened (so a missing file fails before any output is created).
 pub struct SerialLog<'a> {
@@ -32,29 +33,57 @@ fn for_each_line(
     mut on_line: impl FnMut(Line) -> Result<()>,
 ) -> Result<(u64, u64)> {
     let (mut used, mut skipped, mut malformed) = (0u64, 0u64, 0u64);
-    for (number, bytes) in std::io::BufReader::new(file).split(b'\n').enumerate() {
-        let bytes = bytes.with_context(|| format!("reading {}", path.display()))?;
-        let bytes = bytes.strip_suffix(b"\r").unwrap_or(&bytes);
-        if !bytes.starts_with(prefix.as_bytes()) {
-            skipped += 1;
-            continue;
+    let mut number = 0u64;
+    // The live bridge's framing (line length limit, `\r\n`), so a log gives what the port gave.
+    let mut framer = LineFramer::new();
+    let mut result = Ok(());
+    let mut take = |framed: Result<&[u8], FrameError>| {
+        number += 1;
+        if result.is_err() {
+            return;
         }
-        match parse_line(bytes) {
+        let parsed = match framed {
+            Ok(bytes) if !bytes.starts_with(prefix.as_bytes()) => {
+                skipped += 1;
+                return;
+            }
+            Ok(bytes) => parse_line(bytes).map_err(|problem| problem.to_string()),
+            Err(problem) => Err(problem.to_string()),
+        };
+        match parsed {
             Ok(line) => {
                 used += 1;
-                on_line(line)?;
+                result = on_line(line);
             }
             Err(problem) => {
                 malformed += 1;
                 if malformed <= 5 {
-                    eprintln!("{}:{}: skipped: {problem}", path.display(), number + 1);
+                    eprintln!("{}:{number}: skipped: {problem}", path.display());
                 }
             }
         }
+    };
+    let mut reader = std::io::BufReader::new(file);
+    loop {
+        let chunk = reader
+            .fill_buf()
+            .with_context(|| format!("reading {}", path.display()))?;
+        if chunk.is_empty() {
+            break;
+        }
+        let length = chunk.len();
+        framer.push(chunk, &mut take);
+        reader.consume(length);
     }
+    // A last line without its newline still counts (a log cut at the end).
+    if framer.pending() > 0 {
+        framer.push(b"\n", &mut take);
+    }
+    result?;
     if skipped + malformed > 0 {
+        let kind = prefix.trim_end_matches(',');
         eprintln!(
-            "{}: {used} {prefix} lines used, {skipped} other lines skipped, {malformed} malformed",
+            "{}: {used} {kind} lines used, {skipped} other lines skipped, {malformed} malformed",
             path.display()
         );
     }

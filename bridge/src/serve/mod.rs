@@ -3,6 +3,7 @@
 //! ports, simulator or replay).
 
 mod connection;
+mod host;
 mod origin;
 mod web_app;
 mod ws;
@@ -33,6 +34,10 @@ pub use web_app::AppFiles;
 
 /// Keep-alive pings on every WebSocket (pages and Foxglove clients).
 pub const PING_EVERY: Duration = Duration::from_secs(15);
+
+/// The largest message (and frame) a page or Foxglove client may send: their control messages are
+/// under 1 KiB.
+pub const MAX_INBOUND_BYTES: usize = 64 * 1024;
 
 /// How long open connections get to close after Ctrl-C or SIGTERM.
 const SHUTDOWN_GRACE: Duration = Duration::from_millis(500);
@@ -137,11 +142,13 @@ pub async fn serve(
         media = %folder_or_none(media.as_deref()),
         "serving"
     );
+    let hosts = Arc::new(host::HostPolicy::new(address, &args.allow_hosts)?);
     let app = Router::new()
         .route("/ws", get(ws::upgrade))
         .route("/", get(ws::root))
         .merge(web_app::routes(&state.app, models.as_deref(), media.as_deref()))
         .with_state(state)
+        .layer(axum::middleware::from_fn_with_state(hosts, host::check))
         .into_make_service_with_connect_info::<Connection>();
     // The one line a user looks for: stdout, so scripts can read the URL.
     println!("cobotsense: open http://{address}/");
@@ -161,6 +168,25 @@ pub async fn serve(
             let _ = stopped.wait_for(|stop| *stop).await;
             tokio::time::sleep(SHUTDOWN_GRACE).await;
         } => Ok(()),
+    }
+}
+
+/// After a receive error: a message or frame over [`MAX_INBOUND_BYTES`] gets the close code 1009
+/// (message too big) before the connection is dropped; other errors just end it.
+pub async fn close_too_big(socket: &mut axum::extract::ws::WebSocket, error: &axum::Error) {
+    use axum::extract::ws::{CloseFrame, Message, close_code};
+    use std::error::Error as _;
+    let too_big = error
+        .source()
+        .and_then(|source| source.downcast_ref::<tokio_tungstenite::tungstenite::Error>())
+        .is_some_and(|error| matches!(error, tokio_tungstenite::tungstenite::Error::Capacity(_)));
+    if too_big {
+        tracing::warn!("closed a WebSocket that sent a message over {MAX_INBOUND_BYTES} bytes");
+        let close = CloseFrame {
+            code: close_code::SIZE,
+            reason: format!("messages are limited to {MAX_INBOUND_BYTES} bytes").into(),
+        };
+        let _ = socket.send(Message::Close(Some(close))).await;
     }
 }
 

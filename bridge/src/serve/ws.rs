@@ -12,7 +12,7 @@ use axum::response::{IntoResponse, Response};
 use cobotsense_core::protocol::{DecodeError, Level, Message};
 use tokio::sync::broadcast::error::RecvError;
 
-use super::{Connection, PING_EVERY, ServerState};
+use super::{Connection, MAX_INBOUND_BYTES, PING_EVERY, ServerState, close_too_big};
 
 pub async fn upgrade(
     State(state): State<Arc<ServerState>>,
@@ -20,9 +20,9 @@ pub async fn upgrade(
     headers: HeaderMap,
     ws: WebSocketUpgrade,
 ) -> Response {
-    let origin = headers.get(header::ORIGIN).and_then(|value| value.to_str().ok());
-    if !state.origins.allows(origin) {
-        tracing::warn!(?origin, "refused a /ws connection from a foreign page");
+    if !state.origins.allows_request(&headers) {
+        let origin = headers.get_all(header::ORIGIN).iter().collect::<Vec<_>>();
+        tracing::warn!(?origin, "refused a WebSocket connection from a foreign page");
         return (
             StatusCode::FORBIDDEN,
             "origin not allowed; start the bridge with --allow-origin",
@@ -30,7 +30,12 @@ pub async fn upgrade(
             .into_response();
     }
     connection.use_websocket_send_buffer();
-    let ws = ws.protocols([crate::foxglove::SUBPROTOCOL]);
+    // Pages and Foxglove clients send small control messages: a bounded message keeps each
+    // connection's memory bounded (beyond it the connection is closed with 1009).
+    let ws = ws
+        .max_message_size(MAX_INBOUND_BYTES)
+        .max_frame_size(MAX_INBOUND_BYTES)
+        .protocols([crate::foxglove::SUBPROTOCOL]);
     if ws.selected_protocol().is_some() && !state.foxglove {
         return (
             StatusCode::BAD_REQUEST,
@@ -129,7 +134,11 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
                         break;
                     }
                 }
-                Some(Ok(WsMessage::Close(_))) | None | Some(Err(_)) => break,
+                Some(Err(error)) => {
+                    close_too_big(&mut socket, &error).await;
+                    break;
+                }
+                Some(Ok(WsMessage::Close(_))) | None => break,
                 Some(Ok(_)) => {}
             },
             _ = ping.tick() => {
