@@ -39,7 +39,7 @@ step() {
 # under SwiftShader, as root). `wasm-pack test --headless --chrome` runs the same tests where it is installed.
 export WASM_BINDGEN_TEST_WEBDRIVER_JSON="$ROOT/webdriver.json"
 export CHROMEDRIVER=/usr/bin/chromedriver
-wasm_test() { local crate=$1 test=$2; cargo test --quiet --release -p "$crate" --target wasm32-unknown-unknown --test "$test"; }
+wasm_test() { local crate=$1 test=$2; cargo test --release -p "$crate" --target wasm32-unknown-unknown --test "$test"; }
 
 step setup scripts/setup.sh test
 step testdata scripts/testdata.sh
