@@ -31,8 +31,6 @@ pub struct Hub {
     /// The latest of each standing fact — a serial port's status (per cell), the hub's cell list —
     /// told to every page that connects later.
     standing: Mutex<std::collections::BTreeMap<String, Arc<str>>>,
-    /// Signalled when a page connects (a replay waits for its first viewer).
-    client_connected: tokio::sync::Notify,
 }
 
 /// Host time now, ns since the Unix epoch.
@@ -51,19 +49,8 @@ impl Hub {
             lines_ok: AtomicU64::new(0),
             lines_bad: AtomicU64::new(0),
             recorder: Mutex::new(recorder),
-            client_connected: tokio::sync::Notify::new(),
             standing: Mutex::default(),
         }
-    }
-
-    /// Called by each new `/ws` connection once it is subscribed.
-    pub fn client_connected(&self) {
-        self.client_connected.notify_one();
-    }
-
-    /// Resolves once a page is connected (immediately if one connected before).
-    pub async fn first_client(&self) {
-        self.client_connected.notified().await;
     }
 
     /// Runs `write` on the recorder, if recording; a failing recording is stopped (and said so once).

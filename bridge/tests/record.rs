@@ -8,7 +8,7 @@ use std::process::Command;
 use std::time::{Duration, Instant};
 
 use common::{start_bridge, temp_dir};
-use futures_util::StreamExt;
+use futures_util::{SinkExt, StreamExt};
 use tokio_tungstenite::tungstenite::Message;
 
 /// Sample messages (hcsr04, tof) as JSON values without the simulator's `truth`, which the raw lines
@@ -99,29 +99,127 @@ async fn a_replayed_recording_reproduces_the_recorded_samples() {
 
     let replayer = start_bridge(&dir, ["--replay", recording.to_str().unwrap(), "--speed", "20"]);
     let address = &replayer.address;
-    let (mut socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
-        .await
-        .unwrap();
-    let mut replayed = Vec::new();
-    let deadline = Instant::now() + Duration::from_secs(20);
-    loop {
-        assert!(Instant::now() < deadline, "replay did not finish");
+    // Each client gets its own playback from the first sample: a page, a second page that joins while
+    // the first one's plays, and a Foxglove client alone.
+    let mut first = Page::connect(address).await;
+    for _ in 0..10 {
+        first.read_one().await;
+    }
+    let second = Page::connect(address).await;
+    let (first, second) = tokio::join!(first.read_to_end(), second.read_to_end());
+    let foxglove = foxglove_replay(address).await;
+    for (client, replayed) in [
+        ("first page", first),
+        ("second page", second),
+        ("Foxglove client", foxglove),
+    ] {
+        assert_eq!(replayed.len(), expected.len(), "{client}");
+        for (n, (got, want)) in replayed.iter().zip(&expected).enumerate() {
+            assert_eq!(got, want, "{client}: sample {n} differs");
+        }
+    }
+}
+
+/// A page reading a replay.
+struct Page {
+    socket: tokio_tungstenite::WebSocketStream<tokio_tungstenite::MaybeTlsStream<tokio::net::TcpStream>>,
+    samples: Vec<serde_json::Value>,
+    finished: bool,
+}
+
+impl Page {
+    async fn connect(address: &str) -> Self {
+        let (socket, _) = tokio_tungstenite::connect_async(format!("ws://{address}/ws"))
+            .await
+            .unwrap();
+        Self {
+            socket,
+            samples: Vec::new(),
+            finished: false,
+        }
+    }
+
+    /// Reads one message (samples kept; the hello checked; "replay finished" noted).
+    async fn read_one(&mut self) {
         let Ok(Some(Ok(Message::Text(text)))) =
-            tokio::time::timeout(Duration::from_secs(10), socket.next()).await
+            tokio::time::timeout(Duration::from_secs(10), self.socket.next()).await
         else {
-            continue;
+            return;
         };
         if text.contains("replay finished") {
-            break;
+            self.finished = true;
         }
         if text.contains(r#""type":"hello""#) {
             assert!(text.contains(r#""source":"replay""#), "{text}");
         }
-        replayed.extend(sample(&text));
+        self.samples.extend(sample(&text));
     }
-    assert_eq!(replayed.len(), expected.len());
-    for (n, (got, want)) in replayed.iter().zip(&expected).enumerate() {
-        assert_eq!(got, want, "sample {n} differs");
+
+    /// Every sample until this page's own "replay finished".
+    async fn read_to_end(mut self) -> Vec<serde_json::Value> {
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while !self.finished {
+            assert!(Instant::now() < deadline, "replay did not finish");
+            self.read_one().await;
+        }
+        self.samples
+    }
+}
+
+/// A Foxglove client alone (no page): subscribes to the sample channels and the status channel, and reads
+/// its own playback to its "replay finished".
+async fn foxglove_replay(address: &str) -> Vec<serde_json::Value> {
+    use tokio_tungstenite::tungstenite::client::IntoClientRequest;
+    let mut request = format!("ws://{address}/").into_client_request().unwrap();
+    request
+        .headers_mut()
+        .insert("Sec-WebSocket-Protocol", "foxglove.websocket.v1".parse().unwrap());
+    let (mut socket, _) = tokio_tungstenite::connect_async(request).await.unwrap();
+    let mut subscribed: std::collections::HashMap<u64, String> = std::collections::HashMap::new();
+    let mut samples = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        assert!(
+            Instant::now() < deadline,
+            "the Foxglove client's replay did not finish"
+        );
+        let Ok(Some(Ok(message))) = tokio::time::timeout(Duration::from_secs(10), socket.next()).await else {
+            continue;
+        };
+        match message {
+            Message::Text(text) => {
+                let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+                if value["op"] != "advertise" {
+                    continue;
+                }
+                let mut subscriptions = Vec::new();
+                for channel in value["channels"].as_array().unwrap() {
+                    let topic = channel["topic"].as_str().unwrap();
+                    if ["/hcsr04", "/tof", "/status"].contains(&topic) {
+                        let id = subscriptions.len() as u64 + 1;
+                        subscribed.insert(id, topic.to_owned());
+                        subscriptions.push(serde_json::json!({"id": id, "channelId": channel["id"]}));
+                    }
+                }
+                let subscribe = serde_json::json!({"op": "subscribe", "subscriptions": subscriptions});
+                socket
+                    .send(Message::Text(subscribe.to_string().into()))
+                    .await
+                    .unwrap();
+            }
+            Message::Binary(bytes) => {
+                let id = u64::from(u32::from_le_bytes(bytes[1..5].try_into().unwrap()));
+                let payload = std::str::from_utf8(&bytes[13..]).unwrap();
+                if subscribed.get(&id).is_some_and(|topic| topic == "/status") {
+                    if payload.contains("replay finished") {
+                        return samples;
+                    }
+                    continue;
+                }
+                samples.extend(sample(payload));
+            }
+            _ => {}
+        }
     }
 }
 

@@ -4,7 +4,8 @@ use cobotsense_core::protocol::Source;
 use cobotsense_core::sim::Scenario;
 use leptos::prelude::*;
 
-use crate::bridge_socket::{BridgeLink, Live};
+use crate::bridge_socket::BridgeLink;
+use crate::live::Live;
 use std::cell::RefCell;
 use std::rc::Rc;
 

@@ -1,5 +1,6 @@
-//! The page's WebSocket to the bridge's `/ws`: connect, route each message to the live state,
-//! reconnect with backoff, and send control messages.
+//! The page's WebSocket to the bridge's `/ws`: connect (to the page's own bridge or one the user
+//! entered), hand each message to the live state (`Live::on_text`), reconnect with backoff, and send
+//! control messages.
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -11,90 +12,8 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use web_sys::{CloseEvent, MessageEvent, WebSocket};
 
-use crate::cells::CellChoice;
 use crate::connection::{Connection, backoff_ms};
-use crate::lab::Lab;
-use crate::live::{SonarView, TofView};
-
-/// Everything the bridge tells the page, as signals the UI reads.
-#[derive(Debug, Clone, Copy)]
-pub struct Live {
-    pub connection: RwSignal<Connection>,
-    pub sonar: RwSignal<SonarView>,
-    pub tof: RwSignal<TofView>,
-    pub status: RwSignal<Option<cobotsense_core::protocol::Status>>,
-    /// The experiment being run on the samples (fed every sample while it is active).
-    pub lab: RwSignal<Lab>,
-    /// A hub's cells and the one shown (empty for a plain bridge).
-    pub cells: RwSignal<CellChoice>,
-}
-
-impl Live {
-    pub fn new() -> Self {
-        Self {
-            connection: RwSignal::new(Connection::Connecting { attempt: 1 }),
-            sonar: RwSignal::new(SonarView::default()),
-            tof: RwSignal::new(TofView::default()),
-            status: RwSignal::new(None),
-            lab: RwSignal::new(Lab::default()),
-            cells: RwSignal::new(CellChoice::default()),
-        }
-    }
-
-    /// Shows another of a hub's cells: the panels start afresh (no mixing of two cells' samples).
-    pub fn pick_cell(&self, name: &str) {
-        let changed = self.cells.try_update(|cells| cells.pick(name)).unwrap_or(false);
-        if changed {
-            self.clear_views();
-        }
-    }
-
-    fn clear_views(&self) {
-        self.sonar.set(SonarView::default());
-        self.tof.set(TofView::default());
-        self.status.set(None);
-    }
-
-    /// Routes one frame; the text to send back, if any (a hub's page watches the cell it shows).
-    fn on_text(&self, text: &str) -> Option<String> {
-        let decoded = Message::from_json(text);
-        self.connection
-            .update(|connection| *connection = connection.after(&decoded));
-        if let Ok(message) = &decoded
-            && !self.cells.with_untracked(|cells| cells.accepts(message))
-        {
-            return None;
-        }
-        match decoded {
-            Ok(Message::Cells(list)) => {
-                let before = self.cells.with_untracked(|c| c.shown().map(str::to_owned));
-                self.cells.update(|cells| cells.update(list.cells));
-                let now = self.cells.with_untracked(|c| c.shown().map(str::to_owned));
-                if now != before && before.is_some() {
-                    self.clear_views();
-                }
-                if now != before {
-                    return now.map(|cell| Message::Watch(Watch { cell }).to_json());
-                }
-            }
-            Ok(Message::Hcsr04(sample)) => {
-                if self.lab.with_untracked(Lab::is_active) {
-                    self.lab.update(|lab| lab.on_sonar(&sample));
-                }
-                self.sonar.update(|view| view.push(sample));
-            }
-            Ok(Message::Tof(sample)) => {
-                if self.lab.with_untracked(Lab::is_active) {
-                    self.lab.update(|lab| lab.on_tof(&sample));
-                }
-                self.tof.update(|view| view.push(*sample));
-            }
-            Ok(Message::Status(status)) => self.status.set(Some(status)),
-            Ok(Message::Hello(_) | Message::Control(_) | Message::Watch(_)) | Err(_) => {}
-        }
-        None
-    }
-}
+use crate::live::Live;
 
 /// A live socket and the JS callbacks it holds; dropping it frees the callbacks.
 struct LiveSocket {

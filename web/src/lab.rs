@@ -57,6 +57,14 @@ impl Phase {
     }
 }
 
+/// A guided accuracy run's current distance: where the user put the object, and how many of the next
+/// pings are still to be taken there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct GuidedDistance {
+    true_m: f64,
+    pings_left: usize,
+}
+
 #[derive(Debug, Clone)]
 pub struct Lab {
     pub kind: Kind,
@@ -68,7 +76,7 @@ pub struct Lab {
     /// Seconds from the run's first sample to its latest.
     elapsed_s: f64,
     /// Guided accuracy: the distance being measured and the pings still wanted there.
-    guided: Option<(f64, usize)>,
+    guided: Option<GuidedDistance>,
     /// The last truth seen while waiting for the sweep to (re)start.
     previous_truth_m: Option<f64>,
     pub report: Option<Report>,
@@ -148,7 +156,10 @@ impl Lab {
     /// Guided accuracy: the object is at `true_m` now; take the next `PER_STEP` samples there.
     pub fn take(&mut self, true_m: f64) {
         if let Phase::WaitingForUser { .. } = self.phase {
-            self.guided = Some((true_m, PER_STEP));
+            self.guided = Some(GuidedDistance {
+                true_m,
+                pings_left: PER_STEP,
+            });
             self.phase = Phase::Running;
         }
     }
@@ -257,9 +268,9 @@ impl Lab {
             Accumulator::Accuracy(acc) => {
                 let true_m = match (self.simulated, &mut self.guided) {
                     (true, _) => truth,
-                    (false, Some((true_m, left))) => {
-                        *left -= 1;
-                        Some(*true_m)
+                    (false, Some(guided)) => {
+                        guided.pings_left -= 1;
+                        Some(guided.true_m)
                     }
                     (false, None) => None,
                 };
@@ -269,9 +280,9 @@ impl Lab {
                 let pings: usize = acc.steps().iter().map(|s| s.pings).sum();
                 if self.simulated && pings >= DISTANCES_M.len() * PER_STEP {
                     self.complete();
-                } else if let Some((true_m, 0)) = self.guided {
+                } else if let Some(done) = self.guided.filter(|g| g.pings_left == 0) {
                     self.guided = None;
-                    match DISTANCES_M.iter().find(|d| **d > true_m + 1e-9) {
+                    match DISTANCES_M.iter().find(|d| **d > done.true_m + 1e-9) {
                         Some(next) => self.phase = Phase::WaitingForUser { true_m: *next },
                         None => self.complete(),
                     }

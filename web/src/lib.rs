@@ -1,7 +1,7 @@
 //! cobotsense-web: the page a user opens. Leptos CSR app, compiled to wasm32.
 //!
-//! `connection`, `live` and `plot` are plain state and maths (native-testable); the UI and browser glue
-//! only exist on wasm32.
+//! `connection`, `live` and `plot` are plain state and maths (native-testable); the UI and browser glue,
+//! and the live state as the page's signals (`live::Live`), only exist on wasm32.
 
 pub mod cells;
 pub mod cloud_view;

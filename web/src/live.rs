@@ -1,9 +1,15 @@
 //! The live sensor data the page shows: latest samples, short histories for the plots, update rates.
-//! Plain state, updated per message and testable natively.
+//! Plain state, updated per message and testable natively; on wasm32, `Live` holds it as the page's
+//! signals and routes each message from the bridge into it (`live/signals.rs`).
 
 use std::collections::VecDeque;
 
 use cobotsense_core::protocol::{Hcsr04Sample, Status, TofSample};
+
+#[cfg(target_arch = "wasm32")]
+mod signals;
+#[cfg(target_arch = "wasm32")]
+pub(crate) use signals::Live;
 
 /// Seconds of history the scrolling plots keep.
 pub const HISTORY_S: f64 = 10.0;

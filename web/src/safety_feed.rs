@@ -47,11 +47,17 @@ pub fn sonar_input(sample: &Hcsr04Sample, at_s: f64) -> RangeInput {
     }
 }
 
+/// The last person box: its height, px, and when it came, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PersonBox {
+    height_px: f64,
+    at_s: f64,
+}
+
 /// The person's height in pixels, followed between detections by the track's size.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CameraRange {
-    /// The last person box's height, px, and when it came, s.
-    person_box: Option<(f64, f64)>,
+    person_box: Option<PersonBox>,
     /// The track's rotated-rect height when that box came (the scale reference), px.
     track_h_at_box: Option<f64>,
 }
@@ -72,7 +78,7 @@ impl CameraRange {
             .filter(|h| *h > 0.0)
             .max_by(f64::total_cmp);
         if let Some(h) = tallest {
-            self.person_box = Some((h, at_s));
+            self.person_box = Some(PersonBox { height_px: h, at_s });
             self.track_h_at_box = None;
         }
     }
@@ -85,14 +91,14 @@ impl CameraRange {
         now_s: f64,
         config: &SafetyConfig,
     ) -> Option<RangeInput> {
-        let (box_h, box_at) = self.person_box?;
+        let person = self.person_box?;
         let track_h = track_height(track);
         if self.track_h_at_box.is_none() {
             self.track_h_at_box = track_h;
         }
         let (height_px, at_s) = match (track_h, self.track_h_at_box) {
-            (Some(now_h), Some(ref_h)) => (box_h * now_h / ref_h, now_s),
-            _ => (box_h, box_at),
+            (Some(now_h), Some(ref_h)) => (person.height_px * now_h / ref_h, now_s),
+            _ => (person.height_px, person.at_s),
         };
         let focal = focal_px_from_hfov(f64::from(frame_width_px), CAMERA_HFOV_DEG);
         let distance_m = person_distance_m(height_px, focal, PERSON_HEIGHT_M)?;

@@ -3,11 +3,11 @@
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
-use crate::bridge_socket::Live;
 use crate::camera::Vision;
 use crate::cloud_view::CloudStats;
 use crate::connection::Connection;
 use crate::lab::Phase;
+use crate::live::Live;
 use crate::safety_feed::SafetyState;
 use crate::video_source::VideoSource;
 use leptos::prelude::*;

@@ -103,10 +103,17 @@ fn box_rect(detection: &Detection) -> Rect {
     )
 }
 
+/// The running track and what started it.
+#[derive(Debug)]
+struct ActiveTrack {
+    tracker: Tracker,
+    start: Start,
+}
+
 /// The track and when to ask the detector.
 #[derive(Debug, Default)]
 pub struct Supervisor {
-    tracker: Option<(Tracker, Start)>,
+    track: Option<ActiveTrack>,
     last: Option<TrackStep>,
     last_detection_s: Option<f64>,
 }
@@ -120,7 +127,7 @@ impl Supervisor {
         whole_probability: bool,
         now_ms: impl Fn() -> f64,
     ) -> Result<Option<(TrackView, StageTimes)>, VisionError> {
-        let Some((tracker, start)) = &mut self.tracker else {
+        let Some(ActiveTrack { tracker, start }) = &mut self.track else {
             return Ok(None);
         };
         tracker.set_whole_probability(whole_probability);
@@ -134,9 +141,9 @@ impl Supervisor {
         let due = self
             .last_detection_s
             .is_none_or(|at| t_s - at >= REDETECT_EVERY_S);
-        match (&self.tracker, &self.last) {
+        match (&self.track, &self.last) {
             (None, _) | (Some(_), None) => true,
-            (Some((_, Start::Hand)), Some(step)) => step.lost,
+            (Some(track), Some(step)) if track.start == Start::Hand => step.lost,
             (Some(_), Some(step)) => due || in_doubt(step),
         }
     }
@@ -151,10 +158,15 @@ impl Supervisor {
         t_s: f64,
     ) -> Result<(), VisionError> {
         self.last_detection_s = Some(t_s);
-        let current = self.tracker.as_ref().map(|(t, _)| t.window());
+        let current = self.track.as_ref().map(|track| track.tracker.window());
         let lost = self.last.is_some_and(|s| s.lost);
         // A hand track is the user's: only its loss hands it back to the detector.
-        if self.tracker.as_ref().is_some_and(|t| t.1 == Start::Hand) && !lost {
+        if self
+            .track
+            .as_ref()
+            .is_some_and(|track| track.start == Start::Hand)
+            && !lost
+        {
             return Ok(());
         }
         let healthy = self.last.is_some_and(|s| !in_doubt(&s));
@@ -192,28 +204,28 @@ impl Supervisor {
         settings: &TrackSettings,
     ) -> Result<(), VisionError> {
         let tracker = Tracker::start(frame, window, settings.config()?)?;
-        self.tracker = Some((tracker, start));
+        self.track = Some(ActiveTrack { tracker, start });
         self.last = None;
         Ok(())
     }
 
     /// Restarts the current track with new settings, from its current window.
     pub fn retune(&mut self, frame: &impl ColorFrame, settings: &TrackSettings) -> Result<(), VisionError> {
-        if let Some((tracker, start)) = &self.tracker {
-            let (window, start) = (tracker.window(), *start);
+        if let Some(track) = &self.track {
+            let (window, start) = (track.tracker.window(), track.start);
             self.start(frame, window, start, settings)?;
         }
         Ok(())
     }
 
     pub fn stop(&mut self) {
-        self.tracker = None;
+        self.track = None;
         self.last = None;
     }
 
     /// The last back-projection (for display), when tracking.
     pub fn probability(&self) -> Option<&cobotsense_core::vision::Plane> {
-        self.tracker.as_ref().map(|(t, _)| t.probability())
+        self.track.as_ref().map(|track| track.tracker.probability())
     }
 }
 
@@ -301,11 +313,11 @@ mod tests {
         // A detection that agrees with the track keeps it (no restart: same window afterwards).
         let pixels = frame_with_block(64);
         let frame = PackedFrame::new(160, 120, PixelFormat::Rgb, &pixels).unwrap();
-        let before = supervisor.tracker.as_ref().unwrap().0.window();
+        let before = supervisor.track.as_ref().unwrap().tracker.window();
         supervisor
             .on_people(&frame, &[person(64.0)], &settings, 4.0)
             .unwrap();
-        assert_eq!(supervisor.tracker.as_ref().unwrap().0.window(), before);
+        assert_eq!(supervisor.track.as_ref().unwrap().tracker.window(), before);
     }
 
     #[test]
@@ -322,7 +334,7 @@ mod tests {
         supervisor
             .on_people(&frame, &[person(120.0)], &settings, 10.0)
             .unwrap();
-        assert_eq!(supervisor.tracker.as_ref().unwrap().1, Start::Hand);
+        assert_eq!(supervisor.track.as_ref().unwrap().start, Start::Hand);
         // The block disappears: lost, and a detection is wanted.
         let grey = vec![128u8; 160 * 120 * 3];
         let empty = PackedFrame::new(160, 120, PixelFormat::Rgb, &grey).unwrap();

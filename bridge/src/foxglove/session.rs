@@ -17,7 +17,7 @@ async fn text(socket: &mut WebSocket, text: String) -> bool {
 }
 
 pub async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
-    let mut samples = state.hub.subscribe();
+    let mut feed = state.client_feed();
     let name = format!("cobotsense bridge {}", state.hello.bridge_version);
     let source = state.hello.source.name();
     let opening = [
@@ -36,7 +36,7 @@ pub async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     ping.tick().await;
     loop {
         tokio::select! {
-            published = samples.recv() => match published {
+            published = feed.samples.recv() => match published {
                 Ok(published) => {
                     if subscriptions.is_empty() {
                         continue;
@@ -68,6 +68,10 @@ pub async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
                         Ok(op) => subscriptions.apply(op),
                         Err(problem) => vec![problem],
                     };
+                    // A replay plays from its first sample once the client has a channel to see it on.
+                    if !subscriptions.is_empty() {
+                        feed.start();
+                    }
                     for problem in problems {
                         if !text(&mut socket, protocol::status(StatusLevel::Error, &problem)).await {
                             return;

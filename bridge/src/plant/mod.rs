@@ -100,6 +100,7 @@ pub fn run(args: HubArgs) -> Result<()> {
             },
             hub,
             simulator_control: None,
+            replay: None,
             greeting: format!(
                 "zenoh hub: every cell on {}/** (connect {:?}, listen {:?})",
                 bus::ROOT,

@@ -7,10 +7,12 @@
 //! channels, so a replay is computed exactly as the live run was.
 
 mod mcap_file;
+mod raw_lines;
 mod raw_log;
 mod replay;
 
-pub use replay::{read_raw_lines, run as replay};
+pub use raw_lines::read_raw_lines;
+pub use replay::Replay;
 
 use std::path::Path;
 

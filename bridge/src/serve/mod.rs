@@ -27,6 +27,7 @@ use crate::cli::{BridgeArgs, ServeArgs};
 use crate::config::SensorConfig;
 use crate::hub::Hub;
 use crate::ingest::Ingest;
+use crate::record::Replay;
 use crate::serial::{PortReader, ReaderSettings};
 use connection::Connection;
 pub use origin::OriginPolicy;
@@ -49,12 +50,59 @@ pub struct ServerState {
     pub hub: Arc<Hub>,
     /// Scenario switches for the simulator; `None` when not simulating.
     pub simulator_control: Option<mpsc::Sender<Scenario>>,
+    /// `--replay`: each client's own playback; `None` otherwise.
+    pub replay: Option<Arc<Replay>>,
     /// Said to each page right after hello.
     pub greeting: String,
     /// The app's files; its page is served at `/` (where Foxglove clients also connect).
     pub app: AppFiles,
     /// Foxglove clients are served (a bridge; not the hub, whose cells would mix on one channel).
     pub foxglove: bool,
+}
+
+/// What one client (a page or a Foxglove client) reads: the shared hub, or, when replaying, a hub of its
+/// own whose playback starts when the client is ready for it ([`ClientFeed::start`]: a page at once, a
+/// Foxglove client at its first subscription), so every recorded sample reaches it once, and stops when
+/// the client goes.
+pub struct ClientFeed {
+    pub hub: Arc<Hub>,
+    pub samples: tokio::sync::broadcast::Receiver<Arc<crate::hub::Published>>,
+    replay: Option<Arc<Replay>>,
+    playback: Option<tokio::task::JoinHandle<()>>,
+}
+
+impl ClientFeed {
+    /// Starts this client's playback (replaying; once); nothing otherwise.
+    pub fn start(&mut self) {
+        if let (Some(replay), None) = (&self.replay, &self.playback) {
+            let (replay, hub) = (replay.clone(), self.hub.clone());
+            self.playback = Some(tokio::spawn(async move { replay.play(hub).await }));
+        }
+    }
+}
+
+impl Drop for ClientFeed {
+    fn drop(&mut self) {
+        if let Some(playback) = &self.playback {
+            playback.abort();
+        }
+    }
+}
+
+impl ServerState {
+    /// A new client's feed, subscribed (so nothing published from now on is missed).
+    pub fn client_feed(&self) -> ClientFeed {
+        let hub = match &self.replay {
+            Some(_) => Arc::new(Hub::new(Source::Replay, None)),
+            None => self.hub.clone(),
+        };
+        ClientFeed {
+            samples: hub.subscribe(),
+            hub,
+            replay: self.replay.clone(),
+            playback: None,
+        }
+    }
 }
 
 pub fn run(args: BridgeArgs) -> Result<()> {
@@ -84,6 +132,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             },
             hub: hub.clone(),
             simulator_control: sources.simulator_control,
+            replay: sources.replay,
             greeting: sources.greeting,
             app,
             foxglove: true,
@@ -200,6 +249,7 @@ struct Sources {
     streams: Vec<Stream>,
     simulator_control: Option<mpsc::Sender<Scenario>>,
     greeting: String,
+    replay: Option<Arc<Replay>>,
 }
 
 /// Starts the serial port readers, or the simulator when no port is given (inside the runtime).
@@ -243,6 +293,7 @@ fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
         streams: ports.iter().map(|(stream, _)| *stream).collect(),
         simulator_control: None,
         greeting: format!("serial: {} at {} baud", described.join(", "), args.baud),
+        replay: None,
     })
 }
 
@@ -265,24 +316,29 @@ fn start_replay(
     let lines = crate::record::read_raw_lines(path)?;
     let topics: std::collections::BTreeSet<&str> = lines.iter().map(|line| line.topic.as_str()).collect();
     let greeting = format!(
-        "replaying {} ({} lines from {}) at {}x from the first page's connection",
+        "replaying {} ({} lines from {}) at {}x, from the first sample for each client",
         path.display(),
         lines.len(),
         topics.into_iter().collect::<Vec<_>>().join(", "),
         args.speed
     );
+    let replay = Arc::new(Replay {
+        lines: Arc::new(lines),
+        pipeline: sensors.pipeline(),
+        speed: args.speed,
+    });
+    // The shared hub feeds the sinks that are not clients (the recording, Zenoh): one playback, now.
     let hub = Arc::new(Hub::new(Source::Replay, recorder));
-    tokio::spawn(crate::record::replay(
-        hub.clone(),
-        lines,
-        sensors.pipeline(),
-        args.speed,
-    ));
+    if args.record.is_some() || args.raw_log.is_some() || args.zenoh {
+        let (replay, hub) = (replay.clone(), hub.clone());
+        tokio::spawn(async move { replay.play(hub).await });
+    }
     Ok(Sources {
         hub,
         streams: vec![Stream::Hcsr04, Stream::Tof],
         simulator_control: None,
         greeting,
+        replay: Some(replay),
     })
 }
 
@@ -319,6 +375,7 @@ fn start_simulator(
         streams: vec![Stream::Hcsr04, Stream::Tof],
         simulator_control: Some(control_sender),
         greeting,
+        replay: None,
     }
 }
 

@@ -72,16 +72,16 @@ async fn send(socket: &mut WebSocket, message: &Message) -> bool {
 }
 
 async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
-    let mut samples = state.hub.subscribe();
-    state.hub.client_connected();
-    let greeting = state
+    let mut feed = state.client_feed();
+    feed.start();
+    let greeting = feed
         .hub
         .status(Level::Info, state.greeting.clone(), None, None, 0);
     if !send(&mut socket, &Message::Hello(state.hello.clone())).await || !send(&mut socket, &greeting).await {
         return;
     }
     // Subscribed first, then the snapshot: a port change in between is told twice, never missed.
-    for port_state in state.hub.standing() {
+    for port_state in feed.hub.standing() {
         if socket
             .send(WsMessage::Text(port_state.as_ref().into()))
             .await
@@ -97,7 +97,7 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     ping.tick().await;
     loop {
         tokio::select! {
-            sample = samples.recv() => match sample {
+            sample = feed.samples.recv() => match sample {
                 Ok(published) => {
                     if let (Some(watched), Some(cell)) = (&watching, published.message.cell())
                         && watched != cell
@@ -110,7 +110,7 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
                 }
                 Err(RecvError::Lagged(lost)) => {
                     dropped += lost;
-                    let warning = state.hub.status(
+                    let warning = feed.hub.status(
                         Level::Warning,
                         format!("this page reads too slowly: {lost} samples dropped ({dropped} in all)"),
                         None, None, dropped,

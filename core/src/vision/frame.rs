@@ -88,7 +88,7 @@ fn fill_packed<const C: usize>(
     }
 }
 
-fn check_size(width: usize, height: usize) -> Result<(), VisionError> {
+pub(crate) fn check_size(width: usize, height: usize) -> Result<(), VisionError> {
     if (1..=MAX_SIDE_PX).contains(&width) && (1..=MAX_SIDE_PX).contains(&height) {
         Ok(())
     } else {

@@ -54,9 +54,9 @@ impl<'a> Y4m<'a> {
         let (header, mut offset) = line(bytes, 0, "header")?;
         let header = std::str::from_utf8(header).map_err(|_| Y4mError::NotText)?;
         let params = Header::parse(header)?;
+        // The size is checked before anything is computed or allocated from it (a header may claim any).
+        super::frame::check_size(params.width, params.height)?;
         let frame_bytes = params.width * params.height + 2 * (params.width / 2 * (params.height / 2));
-        // Checks the size once, so each frame below only needs the right number of bytes.
-        I420Frame::from_bytes(params.width, params.height, &vec![0; frame_bytes])?;
         let mut frames = Vec::new();
         while offset < bytes.len() {
             let index = frames.len();

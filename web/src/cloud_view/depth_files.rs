@@ -34,17 +34,33 @@ pub struct Rgba {
     pub pixels: Vec<u8>,
 }
 
+/// A dropped file's name and what was read from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedFile<T> {
+    pub name: String,
+    pub content: T,
+}
+
+impl<T> NamedFile<T> {
+    fn new(name: &str, content: T) -> Self {
+        Self {
+            name: name.to_owned(),
+            content,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct DepthFiles {
-    pub depth: Option<(String, DepthPng)>,
-    pub intrinsics: Option<(String, Intrinsics)>,
-    pub color: Option<(String, Rgba)>,
+    pub depth: Option<NamedFile<DepthPng>>,
+    pub intrinsics: Option<NamedFile<Intrinsics>>,
+    pub color: Option<NamedFile<Rgba>>,
 }
 
 impl DepthFiles {
     pub fn add_intrinsics(&mut self, name: &str, text: &str) -> Result<(), String> {
         let intrinsics = Intrinsics::from_json(text).map_err(|e| format!("{name}: {e}"))?;
-        self.intrinsics = Some((name.to_owned(), intrinsics));
+        self.intrinsics = Some(NamedFile::new(name, intrinsics));
         Ok(())
     }
 
@@ -52,7 +68,7 @@ impl DepthFiles {
     pub fn add_png(&mut self, name: &str, bytes: &[u8]) -> bool {
         match DepthPng::decode(bytes) {
             Ok(depth) => {
-                self.depth = Some((name.to_owned(), depth));
+                self.depth = Some(NamedFile::new(name, depth));
                 true
             }
             Err(_) => false,
@@ -60,7 +76,7 @@ impl DepthFiles {
     }
 
     pub fn add_color(&mut self, name: &str, color: Rgba) {
-        self.color = Some((name.to_owned(), color));
+        self.color = Some(NamedFile::new(name, color));
     }
 
     /// What is still needed before a cloud can be built, for people.
@@ -78,28 +94,31 @@ impl DepthFiles {
     /// Builds the cloud into `cloud` and says what it built; `Ok(None)` while files are missing. A colour
     /// image of another size than the depth is left out (and said so).
     pub fn build(&self, stride: usize, cloud: &mut PointCloud) -> Result<Option<String>, String> {
-        let (Some((depth_name, depth)), Some((_, intrinsics))) = (&self.depth, &self.intrinsics) else {
+        let (Some(depth_file), Some(intrinsics)) = (&self.depth, &self.intrinsics) else {
             return Ok(None);
         };
-        let color = self.color.as_ref().and_then(|(name, c)| {
+        let (depth_name, depth) = (&depth_file.name, &depth_file.content);
+        // The colour image, when it is readable and of the depth's size.
+        let color_frame = self.color.as_ref().and_then(|file| {
+            let c = &file.content;
             let frame = PackedFrame::new(c.width, c.height, PixelFormat::Rgba, &c.pixels).ok()?;
-            ((c.width, c.height) == (depth.width, depth.height)).then_some((name.clone(), frame))
+            ((c.width, c.height) == (depth.width, depth.height)).then_some(frame)
         });
         from_depth(
             &depth.image(),
-            intrinsics,
-            color.as_ref().map(|(_, f)| f as &dyn ColorFrameDyn),
+            &intrinsics.content,
+            color_frame.as_ref().map(|f| f as &dyn ColorFrameDyn),
             stride,
             cloud,
         )
         .map_err(|e| format!("{depth_name}: {e}"))?;
-        let colour = match (&color, &self.color) {
-            (Some((name, _)), _) => format!(", colours from {name}"),
-            (None, Some((name, c))) => format!(
+        let colour = match (&color_frame, &self.color) {
+            (Some(_), Some(file)) => format!(", colours from {}", file.name),
+            (None, Some(NamedFile { name, content: c })) => format!(
                 ", {name} left out: {}x{} is not the depth's {}x{}",
                 c.width, c.height, depth.width, depth.height
             ),
-            (None, None) => String::new(),
+            (_, None) => String::new(),
         };
         Ok(Some(format!("{} points from {depth_name}{colour}", cloud.len())))
     }

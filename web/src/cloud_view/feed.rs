@@ -44,10 +44,3 @@ impl Default for CloudFeed {
         }
     }
 }
-
-impl CloudFeed {
-    /// The last cloud's build time and size.
-    pub fn build_ms_and_points(&self) -> (f64, usize) {
-        (self.build_ms, self.cloud.len())
-    }
-}

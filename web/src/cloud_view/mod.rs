@@ -1,19 +1,39 @@
 //! The point cloud view (seed 004): the live pseudo-depth cloud of the camera frames, drawn with wgpu
 //! (WebGPU, or WebGL2 where WebGPU is missing; the backend is shown), with an orbit / pan / zoom camera,
 //! point size and colour by RGB or depth, and the numbers of the seed's Table 1 (points, build ms, render
-//! ms, FPS, refresh delay). `orbit` and `feed` are plain; the renderer and panel are wasm32 only.
+//! ms, FPS, refresh delay).
+//!
+//! Plain, tested natively: `depth_files`, `feed`, `orbit`, `scene` and `scene_lines` (the reference
+//! lines), `uniforms` (the shader's uniform block). wasm32 only: `renderer`; the panel (`panel`, with
+//! `stats`, and `file_drop` reading the dropped files), its per-frame steps (`view_loop`, over
+//! `view_state`, with `table_one` for a Table 1 run) and the `requestAnimationFrame` loop running them
+//! (`animation_loop`).
 
 pub mod depth_files;
 pub mod feed;
 pub mod orbit;
 pub mod scene;
+pub mod scene_lines;
+pub mod uniforms;
 
+#[cfg(target_arch = "wasm32")]
+mod animation_loop;
 #[cfg(target_arch = "wasm32")]
 mod file_drop;
 #[cfg(target_arch = "wasm32")]
 mod panel;
 #[cfg(target_arch = "wasm32")]
 pub mod renderer;
+#[cfg(target_arch = "wasm32")]
+mod stats;
+#[cfg(target_arch = "wasm32")]
+mod table_one;
+#[cfg(target_arch = "wasm32")]
+mod view_loop;
+#[cfg(target_arch = "wasm32")]
+mod view_state;
 
 #[cfg(target_arch = "wasm32")]
-pub use panel::{CloudPanel, CloudStats};
+pub use panel::CloudPanel;
+#[cfg(target_arch = "wasm32")]
+pub use stats::CloudStats;

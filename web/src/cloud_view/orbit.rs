@@ -1,6 +1,7 @@
 //! The 3D view's camera: orbits a target point (drag), pans (shift-drag), zooms (wheel). Looks at the
 //! cloud in its camera frame (x right, y down, z forward), starting from behind the sensor. Produces the
-//! view-projection matrix with wgpu's 0..1 clip depth. Plain maths, tested natively.
+//! view-projection matrix with wgpu's 0..1 clip depth; `OrbitDrag` turns a mouse drag into its moves.
+//! Plain maths, tested natively.
 
 use nalgebra::{Isometry3, Matrix4, Perspective3, Point3, Vector3};
 
@@ -107,6 +108,31 @@ impl Orbit {
     }
 }
 
+/// Pans are scaled as on a view this tall, px (the panel's canvas, near enough for a mouse drag).
+const PAN_VIEW_HEIGHT_PX: f32 = 400.0;
+
+/// A mouse drag on the view: where the pointer was last (client px) and whether it pans (shift held
+/// when it started) or orbits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrbitDrag {
+    pub x: f64,
+    pub y: f64,
+    pub pan: bool,
+}
+
+impl OrbitDrag {
+    /// Moves `orbit` by the pointer's motion to (`x`, `y`) and follows the pointer there.
+    pub fn move_to(&mut self, x: f64, y: f64, orbit: &mut Orbit) {
+        let (dx, dy) = ((x - self.x) as f32, (y - self.y) as f32);
+        if self.pan {
+            orbit.pan(dx, dy, PAN_VIEW_HEIGHT_PX);
+        } else {
+            orbit.rotate(dx, dy);
+        }
+        (self.x, self.y) = (x, y);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,5 +160,34 @@ mod tests {
             let p = project(&m, corner);
             assert!(p[0].abs() <= 1.0 && p[1].abs() <= 1.0, "{corner:?} -> {p:?}");
         }
+    }
+
+    #[test]
+    fn a_drag_orbits_or_pans_by_the_pointers_motion() {
+        let start = Orbit::default();
+        let mut orbiting = start;
+        let mut drag = OrbitDrag {
+            x: 10.0,
+            y: 20.0,
+            pan: false,
+        };
+        drag.move_to(30.0, 25.0, &mut orbiting);
+        drag.move_to(40.0, 25.0, &mut orbiting);
+        let mut rotated = start;
+        rotated.rotate(30.0, 5.0);
+        assert!((orbiting.yaw - rotated.yaw).abs() < 1e-6 && (orbiting.pitch - rotated.pitch).abs() < 1e-6);
+        assert_eq!(orbiting.target, start.target);
+        assert_eq!((drag.x, drag.y), (40.0, 25.0));
+        let mut panning = start;
+        let mut drag = OrbitDrag {
+            x: 0.0,
+            y: 0.0,
+            pan: true,
+        };
+        drag.move_to(-8.0, 6.0, &mut panning);
+        let mut panned = start;
+        panned.pan(-8.0, 6.0, PAN_VIEW_HEIGHT_PX);
+        assert_eq!(panning, panned);
+        assert_ne!(panning.target, start.target);
     }
 }

@@ -1,11 +1,14 @@
 //! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
 //! says which). The points live in a GPU vertex buffer (position + RGBA8, 16 bytes each), rewritten when
 //! a new cloud arrives and grown when it does not fit; each point is an instanced screen-space quad.
-//! Reference lines (grid, axes, the TOF board) share the uniforms and are drawn as a line list.
+//! Reference lines (grid, axes, the TOF board) share the uniforms (`uniforms.rs`, the shader's uniform
+//! block) and are drawn as a line list.
 
 use cobotsense_core::cloud::PointCloud;
 
 use super::scene::LineVertex;
+use super::uniforms::Uniforms;
+use bytemuck::Zeroable;
 use web_sys::HtmlCanvasElement;
 use wgpu::util::DeviceExt;
 
@@ -198,7 +201,7 @@ impl Renderer {
         });
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("cloud uniforms"),
-            contents: &[0u8; 96],
+            contents: bytemuck::bytes_of(&Uniforms::zeroed()),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -318,21 +321,16 @@ impl Renderer {
 
     /// The frame's uniforms: the view, the target size, point size, colouring, depth range.
     fn write_uniforms(&self, view_proj: &[f32; 16], point_size_px: f32, color_by: ColorBy) {
-        let mut uniforms = Vec::with_capacity(96);
-        let values = view_proj.iter().copied().chain([
-            self.config.width as f32,
-            self.config.height as f32,
+        let uniforms = Uniforms::new(
+            view_proj,
+            [self.config.width as f32, self.config.height as f32],
             point_size_px,
-            if color_by == ColorBy::Depth { 1.0 } else { 0.0 },
-            self.depth_range[0],
-            self.depth_range[1],
-            if self.config.format.is_srgb() { 1.0 } else { 0.0 },
-            0.0,
-        ]);
-        for v in values {
-            uniforms.extend_from_slice(&v.to_le_bytes());
-        }
-        self.queue.write_buffer(&self.uniforms, 0, &uniforms);
+            color_by == ColorBy::Depth,
+            self.depth_range,
+            self.config.format.is_srgb(),
+        );
+        self.queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
     /// The points and lines drawn into `target` (the canvas' frame, or an offscreen texture).

@@ -5,10 +5,11 @@ use cobotsense_core::chart;
 use cobotsense_core::protocol::Source;
 use leptos::prelude::*;
 
-use crate::bridge_socket::{BridgeLink, Live};
+use crate::bridge_socket::BridgeLink;
 use crate::connection::Connection;
 use crate::download::{save_svg_as_png, save_text};
 use crate::lab::{Kind, Lab, Phase};
+use crate::live::Live;
 
 fn save(result: Result<(), wasm_bindgen::JsValue>) {
     if let Err(error) = result {
