@@ -36,6 +36,18 @@ fn rows(path: &Path) -> Vec<Vec<String>> {
         .collect()
 }
 
+/// `cobotsense sonar --input LOG --csv CSV`; its stderr.
+fn sonar(log: &Path, csv: &Path) -> String {
+    let output = cobotsense(&[
+        "sonar",
+        "--input",
+        log.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
 #[test]
 fn sonar_log_to_csv() {
     let dir = temp_dir("sonar");
@@ -47,14 +59,7 @@ fn sonar_log_to_csv() {
     )
     .unwrap();
     let csv = dir.join("out.csv");
-    let output = cobotsense(&[
-        "sonar",
-        "--input",
-        log.to_str().unwrap(),
-        "--csv",
-        csv.to_str().unwrap(),
-    ]);
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = sonar(&log, &csv);
     assert!(stderr.contains("3 other lines skipped, 1 malformed"), "{stderr}");
     let rows = rows(&csv);
     assert_eq!(rows[0].join(","), "seq,d1_m,d2_m,x_m,y_m,D_m,dD_m,valid");
@@ -78,14 +83,7 @@ fn the_offline_tools_read_lines_by_the_live_bridges_rules() {
     )
     .unwrap();
     let csv = dir.join("out.csv");
-    let output = cobotsense(&[
-        "sonar",
-        "--input",
-        log.to_str().unwrap(),
-        "--csv",
-        csv.to_str().unwrap(),
-    ]);
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let stderr = sonar(&log, &csv);
     assert!(stderr.contains("line longer than 256 bytes"), "{stderr}");
     assert!(
         stderr.contains(": 2 HC lines used, 1 other lines skipped, 1 malformed"),

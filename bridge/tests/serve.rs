@@ -17,16 +17,34 @@ fn start_bridge(name: &str) -> Bridge {
     common::start_bridge(&temp_dir(name), std::iter::empty::<&str>())
 }
 
-fn http_get(address: &str, path: &str) -> String {
+/// A raw HTTP/1.1 GET naming `host` in `Host`, with extra header lines; (head, body) of the response.
+fn get(address: &str, path: &str, host: &str, headers: &[&str]) -> (String, Vec<u8>) {
     let mut stream = TcpStream::connect(address).unwrap();
+    let extra: String = headers.iter().map(|h| format!("{h}\r\n")).collect();
     write!(
         stream,
-        "GET {path} HTTP/1.1\r\nHost: {address}\r\nConnection: close\r\n\r\n"
+        "GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n{extra}\r\n"
     )
     .unwrap();
-    let mut response = String::new();
-    stream.read_to_string(&mut response).unwrap();
-    response
+    let mut response = Vec::new();
+    stream.read_to_end(&mut response).unwrap();
+    let end = response
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .map_or(response.len(), |at| at + 4);
+    let head = String::from_utf8_lossy(&response[..end]).into_owned();
+    (head, response[end..].to_vec())
+}
+
+/// The whole response, as text.
+fn http_get(address: &str, path: &str) -> String {
+    let (head, body) = get(address, path, address, &[]);
+    head + &String::from_utf8_lossy(&body)
+}
+
+/// A GET with extra header lines.
+fn http_get_with(address: &str, path: &str, headers: &[&str]) -> (String, Vec<u8>) {
+    get(address, path, address, headers)
 }
 
 #[test]
@@ -40,26 +58,6 @@ fn serves_the_app_and_404s_missing_files() {
     // No client-side routes: a missing file (a model not made yet) is a 404, never index.html.
     let missing = http_get(&bridge.address, "/models/person_ssdlite_mbv2.onnx");
     assert!(missing.starts_with("HTTP/1.1 404"), "{missing}");
-}
-
-/// A raw HTTP/1.1 GET with extra header lines; the response as bytes (bodies may be compressed).
-fn http_get_with(address: &str, path: &str, headers: &[&str]) -> (String, Vec<u8>) {
-    let mut stream = TcpStream::connect(address).unwrap();
-    let extra: String = headers.iter().map(|h| format!("{h}\r\n")).collect();
-    write!(
-        stream,
-        "GET {path} HTTP/1.1\r\nHost: {address}\r\nConnection: close\r\n{extra}\r\n"
-    )
-    .unwrap();
-    let mut response = Vec::new();
-    stream.read_to_end(&mut response).unwrap();
-    let end = response
-        .windows(4)
-        .position(|w| w == b"\r\n\r\n")
-        .expect("a header block")
-        + 4;
-    let head = String::from_utf8_lossy(&response[..end]).into_owned();
-    (head, response[end..].to_vec())
 }
 
 /// A header's value in a response head (names compared without case).
@@ -303,8 +301,8 @@ fn foreign_host_names_are_refused_everywhere_a_dns_rebinding_guard() {
         (format!("cell4.lan:{port}"), true),
     ] {
         for path in ["/", "/style.css"] {
-            let (head, _) = http_get_host(&bridge.address, path, &host);
-            let expected = if allowed { "http/1.1 200" } else { "http/1.1 403" };
+            let (head, _) = get(&bridge.address, path, &host, &[]);
+            let expected = if allowed { "HTTP/1.1 200" } else { "HTTP/1.1 403" };
             assert!(head.starts_with(expected), "{host} {path}: {head}");
         }
         let line = format!("Host: {host}");
@@ -317,20 +315,6 @@ fn foreign_host_names_are_refused_everywhere_a_dns_rebinding_guard() {
         );
         assert!(foxglove.starts_with(expected), "{host} Foxglove: {foxglove}");
     }
-}
-
-/// GET with a chosen `Host` header.
-fn http_get_host(address: &str, path: &str, host: &str) -> (String, Vec<u8>) {
-    let mut stream = TcpStream::connect(address).unwrap();
-    write!(
-        stream,
-        "GET {path} HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut response = Vec::new();
-    stream.read_to_end(&mut response).unwrap();
-    let text = String::from_utf8_lossy(&response).to_ascii_lowercase();
-    (text, response)
 }
 
 #[tokio::test]
