@@ -6,8 +6,9 @@
 # Usage: scripts/media.sh [--from-registries] [--force] [OUT_DIR]      (OUT_DIR defaults to public/media)
 #
 # Source: the test-data copy ($COBOTSENSE_SHARED_TESTDATA, default ROOT/../shared/testdata, file
-# video/vtest.avi checked against its SHA256SUMS) when that folder exists; otherwise (or with
-# --from-registries) Debian's opencv-doc 4.6.0+dfsg-12 (apt-get download into
+# video/vtest.avi checked against its SHA256SUMS) when that folder exists; else the repository's own copy,
+# tests/data/video/vtest.avi (sha256-checked); otherwise (or with --from-registries) Debian's
+# opencv-doc 4.6.0+dfsg-12 (apt-get download into
 # ${XDG_CACHE_HOME:-~/.cache}/cobotsense/downloads, ~96 MB once, sha256 checked, vtest.avi taken out with
 # dpkg-deb). Needs ffmpeg (scripts/setup.sh installs it). Rebuilds demo.webm only when it is missing or older
 # than this script (--force: always); prints nothing when it is up to date. Single-threaded, bit-exact
@@ -53,8 +54,12 @@ trap 'exit 130' INT TERM HUP
 sha_of() { sha256sum "$1" | cut -d' ' -f1; }
 check_file() { [ -f "$1" ] && printf '%s  %s\n' "$2" "$1" | sha256sum -c --status; }
 
-# --- source clip
-if [ "$from_registries" -eq 0 ] && [ -d "$SHARED" ]; then
+# --- source clip: the shared copy, else the repository's own (tests/data, sha256-checked), else the deb
+COMMITTED="$ROOT/tests/data/video/vtest.avi"
+if [ "$from_registries" -eq 0 ] && [ ! -d "$SHARED" ] && [ -f "$COMMITTED" ]; then
+  check_file "$COMMITTED" "$VTEST_SHA256" || die "$COMMITTED does not match its sha256 $VTEST_SHA256"
+  src="$COMMITTED"
+elif [ "$from_registries" -eq 0 ] && [ -d "$SHARED" ]; then
   SHARED="$(cd "$SHARED" && pwd)"
   src="$SHARED/video/vtest.avi"
   [ -f "$src" ] || die "$src is missing (set COBOTSENSE_SHARED_TESTDATA or use --from-registries)"
