@@ -100,6 +100,15 @@ pub(crate) fn check_size(width: usize, height: usize) -> Result<(), VisionError>
     }
 }
 
+/// [`check_size`] plus 4:2:0's even sides (one chroma sample per 2x2 block).
+pub(crate) fn check_i420_size(width: usize, height: usize) -> Result<(), VisionError> {
+    check_size(width, height)?;
+    if width % 2 == 1 || height % 2 == 1 {
+        return Err(VisionError::OddI420Size { width, height });
+    }
+    Ok(())
+}
+
 fn check_length(
     what: &'static str,
     width: usize,
@@ -294,10 +303,7 @@ impl<'a> I420Frame<'a> {
         u: &'a [u8],
         v: &'a [u8],
     ) -> Result<Self, VisionError> {
-        check_size(width, height)?;
-        if width % 2 == 1 || height % 2 == 1 {
-            return Err(VisionError::OddI420Size { width, height });
-        }
+        check_i420_size(width, height)?;
         let chroma = width / 2 * (height / 2);
         check_length("Y plane", width, height, width * height, y.len())?;
         check_length("U plane", width, height, chroma, u.len())?;

@@ -55,7 +55,7 @@ impl<'a> Y4m<'a> {
         let header = std::str::from_utf8(header).map_err(|_| Y4mError::NotText)?;
         let params = Header::parse(header)?;
         // The size is checked before anything is computed or allocated from it (a header may claim any).
-        super::frame::check_size(params.width, params.height)?;
+        super::frame::check_i420_size(params.width, params.height)?;
         let frame_bytes = params.width * params.height + 2 * (params.width / 2 * (params.height / 2));
         let mut frames = Vec::new();
         while offset < bytes.len() {
