@@ -69,6 +69,11 @@ pub struct SensorArgs {
     /// Distance between the two HC-SR04 sensors, m.
     #[arg(long, default_value_t = 0.2)]
     pub baseline_m: f64,
+    /// What the HC-SR04 echoes come from: `point` (poles, arms, people, edges: both ranges end at
+    /// one point) or `plane` (a plate, wall or box side wider than the beams: each sensor hears its
+    /// perpendicular). A flat plate read as a point is 17 mm short at 0.3 m (docs/ultrasonic.md).
+    #[arg(long, value_name = "point|plane", default_value = "point")]
+    pub target: cobotsense_core::ultrasonic::sonar::Target,
     /// HC-SR04 pair's ΔD error budget (JSON, e.g. {"timing_us": 2}; fields not given keep their
     /// defaults; see docs/ultrasonic.md).
     #[arg(long, value_name = "FILE")]

@@ -43,6 +43,7 @@ impl SensorConfig {
         Ok(Self {
             sonar: SonarGeometry {
                 mode,
+                target: args.target,
                 baseline_m: args.baseline_m,
                 ..SonarGeometry::default()
             },

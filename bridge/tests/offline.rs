@@ -28,6 +28,16 @@ fn cobotsense(args: &[&str]) -> std::process::Output {
     output
 }
 
+/// `cobotsense args...`, which must fail; its stderr.
+fn cobotsense_fails(args: &[&str]) -> String {
+    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(!output.status.success(), "{args:?} succeeded");
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
 fn rows(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)
         .unwrap()
@@ -126,6 +136,32 @@ fn sonar_takes_the_issues_mode_flag() {
         help.contains("--hcsr04-mode") && help.contains("--mode"),
         "{help}"
     );
+}
+
+#[test]
+fn sonar_reads_a_plate_with_the_plane_target() {
+    let dir = temp_dir("sonar-target");
+    let log = dir.join("serial.log");
+    // A plate 0.3 m ahead, facing the pair, 20 °C: each sensor hears its perpendicular, d1 = d2 = 0.3 m,
+    // t = 2·0.3 m / 343.2146 m/s = 1748.18 µs.
+    std::fs::write(&log, "HC,1,1748.18,1748.18\n").unwrap();
+    let distance_m = |flags: &[&str]| sonar_first_row(&dir, &log, flags, 5);
+    let plane = distance_m(&["--target", "plane"]);
+    assert!((plane - 0.3).abs() < 1e-4, "{plane}");
+    // The point model puts the echo where the two 0.3 m circles meet: sqrt(0.3² - 0.1²) = 0.2828 m.
+    let point = distance_m(&[]);
+    assert!((point - 0.28284).abs() < 1e-4, "{point}");
+    assert_eq!(distance_m(&["--target", "point"]), point);
+    let output = cobotsense_fails(&[
+        "sonar",
+        "--input",
+        "/dev/null",
+        "--target",
+        "wall",
+        "--csv",
+        "x.csv",
+    ]);
+    assert!(output.contains("point, plane"), "{output}");
 }
 
 #[test]
@@ -299,23 +335,40 @@ fn experiments_write_csv_svg_and_summary() {
         );
         assert!((mean - truth).abs() < 3.0 * error, "{row:?}");
     }
+    // The seed's flat object: the simulator's plate, read by the plane model, lands on the truth too.
+    let plate = dir.join("plate");
+    let plate_arg = plate.to_str().unwrap();
+    cobotsense(&[
+        "experiment",
+        "sonar-accuracy",
+        "--target",
+        "plane",
+        "--out",
+        plate_arg,
+    ]);
+    let accuracy = rows(&plate.join("sonar-accuracy.csv"));
+    let rows_with_data = accuracy.iter().skip(1).filter(|r| !r[2].is_empty()).count();
+    assert!(rows_with_data >= 8, "{accuracy:?}");
+    for row in accuracy.iter().skip(1).filter(|r| !r[2].is_empty()) {
+        let (truth, mean): (f64, f64) = (row[0].parse().unwrap(), row[2].parse().unwrap());
+        assert!((mean - truth).abs() < 0.003, "{row:?}");
+    }
 }
 
 #[test]
 fn bad_arguments_are_clear_errors_and_write_nothing() {
     let csv = temp_dir("bad-arguments").join("out.csv");
-    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["sonar", "--input", "/nonexistent.log", "--csv"])
-        .arg(&csv)
-        .output()
-        .unwrap();
-    assert!(!output.status.success());
-    assert!(String::from_utf8_lossy(&output.stderr).contains("cannot open /nonexistent.log"));
-    let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
-        .args(["pose", "--input", "/dev/null", "--baseline-m=-1", "--csv"])
-        .arg(&csv)
-        .output()
-        .unwrap();
-    assert!(String::from_utf8_lossy(&output.stderr).contains("--baseline-m must be a positive"));
+    let csv_arg = csv.to_str().unwrap();
+    let stderr = cobotsense_fails(&["sonar", "--input", "/nonexistent.log", "--csv", csv_arg]);
+    assert!(stderr.contains("cannot open /nonexistent.log"), "{stderr}");
+    let stderr = cobotsense_fails(&[
+        "pose",
+        "--input",
+        "/dev/null",
+        "--baseline-m=-1",
+        "--csv",
+        csv_arg,
+    ]);
+    assert!(stderr.contains("--baseline-m must be a positive"), "{stderr}");
     assert!(!csv.exists(), "a refused run wrote {}", csv.display());
 }

@@ -12,6 +12,7 @@ pub mod protocol;
 pub mod rng;
 pub mod safety;
 pub mod serial;
+pub mod shown;
 pub mod sim;
 pub mod ultrasonic;
 pub mod vision;

@@ -4,6 +4,7 @@
 use crate::protocol::{Hcsr04Sample, Message, TofSample};
 use crate::serial::Line;
 use crate::ultrasonic::sonar::{self, ErrorBudget, SonarFix, SonarGeometry};
+use crate::ultrasonic::sound::measured_air_temp_c;
 use crate::ultrasonic::tof::{Layout, TofSolver, pose};
 
 /// Sensor configuration and the state that carries from sample to sample (TOF jump history).
@@ -69,14 +70,16 @@ impl Pipeline {
     }
 
     fn tof_sample(&mut self, seq: u32, t_ns: u64, times_us: [f64; 9], temp_c: Option<f64>) -> TofSample {
-        let fix = self.tof.solve(&times_us, temp_c, t_ns as f64 * 1e-9);
+        let fix = self
+            .tof
+            .solve_in_sequence(seq, &times_us, temp_c, t_ns as f64 * 1e-9);
         let board = fix.emitter_from_receiver;
         TofSample {
             seq,
             t_ns,
             tof_us: times_us,
             temp_c,
-            temp_assumed: temp_c.is_none(),
+            temp_assumed: measured_air_temp_c(temp_c).is_none(),
             emitter_from_receiver: board.as_ref().map(pose::row_major),
             xyz_mm: board.map(|p| p.translation.vector.into()),
             rpy_deg: board.map(|p| pose::roll_pitch_yaw_deg(&p.rotation.to_rotation_matrix())),
@@ -119,7 +122,7 @@ fn sonar_sample(
         t1_us,
         t2_us,
         temp_c,
-        temp_assumed: temp_c.is_none() && t1_us.is_some(),
+        temp_assumed: measured_air_temp_c(temp_c).is_none() && t1_us.is_some(),
         d1_m: fix.d1_m,
         d2_m: fix.d2_m,
         x_m: fix.x_m,

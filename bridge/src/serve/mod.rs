@@ -362,8 +362,9 @@ fn start_simulator(
         Mode::Bistatic => "bistatic",
     };
     let greeting = format!(
-        "simulated sensors: HC-SR04 pair {} ({mode}), TOF board {} (seed {})",
+        "simulated sensors: HC-SR04 pair {} ({mode}, {} target), TOF board {} (seed {})",
         sim_config.sonar_scenario.name(),
+        sensors.sonar.target.name(),
         sim_config.tof_scenario.name(),
         sim_config.seed
     );

@@ -1,11 +1,13 @@
-//! The simulated HC-SR04 pair: a point-like object (a pole, an arm) moving per scenario, pinged
-//! every 60 ms.
+//! The simulated HC-SR04 pair: a point-like object (a pole, an arm), or a flat plate facing the pair
+//! when the geometry's target is `plane`, moving per scenario, pinged every 60 ms. The range noise is
+//! each sensor's echo-time error (the module's 3 mm, as a monostatic range): in bistatic mode sensor
+//! 2 times the whole path, so its path carries twice it.
 
 use super::scenario::{Scenario, sweep_step, triangle};
 use super::{SimConfig, SimLine, Truth, thermometer_c};
 use crate::protocol::SonarTruth;
 use crate::rng::Rng;
-use crate::ultrasonic::sonar::{Mode, SonarGeometry};
+use crate::ultrasonic::sonar::{Mode, SonarGeometry, Target};
 use crate::ultrasonic::sound::speed_of_sound_m_s;
 
 /// One ping cycle (the HC-SR04 datasheet asks for at least 60 ms between triggers).
@@ -65,40 +67,71 @@ impl SonarBoard {
         }
     }
 
-    /// Whether a sensor at `sensor_x_m` hears the object: always inside its nominal beam, with a
-    /// chance falling linearly to 0 over the next 10° (the HC-SR04's beam edge is soft), never beyond
-    /// 4 m.
-    fn hears(&self, x_m: f64, y_m: f64, sensor_x_m: f64, tilt_sign: f64, rng: &mut Rng) -> bool {
+    /// Whether a sensor at `sensor_x_m` hears an echo arriving along `direction_rad` (from +y toward
+    /// +x) from `range_m` away: always inside its nominal beam, with a chance falling linearly to 0
+    /// over the next 10° (the HC-SR04's beam edge is soft), never beyond 4 m.
+    fn hears(&self, direction_rad: f64, range_m: f64, tilt_sign: f64, rng: &mut Rng) -> bool {
         const EDGE_DEG: f64 = 10.0;
-        let off_axis = (x_m - sensor_x_m).atan2(y_m) - tilt_sign * self.geometry.axis_tilt_deg.to_radians();
+        let off_axis = direction_rad - tilt_sign * self.geometry.axis_tilt_deg.to_radians();
         let beyond_deg = off_axis.to_degrees().abs() - self.geometry.beam_half_angle_deg;
-        let range_m = (x_m - sensor_x_m).hypot(y_m);
         range_m <= self.geometry.max_range_m && (beyond_deg <= 0.0 || rng.chance(1.0 - beyond_deg / EDGE_DEG))
+    }
+
+    /// Each sensor's own echo for the object at (x, y): its range and direction (the line to a
+    /// point; the perpendicular to a plate through y facing the pair).
+    fn echoes(&self, x_m: f64, y_m: f64) -> [(f64, f64); 2] {
+        let half = self.geometry.baseline_m / 2.0;
+        match self.geometry.target {
+            Target::Point => {
+                [-half, half].map(|sensor_x| ((x_m - sensor_x).hypot(y_m), (x_m - sensor_x).atan2(y_m)))
+            }
+            Target::Plane => [(y_m, 0.0); 2],
+        }
+    }
+
+    /// Sensor 1 -> object -> sensor 2 (the bistatic path) without noise.
+    fn bistatic_path_m(&self, x_m: f64, y_m: f64) -> f64 {
+        let [(r1, _), (r2, _)] = self.echoes(x_m, y_m);
+        match self.geometry.target {
+            Target::Point => r1 + r2,
+            // Mirror path: sensor 1's image in the plate to sensor 2.
+            Target::Plane => self.geometry.baseline_m.hypot(2.0 * y_m),
+        }
     }
 
     pub fn step(&mut self, config: &SimConfig, temp_c: f64, rng: &mut Rng) -> SimLine {
         let (x_m, y_m) = self.object_m(config, rng);
-        let half = self.geometry.baseline_m / 2.0;
         let speed_m_s = speed_of_sound_m_s(temp_c);
-        let d1 = (x_m + half).hypot(y_m) + rng.normal() * RANGE_NOISE_M;
-        let d2 = (x_m - half).hypot(y_m) + rng.normal() * RANGE_NOISE_M;
-        let heard_1 = self.hears(x_m, y_m, -half, 1.0, rng) && !rng.chance(config.sonar_dropout);
-        let heard_2 = self.hears(x_m, y_m, half, -1.0, rng) && !rng.chance(config.sonar_dropout);
+        let [(r1, direction_1), (r2, mut direction_2)] = self.echoes(x_m, y_m);
+        if (self.geometry.mode, self.geometry.target) == (Mode::Bistatic, Target::Plane) {
+            // Sensor 2 hears sensor 1's burst off the plate half-way between them.
+            direction_2 = (-self.geometry.baseline_m / 2.0).atan2(y_m);
+        }
+        // Each sensor's echo-time error, as the range it stands for.
+        let e1 = rng.normal() * RANGE_NOISE_M;
+        let e2 = rng.normal() * RANGE_NOISE_M;
+        let heard_1 = self.hears(direction_1, r1, 1.0, rng) && !rng.chance(config.sonar_dropout);
+        let heard_2 = self.hears(direction_2, r2, -1.0, rng) && !rng.chance(config.sonar_dropout);
         let to_us = |path_m: f64| (path_m / speed_m_s * 1e6).round();
-        let t1_us = if heard_1 { to_us(2.0 * d1) } else { 0.0 };
+        let t1_us = if heard_1 { to_us(2.0 * (r1 + e1)) } else { 0.0 };
         let t2_us = match (self.geometry.mode, heard_2) {
             (_, false) => 0.0,
-            (Mode::Monostatic, true) => to_us(2.0 * d2),
+            (Mode::Monostatic, true) => to_us(2.0 * (r2 + e2)),
             // Sensor 2 only hears sensor 1's burst, so it needs sensor 1's beam too.
-            (Mode::Bistatic, true) if heard_1 => to_us(d1 + d2),
+            (Mode::Bistatic, true) if heard_1 => to_us(self.bistatic_path_m(x_m, y_m) + 2.0 * e2),
             (Mode::Bistatic, true) => 0.0,
+        };
+        let (truth_x_m, truth_distance_m) = match self.geometry.target {
+            Target::Point => (x_m, x_m.hypot(y_m)),
+            // A plate has no x: its nearest point to the midpoint is straight ahead.
+            Target::Plane => (0.0, y_m),
         };
         let line = SimLine {
             at_ns: self.next_at_ns,
             text: format!("HC,{},{t1_us},{t2_us},{:.1}", self.seq, thermometer_c(temp_c)),
             truth: Truth::Sonar(SonarTruth {
-                distance_m: x_m.hypot(y_m),
-                x_m,
+                distance_m: truth_distance_m,
+                x_m: truth_x_m,
                 y_m,
             }),
         };

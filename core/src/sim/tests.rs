@@ -88,9 +88,17 @@ fn tof_triangle_is_tracked_through_noise_and_jumps() {
     };
     let samples = run(config, 3000);
     let mut checked = 0;
-    for (truth, message) in &samples {
+    for (n, (truth, message)) in samples
+        .iter()
+        .filter(|(truth, _)| matches!(truth, Truth::Tof(_)))
+        .enumerate()
+    {
+        // The jump history needs its first samples (133 ms) before it corrects every jump.
+        if n < crate::ultrasonic::tof::history::HISTORY {
+            continue;
+        }
         if let (Truth::Tof(truth), Message::Tof(sample)) = (truth, message) {
-            assert!(sample.valid, "{:?}", sample.problem);
+            assert!(sample.valid, "TOF sample {n}: {:?}", sample.problem);
             let z = sample.xyz_mm.unwrap()[2];
             // z is well conditioned (σ ≈ 0.4 mm); x and y are not (a 48 mm board at 400 mm).
             assert!((z - truth.xyz_mm[2]).abs() < 3.0, "z {z} vs {}", truth.xyz_mm[2]);

@@ -3,11 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Mode, Position, SonarGeometry};
+use super::{Located, Mode, SonarGeometry};
 use crate::ultrasonic::sound::{speed_of_sound_m_s, speed_of_sound_slope_m_s_per_c};
 
-/// One-sigma errors of the inputs (defaults from INTERFACES.md: the HC-SR04's 3 mm resolution, ±1 µs
-/// timing, ±1 mm baseline, ±1.5° axis angle, ±1 °C temperature).
+/// One-sigma errors of the inputs (defaults, docs/ultrasonic.md: the HC-SR04's 3 mm resolution, ±1 µs
+/// timing, ±1 mm baseline, ±1.5° axis angle, ±1 °C temperature). `resolution_m` is each sensor's
+/// echo-time error, as the range it stands for in monostatic use (v·δt/2); `timing_us` the time
+/// stamping of each echo.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ErrorBudget {
@@ -89,19 +91,10 @@ impl DistanceError {
     }
 }
 
-/// ∂D/∂d1, ∂D/∂d2, ∂D/∂L from D² = (d1² + d2²)/2 - L²/4.
-fn partials(position: &Position) -> (f64, f64, f64) {
-    let two_d = 2.0 * position.distance_m;
-    (
-        position.d1_m / two_d,
-        position.d2_m / two_d,
-        -position.baseline_m / (2.0 * two_d),
-    )
-}
-
-/// Errors of a sample measured as two distances (no times, no temperature involved).
-pub(super) fn from_distances(budget: &ErrorBudget, position: &Position) -> DistanceError {
-    let (dd1, dd2, dl) = partials(position);
+/// Errors of a sample measured as two distances (no times, no temperature involved): each
+/// distance with its own resolution error.
+pub(super) fn from_distances(budget: &ErrorBudget, located: &Located) -> DistanceError {
+    let (dd1, dd2, dl) = located.partials;
     DistanceError::from_terms(
         dd1.hypot(dd2) * budget.resolution_m,
         0.0,
@@ -111,15 +104,21 @@ pub(super) fn from_distances(budget: &ErrorBudget, position: &Position) -> Dista
 }
 
 /// Errors of a sample measured as two echo times at `temp_c`.
+///
+/// Every time error goes through d(t1, t2, v) of the wiring: monostatic d1 = v·t1/2, d2 = v·t2/2;
+/// bistatic d1 = v·t1/2, d2 = v·t2 - d1, so an error of sensor 1's echo moves d2 the other way
+/// (d2 inherits -δd1) and the two are correlated. The resolution is each sensor's echo-time error,
+/// quoted as the range it stands for in monostatic use (3 mm = v·17.5 µs/2): in bistatic mode it
+/// times sensor 2's whole path, δ(v·t2) = 2·resolution.
 pub(super) fn from_times(
     geometry: &SonarGeometry,
     budget: &ErrorBudget,
-    position: &Position,
+    located: &Located,
     t1_us: f64,
     t2_us: f64,
     temp_c: f64,
 ) -> DistanceError {
-    let (dd1, dd2, dl) = partials(position);
+    let (dd1, dd2, dl) = located.partials;
     let speed_m_s = speed_of_sound_m_s(temp_c);
     let (t1_s, t2_s) = (t1_us * 1e-6, t2_us * 1e-6);
     // Jacobian of (d1, d2) with respect to (t1, t2, v).
@@ -128,13 +127,15 @@ pub(super) fn from_times(
         Mode::Monostatic => (0.0, speed_m_s / 2.0, t2_s / 2.0),
         Mode::Bistatic => (-speed_m_s / 2.0, speed_m_s, t2_s - t1_s / 2.0),
     };
-    let timing_s = budget.timing_us * 1e-6;
+    // D along each echo time and along v: the correlated terms add before they are squared.
     let along_t1 = dd1 * d1_t1 + dd2 * d2_t1;
     let along_t2 = dd1 * d1_t2 + dd2 * d2_t2;
     let along_v = dd1 * d1_v + dd2 * d2_v;
+    let by_times = |time_error_s: f64| along_t1.hypot(along_t2) * time_error_s;
+    let resolution_s = 2.0 * budget.resolution_m / speed_m_s;
     DistanceError::from_terms(
-        dd1.hypot(dd2) * budget.resolution_m,
-        along_t1.hypot(along_t2) * timing_s,
+        by_times(resolution_s),
+        by_times(budget.timing_us * 1e-6),
         dl.abs() * budget.baseline_m,
         (along_v * speed_of_sound_slope_m_s_per_c(temp_c)).abs() * budget.temp_c,
     )

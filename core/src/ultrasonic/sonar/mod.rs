@@ -1,21 +1,25 @@
 //! The HC-SR04 pair (seed 000): echo times -> two distances -> object position in the pair's plane,
 //! distance from the midpoint D and its uncertainty ΔD.
 //!
-//! Frame: sensor 1 at (-L/2, 0), sensor 2 at (+L/2, 0), y forward, origin at the midpoint. The object is
-//! where the circle of radius d1 around sensor 1 meets the circle of radius d2 around sensor 2 (y >= 0).
-//! That gives `D² = (d1² + d2²)/2 - L²/4` (Apollonius), which replaces the seed's eq. 3: see
-//! [`seed_000`] and `docs/ultrasonic.md` for why and by how much they differ.
+//! Frame: sensor 1 at (-L/2, 0), sensor 2 at (+L/2, 0), y forward, origin at the midpoint. A point-like
+//! object is where the circle of radius d1 around sensor 1 meets the circle of radius d2 around
+//! sensor 2 (y >= 0). That gives `D² = (d1² + d2²)/2 - L²/4` (Apollonius), which replaces the seed's
+//! eq. 3: see [`seed_000`] and `docs/ultrasonic.md` for why and by how much they differ. A flat target
+//! (a plate, a wall) echoes along the perpendiculars instead: [`Target`].
 
 mod error;
 mod median;
 pub mod seed_000;
+mod target;
 
 pub use error::{BudgetError, DistanceError, ErrorBudget};
 pub use median::ping_median;
+pub use target::{EchoDirections, Located, Target, locate};
 
 use serde::{Deserialize, Serialize};
 
-use super::sound::{DEFAULT_TEMP_C, speed_of_sound_m_s};
+use super::sound::{air_temp_c, speed_of_sound_m_s};
+use crate::shown::shown;
 
 /// How the two sensors are wired.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -34,10 +38,12 @@ pub enum Mode {
 #[serde(default)]
 pub struct SonarGeometry {
     pub mode: Mode,
+    /// What the echoes come from (default a point-like object).
+    pub target: Target,
     /// Distance between the two sensors, L.
     pub baseline_m: f64,
     /// Each axis tilted from +y toward the midline by this angle (0 = parallel axes). Default 7.5°:
-    /// the 15° between the two axes (INTERFACES.md's parallel default is `0`).
+    /// the 15° between the two axes (docs/ultrasonic.md).
     pub axis_tilt_deg: f64,
     /// Half-angle of each sensor's beam (HC-SR04 datasheet: 15°).
     pub beam_half_angle_deg: f64,
@@ -50,6 +56,7 @@ impl Default for SonarGeometry {
     fn default() -> Self {
         Self {
             mode: Mode::Monostatic,
+            target: Target::Point,
             baseline_m: 0.2,
             axis_tilt_deg: 7.5,
             beam_half_angle_deg: 15.0,
@@ -65,7 +72,7 @@ impl Default for SonarGeometry {
 pub enum SonarProblem {
     #[error("sensor {sensor} heard no echo")]
     NoEcho { sensor: u8 },
-    #[error("sensor {sensor} reads {distance_m:.3} m, outside the 2 cm - 4 m range")]
+    #[error("sensor {sensor} reads {} m, outside the 2 cm - 4 m range", shown(.distance_m, 3))]
     OutOfRange { sensor: u8, distance_m: f64 },
     #[error("the two distances are inconsistent: no point is at both (|d1 - d2| > L or d1 + d2 < L)")]
     NoIntersection,
@@ -122,7 +129,8 @@ pub fn distances_m(mode: Mode, t1_us: f64, t2_us: f64, speed_m_s: f64) -> (f64, 
     (d1_m, d2_m)
 }
 
-/// Solves a sample of echo times (µs, 0 = no echo) at `temp_c` (20 °C when `None`).
+/// Solves a sample of echo times (µs, 0 = no echo) at `temp_c` (the default temperature when it is
+/// `None` or no working thermometer can mean it: `sound::air_temp_c`).
 pub fn solve_times(
     geometry: &SonarGeometry,
     budget: &ErrorBudget,
@@ -130,8 +138,8 @@ pub fn solve_times(
     t2_us: f64,
     temp_c: Option<f64>,
 ) -> SonarFix {
-    let temp_c = temp_c.unwrap_or(DEFAULT_TEMP_C);
-    if !(t1_us.is_finite() && t2_us.is_finite() && temp_c.is_finite()) || t1_us < 0.0 || t2_us < 0.0 {
+    let temp_c = air_temp_c(temp_c);
+    if !(t1_us.is_finite() && t2_us.is_finite()) || t1_us < 0.0 || t2_us < 0.0 {
         return SonarFix::rejected(None, None, SonarProblem::NotFinite);
     }
     let speed_m_s = speed_of_sound_m_s(temp_c);
@@ -161,12 +169,12 @@ pub fn solve_distances(geometry: &SonarGeometry, budget: &ErrorBudget, d1_m: f64
     })
 }
 
-/// Intersection of the two circles, checks, then the error estimate by `propagate`.
+/// Range checks, the target's position ([`locate`]), then the error estimate by `propagate`.
 fn solve(
     geometry: &SonarGeometry,
     d1_m: f64,
     d2_m: f64,
-    propagate: impl FnOnce(&Position) -> DistanceError,
+    propagate: impl FnOnce(&Located) -> DistanceError,
 ) -> SonarFix {
     for (sensor, distance_m) in [(1, d1_m), (2, d2_m)] {
         if !(geometry.min_range_m..=geometry.max_range_m).contains(&distance_m) {
@@ -177,70 +185,32 @@ fn solve(
             );
         }
     }
-    let position = match intersect(geometry.baseline_m, d1_m, d2_m) {
-        Ok(position) => position,
+    let located = match locate(geometry.target, geometry.mode, geometry.baseline_m, d1_m, d2_m) {
+        Ok(located) => located,
         Err(problem) => return SonarFix::rejected(Some(d1_m), Some(d2_m), problem),
     };
     SonarFix {
         d1_m: Some(d1_m),
         d2_m: Some(d2_m),
-        x_m: Some(position.x_m),
-        y_m: Some(position.y_m),
-        distance_m: Some(position.distance_m),
-        distance_error: Some(propagate(&position)),
-        in_beam: in_beam(geometry, position.x_m, position.y_m),
+        x_m: Some(located.x_m),
+        y_m: Some(located.y_m),
+        distance_m: Some(located.distance_m),
+        distance_error: Some(propagate(&located)),
+        in_beam: in_beam(geometry, &located.echo_directions_rad),
         problem: None,
     }
 }
 
-/// A solved position with the inputs it came from (what the error propagation needs).
-#[derive(Debug, Clone, Copy)]
-struct Position {
-    d1_m: f64,
-    d2_m: f64,
-    baseline_m: f64,
-    x_m: f64,
-    y_m: f64,
-    distance_m: f64,
-}
-
-/// Distances below this from the baseline count as on it (the Jacobian blows up there).
-const ON_BASELINE_M: f64 = 1e-6;
-
-fn intersect(baseline_m: f64, d1_m: f64, d2_m: f64) -> Result<Position, SonarProblem> {
-    if !(baseline_m.is_finite() && baseline_m > 0.0) {
-        return Err(SonarProblem::NotFinite);
-    }
-    let x_m = (d1_m * d1_m - d2_m * d2_m) / (2.0 * baseline_m);
-    let from_sensor_1 = x_m + baseline_m / 2.0;
-    let y_squared = d1_m * d1_m - from_sensor_1 * from_sensor_1;
-    if y_squared < 0.0 {
-        return Err(SonarProblem::NoIntersection);
-    }
-    let y_m = y_squared.sqrt();
-    if y_m < ON_BASELINE_M {
-        return Err(SonarProblem::OnBaseline);
-    }
-    let distance_m = x_m.hypot(y_m);
-    Ok(Position {
-        d1_m,
-        d2_m,
-        baseline_m,
-        x_m,
-        y_m,
-        distance_m,
-    })
-}
-
-/// Whether (x, y) is inside both beams (axes tilted toward the midline by `axis_tilt_deg`).
-fn in_beam(geometry: &SonarGeometry, x_m: f64, y_m: f64) -> bool {
-    let half = geometry.baseline_m / 2.0;
+/// Whether every echo direction is inside its sensor's beam (axes tilted toward the midline by
+/// `axis_tilt_deg`: sensor 1's leans to +x, sensor 2's to -x).
+fn in_beam(geometry: &SonarGeometry, echoes: &EchoDirections) -> bool {
     let tilt = geometry.axis_tilt_deg.to_radians();
     let limit = geometry.beam_half_angle_deg.to_radians();
-    // Angle of the object from each sensor's axis; sensor 1's axis leans to +x, sensor 2's to -x.
-    let off_axis_1 = (x_m + half).atan2(y_m) - tilt;
-    let off_axis_2 = (x_m - half).atan2(y_m) + tilt;
-    off_axis_1.abs() <= limit && off_axis_2.abs() <= limit
+    echoes
+        .sensor_1
+        .iter()
+        .all(|direction| (direction - tilt).abs() <= limit)
+        && (echoes.sensor_2 + tilt).abs() <= limit
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

@@ -43,6 +43,30 @@ fn hand_checked_object_straight_ahead() {
 }
 
 #[test]
+fn the_documented_error_figures() {
+    // docs/ultrasonic.md: ΔD straight ahead at 0.5 m and 1 m (monostatic, 20 °C, default budget),
+    // and over 0.3-1 m.
+    let delta_d_mm = |mode: Mode, y_m: f64| {
+        let (t1, t2) = ideal_times_us(mode, 0.2, 0.0, y_m, 20.0);
+        1e3 * solve_times(&geometry(mode), &ErrorBudget::default(), t1, t2, Some(20.0))
+            .distance_error
+            .unwrap()
+            .total_m
+    };
+    let rounded = |value: f64| (value * 10.0).round() / 10.0;
+    assert_eq!(rounded(delta_d_mm(Mode::Monostatic, 0.5)), 2.3);
+    assert_eq!(rounded(delta_d_mm(Mode::Monostatic, 1.0)), 2.7);
+    let over_the_range: Vec<f64> = [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
+        .map(|y| rounded(delta_d_mm(Mode::Monostatic, y)))
+        .to_vec();
+    assert_eq!(over_the_range.iter().copied().fold(f64::INFINITY, f64::min), 2.3);
+    assert_eq!(over_the_range.iter().copied().fold(0.0, f64::max), 2.7);
+    // Bistatic: sensor 2's echo times the whole path (twice the range error), and d2 = v·t2 - d1.
+    assert_eq!(rounded(delta_d_mm(Mode::Bistatic, 0.5)), 3.2);
+    assert_eq!(rounded(delta_d_mm(Mode::Bistatic, 1.0)), 3.5);
+}
+
+#[test]
 fn hand_checked_offset_object_from_times() {
     // (0.1, 0.3) at 20 °C: d1 = sqrt(0.2² + 0.3²) = 0.360555, d2 = 0.3; v = 343.2146 m/s.
     let (t1, t2) = ideal_times_us(Mode::Monostatic, 0.2, 0.1, 0.3, 20.0);
@@ -143,28 +167,44 @@ fn outside_the_beams_is_computed_but_flagged() {
     assert_eq!(again.distance_m, fix.distance_m);
 }
 
-/// Monte Carlo: perturb every input by its budget (Gaussian, one sigma) and compare the spread of D
-/// with the first-order ΔD.
-fn monte_carlo_std_m(mode: Mode, x_m: f64, y_m: f64, budget: &ErrorBudget, draws: usize) -> f64 {
+/// Echo times (µs) an ideal pair would measure from a plane at distance `h_m` from the midpoint,
+/// its normal turned `alpha_rad` from +y toward +x, at `temp_c`.
+fn plane_times_us(mode: Mode, baseline_m: f64, h_m: f64, alpha_rad: f64, temp_c: f64) -> (f64, f64) {
+    let v = speed_of_sound_m_s(temp_c);
+    let d1 = h_m + baseline_m / 2.0 * alpha_rad.sin();
+    let d2 = h_m - baseline_m / 2.0 * alpha_rad.sin();
+    match mode {
+        Mode::Monostatic => (2.0 * d1 / v * 1e6, 2.0 * d2 / v * 1e6),
+        Mode::Bistatic => {
+            let path = (baseline_m.powi(2) - 4.0 * baseline_m * d1 * alpha_rad.sin() + 4.0 * d1 * d1).sqrt();
+            (2.0 * d1 / v * 1e6, path / v * 1e6)
+        }
+    }
+}
+
+/// Monte Carlo: every input perturbed by its budget (Gaussian, one sigma) where it enters the
+/// measurement: each echo time by the timing error and by the resolution (each sensor's echo-time
+/// error, 2·resolution/v), the temperature the speed of sound is taken at, and the baseline. The
+/// spread of D, against the first-order ΔD.
+fn monte_carlo_std_m(
+    geometry: &SonarGeometry,
+    ideal_us: (f64, f64),
+    budget: &ErrorBudget,
+    draws: usize,
+) -> f64 {
     let temp_c = 20.0;
-    let (t1, t2) = ideal_times_us(mode, 0.2, x_m, y_m, temp_c);
+    let resolution_us = 2.0 * budget.resolution_m / speed_of_sound_m_s(temp_c) * 1e6;
     let mut rng = Rng::new(42);
     let mut values = Vec::with_capacity(draws);
     while values.len() < draws {
-        let baseline_m = 0.2 + rng.normal() * budget.baseline_m;
-        let g = SonarGeometry {
-            mode,
-            baseline_m,
-            ..SonarGeometry::default()
+        let perturbed = SonarGeometry {
+            baseline_m: geometry.baseline_m + rng.normal() * budget.baseline_m,
+            ..*geometry
         };
         let measured_temp_c = temp_c + rng.normal() * budget.temp_c;
-        let v = speed_of_sound_m_s(measured_temp_c);
-        let t1n = t1 + rng.normal() * budget.timing_us;
-        let t2n = t2 + rng.normal() * budget.timing_us;
-        let (d1, d2) = distances_m(mode, t1n, t2n, v);
-        let d1 = d1 + rng.normal() * budget.resolution_m;
-        let d2 = d2 + rng.normal() * budget.resolution_m;
-        if let Some(distance) = solve_distances(&g, &ErrorBudget::default(), d1, d2).distance_m {
+        let mut echo = |t_us: f64| t_us + rng.normal() * budget.timing_us + rng.normal() * resolution_us;
+        let (t1, t2) = (echo(ideal_us.0), echo(ideal_us.1));
+        if let Some(distance) = solve_times(&perturbed, budget, t1, t2, Some(measured_temp_c)).distance_m {
             values.push(distance);
         }
     }
@@ -174,18 +214,64 @@ fn monte_carlo_std_m(mode: Mode, x_m: f64, y_m: f64, budget: &ErrorBudget, draws
 
 #[test]
 fn first_order_error_matches_monte_carlo() {
+    // Both wirings and both target models, 40 000 draws each: within 0.5 %. In bistatic mode
+    // d2 = v·t2 - d1 inherits sensor 1's error with the opposite sign, and sensor 2's echo times the
+    // whole path: taking the two readings as independent 3 mm errors (as ΔD did before) under-states
+    // the Monte Carlo spread by 13-39 % (3.23 against 2.32 mm at 0.3 m straight ahead).
     let budget = ErrorBudget::default();
     for mode in [Mode::Monostatic, Mode::Bistatic] {
-        for (x_m, y_m) in [(0.0, 0.3), (0.05, 0.6), (-0.1, 1.0), (0.0, 2.0)] {
-            let (t1, t2) = ideal_times_us(mode, 0.2, x_m, y_m, 20.0);
-            let fix = solve_times(&geometry(mode), &budget, t1, t2, Some(20.0));
-            let predicted = fix.distance_error.unwrap().total_m;
-            let simulated = monte_carlo_std_m(mode, x_m, y_m, &budget, 40_000);
-            let ratio = simulated / predicted;
+        let mut cases: Vec<(Target, (f64, f64), String)> = [(0.0, 0.3), (0.05, 0.6), (-0.1, 1.0), (0.0, 2.0)]
+            .into_iter()
+            .map(|(x, y)| {
+                (
+                    Target::Point,
+                    ideal_times_us(mode, 0.2, x, y, 20.0),
+                    format!("point ({x}, {y})"),
+                )
+            })
+            .collect();
+        for (h, alpha_deg) in [(0.3, 0.0), (0.5, 4.0), (1.0, -6.0)] {
+            cases.push((
+                Target::Plane,
+                plane_times_us(mode, 0.2, h, f64::to_radians(alpha_deg), 20.0),
+                format!("plane {h} m {alpha_deg}°"),
+            ));
+        }
+        for (target, ideal_us, name) in cases {
+            let geometry = SonarGeometry {
+                mode,
+                target,
+                ..SonarGeometry::default()
+            };
+            let fix = solve_times(&geometry, &budget, ideal_us.0, ideal_us.1, Some(20.0));
+            let error = fix.distance_error.unwrap();
+            let simulated = monte_carlo_std_m(&geometry, ideal_us, &budget, 40_000);
+            let ratio = simulated / error.total_m;
             assert!(
                 (0.95..1.05).contains(&ratio),
-                "{mode:?} ({x_m},{y_m}): MC {simulated} vs {predicted}"
+                "{mode:?} {name}: MC {simulated} vs ΔD {}",
+                error.total_m
             );
+            // The same budget with the two readings' resolution errors taken as independent.
+            let (dd1, dd2, _) = locate(target, mode, 0.2, fix.d1_m.unwrap(), fix.d2_m.unwrap())
+                .unwrap()
+                .partials;
+            let independent = (error.total_m.powi(2) - error.resolution_m.powi(2)
+                + (dd1.hypot(dd2) * budget.resolution_m).powi(2))
+            .sqrt();
+            println!(
+                "{mode:?} {name}: ΔD {:.3} mm, MC {:.3} mm, independent readings {:.3} mm",
+                error.total_m * 1e3,
+                simulated * 1e3,
+                independent * 1e3
+            );
+            if mode == Mode::Bistatic {
+                let miss = (simulated / independent - 1.0).abs();
+                assert!(
+                    miss > 0.05,
+                    "{name}: the independent-readings ΔD {independent} is within 5 % of MC {simulated}"
+                );
+            }
         }
     }
 }
@@ -203,6 +289,22 @@ fn seed_formulas_with_the_seed_constants() {
     assert_eq!(seed_000::delta_d_eq4_m(0.3, 0.3, 0.0, 0.003, 0.01), None);
 }
 
+#[test]
+fn a_huge_time_gives_a_short_message() {
+    let fix = solve_times(
+        &SonarGeometry::default(),
+        &ErrorBudget::default(),
+        1e300,
+        2971.3,
+        None,
+    );
+    let message = fix.problem.expect("out of range").to_string();
+    assert_eq!(
+        message,
+        "sensor 1 reads 1.716e296 m, outside the 2 cm - 4 m range"
+    );
+}
+
 proptest! {
     #[test]
     fn any_input_is_a_fix_or_a_flag_never_nan(
@@ -216,6 +318,9 @@ proptest! {
         let values = [fix.d1_m, fix.d2_m, fix.x_m, fix.y_m, fix.distance_m, fix.distance_error.map(|e| e.total_m)];
         prop_assert!(values.iter().flatten().all(|v| v.is_finite()));
         prop_assert_eq!(fix.valid(), fix.distance_m.is_some());
+        // The message stays short whatever the input (the value itself is not rejected for its size).
+        let message = fix.problem.map(|problem| problem.to_string()).unwrap_or_default();
+        prop_assert!(message.len() <= 100, "{message}");
     }
 
     #[test]

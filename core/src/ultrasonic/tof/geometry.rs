@@ -7,6 +7,10 @@ use serde::{Deserialize, Serialize};
 /// Number of emitter -> receiver pairs; times and distances are in line order t11, t12, t13, t21, ...
 pub const PAIRS: usize = 9;
 
+/// Explicit transducer coordinates beyond this, mm, are refused: no board is 100 m across, and the
+/// solver's squares of such numbers overflow.
+pub const MAX_COORDINATE_MM: f64 = 1e5;
+
 /// Board layout and calibration. Every field has the seed's value as default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -87,7 +91,12 @@ impl TofGeometry {
     pub fn layout(&self) -> Result<Layout, GeometryError> {
         let invalid = |what: String| Err(GeometryError::Invalid(what));
         let points = |explicit: Option<[[f64; 3]; 3]>, side_mm: f64, name: &str| match explicit {
-            Some(points) => Ok(points.map(|[x, y, z]| Point3::new(x, y, z))),
+            Some(points) if points.iter().flatten().all(|c| c.abs() <= MAX_COORDINATE_MM) => {
+                Ok(points.map(|[x, y, z]| Point3::new(x, y, z)))
+            }
+            Some(_) => Err(GeometryError::Invalid(format!(
+                "{name} coordinates must be finite numbers of mm within ±{MAX_COORDINATE_MM}"
+            ))),
             None if side_mm.is_finite() && side_mm > 0.0 => Ok(equilateral_triangle_mm(side_mm)),
             None => Err(GeometryError::Invalid(format!(
                 "{name} side must be a positive number of mm"
@@ -173,6 +182,11 @@ mod tests {
             ..Default::default()
         };
         assert!(skew.layout().unwrap_err().to_string().contains("rigid"));
+        let infinite = TofGeometry {
+            receivers_mm: Some([[0.0; 3], [0.0, f64::INFINITY, 0.0], [0.0, 0.0, 3856.0]]),
+            ..Default::default()
+        };
+        assert!(infinite.layout().unwrap_err().to_string().contains("finite"));
         assert!(TofGeometry::default().layout().is_ok());
     }
 }

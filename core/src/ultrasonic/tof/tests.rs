@@ -199,10 +199,12 @@ fn sawtooth(speed_mm_s: f64) -> impl Fn(f64) -> Isometry3<f64> {
     }
 }
 
-/// Samples whose pose differs from the jump-free run's by more than 1 µm (or is missing).
+/// Samples whose pose differs from the jump-free run's by more than 1 µm (or is missing), once the
+/// jump history has its first samples (133 ms at 60 Hz: before, a jumped sample stands alone).
 fn disturbed_samples(with: &[Option<Isometry3<f64>>], without: &[Option<Isometry3<f64>>]) -> usize {
     with.iter()
         .zip(without)
+        .skip(history::HISTORY)
         .filter(|(a, b)| match (a, b) {
             (Some(a), Some(b)) => position_error_mm(a, b) > 1e-3,
             _ => true,
@@ -250,35 +252,45 @@ fn within_noise(fix: &TofFix, truth: &Isometry3<f64>) -> bool {
 }
 
 #[test]
-fn a_first_sample_jump_is_fixed_or_flagged() {
-    // No history to predict from: only the nine-channel residual can tell. On a 48 mm board a jump on
-    // one channel is often explained almost as well by a jump on another (the sample is then flagged),
-    // and a jumped sample can fit the board turned over (roll near 0) as well as the true one.
+fn a_first_sample_jump_is_flagged_or_left_as_measured() {
+    // No history to predict from: only the nine-channel residual can tell, and the correction may not
+    // make anything worse. Nothing is moved on a sample alone: a channel moved back could leave a
+    // second jump absorbed in a wrong pose. A jumped sample that no longer fits (invalid) stays
+    // invalid, one that still fits stays what --no-unwrap gives.
     let layout = layout();
     let period_us = 1e6 / layout.carrier_hz;
-    let poses = [
-        pose_from_xyz_rpy([0.0, 0.0, 400.0], [180.0, 0.0, 0.0]),
-        pose_from_xyz_rpy([25.0, -10.0, 250.0], [170.0, 8.0, 35.0]),
-        pose_from_xyz_rpy([-40.0, 30.0, 600.0], [190.0, -5.0, -100.0]),
-    ];
     let mut noise = Rng::new(17);
-    let (mut fixed, mut flagged) = (0, 0);
-    for (p, truth) in poses.iter().enumerate() {
-        for noise_mm in [0.0, 0.53, 0.53, 0.53] {
+    let poses: Vec<Isometry3<f64>> = (0..300)
+        .map(|_| {
+            pose_from_xyz_rpy(
+                [
+                    noise.normal() * 60.0,
+                    noise.normal() * 60.0,
+                    100.0 + noise.uniform() * 600.0,
+                ],
+                [
+                    180.0 + noise.normal() * 10.0,
+                    noise.normal() * 10.0,
+                    noise.uniform() * 360.0,
+                ],
+            )
+        })
+        .collect();
+    let (mut flagged, mut as_measured) = (0, 0);
+    for truth in &poses {
+        for noise_mm in [0.0, 0.53] {
             let clean = times_at_us(&layout, truth, 20.0).map(|t| t + noise.normal() * noise_mm / 0.3432);
             for k in 0..PAIRS {
                 for sign in [1.0, -1.0] {
                     let mut times = clean;
                     times[k] += sign * period_us;
                     let fix = TofSolver::new(layout.clone(), true).solve(&times, Some(20.0), 0.0);
+                    let measured = TofSolver::new(layout.clone(), false).solve(&times, Some(20.0), 0.0);
+                    assert_eq!(fix.valid(), measured.valid());
+                    assert_eq!(fix.corrected_periods, [0; PAIRS]);
+                    assert_eq!(fix.rms_mm, measured.rms_mm);
                     if fix.valid() {
-                        assert!(
-                            within_noise(&fix, truth),
-                            "pose {p}, noise {noise_mm} mm, pair {k} {sign:+} period: {:?}",
-                            fix.emitter_from_receiver
-                        );
-                        assert_eq!(fix.corrected_periods[k], sign as i32);
-                        fixed += 1;
+                        as_measured += 1;
                     } else {
                         flagged += 1;
                     }
@@ -286,7 +298,13 @@ fn a_first_sample_jump_is_fixed_or_flagged() {
             }
         }
     }
-    assert!(fixed > flagged, "{fixed} fixed, {flagged} flagged");
+    println!(
+        "first-sample jumps (300 poses, noise 0 and 0.53 mm, every channel, both signs): {flagged} flagged, {as_measured} valid as measured"
+    );
+    assert!(
+        flagged > 100 * as_measured,
+        "{flagged} flagged, {as_measured} as measured"
+    );
     // Seed-noise samples with no jump stay valid and untouched.
     let truth = &poses[0];
     for _ in 0..200 {
@@ -361,6 +379,87 @@ fn one_period_jumps_are_corrected_while_tilting_and_turning() {
             "axis {axis} at {rate_deg_s}°/s: {disturbed} samples not corrected"
         );
     }
+    // At 100°/s of tilt the reversals start to blur the history: a few samples are flagged (never
+    // passed on wrong), in the jump-free run as well.
+    for axis in [0, 1] {
+        let turning = move |t_s: f64| {
+            let mut rpy = [180.0, 0.0, 0.0];
+            rpy[axis] += 40.0 * triangle(t_s, 40.0 / 100.0) - 20.0;
+            pose_from_xyz_rpy([5.0, -3.0, 400.0], rpy)
+        };
+        let (plain, _) = track_with_jumps(turning, 0.0, false);
+        let (clean, _) = track_with_jumps(turning, 0.0, true);
+        let (jumpy, _) = track_with_jumps(turning, 0.01, true);
+        let (flagged, disturbed) = (
+            disturbed_samples(&clean, &plain),
+            disturbed_samples(&jumpy, &plain),
+        );
+        println!(
+            "100°/s about axis {axis}: {flagged} of 1200 jump-free samples flagged, {disturbed} with 1 % jumps"
+        );
+        assert!(
+            flagged <= 5 && disturbed <= 10,
+            "{flagged} flagged, {disturbed} disturbed"
+        );
+        // A valid sample that differs from the jump-free solve is what --no-unwrap gives too.
+        let (uncorrected, _) = track_with_jumps(turning, 0.01, false);
+        let same = |a: &Isometry3<f64>, b: &Option<Isometry3<f64>>| {
+            b.is_some_and(|b| position_error_mm(a, &b) < 1e-3)
+        };
+        for ((corrected, clean), uncorrected) in jumpy.iter().zip(&plain).zip(&uncorrected) {
+            if let Some(pose) = corrected {
+                assert!(same(pose, clean) || same(pose, uncorrected));
+            }
+        }
+    }
+}
+
+#[test]
+fn a_5_sigma_residual_limit_would_pass_most_single_jumps() {
+    // Why MAX_RMS_SIGMAS is 2: one channel one period off, noise-free, 300 random poses at
+    // 100-700 mm, every channel and both signs. The face-on pose then fits with 0.04-3.8 mm RMS.
+    let layout = layout();
+    let wavelength_mm = speed_of_sound_m_s(20.0) * 1e3 / layout.carrier_hz;
+    let mut rng = Rng::new(17);
+    let (mut cases, mut within_5_sigma, mut valid) = (0, 0, 0);
+    let mut worst_mm: f64 = 0.0;
+    for _ in 0..300 {
+        let truth = pose_from_xyz_rpy(
+            [
+                rng.normal() * 60.0,
+                rng.normal() * 60.0,
+                100.0 + rng.uniform() * 600.0,
+            ],
+            [
+                180.0 + rng.normal() * 10.0,
+                rng.normal() * 10.0,
+                rng.uniform() * 360.0,
+            ],
+        );
+        let exact = distances_at_mm(&layout, &truth);
+        for k in 0..PAIRS {
+            for sign in [1.0, -1.0] {
+                let mut distances = exact;
+                distances[k] += sign * wavelength_mm;
+                let fix = solve_distances(&layout, &distances);
+                cases += 1;
+                let facing = matches!(fix.problem, None | Some(TofProblem::Inconsistent { .. }));
+                if facing
+                    && fix
+                        .rms_mm
+                        .is_some_and(|rms| rms <= 5.0 * layout.distance_sigma_mm)
+                {
+                    within_5_sigma += 1;
+                    worst_mm = worst_mm.max(position_error_mm(&fix.emitter_from_receiver.unwrap(), &truth));
+                }
+                valid += usize::from(fix.valid());
+            }
+        }
+    }
+    println!(
+        "{cases} single jumps: {within_5_sigma} within 5σ ({worst_mm:.0} mm off at worst), {valid} valid at 2σ"
+    );
+    assert_eq!((cases, within_5_sigma, valid), (5400, 4379, 15));
 }
 
 #[test]
