@@ -1,13 +1,54 @@
-//! Sensor configuration from the command line and the geometry file, checked once at start-up.
+//! Sensor configuration: the flags every sensor command shares (`bridge`, `sonar`, `pose`,
+//! `experiment`) and the geometry files they name, checked once at start-up.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use cobotsense_core::pipeline::Pipeline;
 use cobotsense_core::ultrasonic::sonar::{ErrorBudget, Mode, SonarGeometry};
 use cobotsense_core::ultrasonic::tof::{Layout, TofGeometry};
 
-use crate::cli::{HcMode, SensorArgs};
+use clap::{Args, ValueEnum};
+
+/// How the HC-SR04 pair is wired.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum HcMode {
+    /// Each sensor pings and hears its own echo.
+    Monostatic,
+    /// Sensor 2's TRIG is blocked: it only hears sensor 1's burst.
+    Bistatic,
+}
+
+/// Sensor geometry shared by the bridge and the offline tools.
+#[derive(Debug, Args)]
+pub struct SensorArgs {
+    /// Wiring of the HC-SR04 pair.
+    // `--mode` is how the ultrasonic issue spells it for `sonar`, `--hcsr04-mode` how the bridge's flags do
+    // (docs/cli.md): one flag, both names, on every subcommand.
+    #[arg(
+        long = "hcsr04-mode",
+        visible_alias = "mode",
+        value_name = "MODE",
+        value_enum,
+        default_value = "monostatic"
+    )]
+    pub hcsr04_mode: HcMode,
+    /// Distance between the two HC-SR04 sensors, m.
+    #[arg(long, default_value_t = 0.2)]
+    pub baseline_m: f64,
+    /// What the HC-SR04 echoes come from: `point` (poles, arms, people, edges: both ranges end at
+    /// one point) or `plane` (a plate, wall or box side wider than the beams: each sensor hears its
+    /// perpendicular). A flat plate read as a point is 17 mm short at 0.3 m (docs/ultrasonic.md).
+    #[arg(long, value_name = "point|plane", default_value = "point")]
+    pub target: cobotsense_core::ultrasonic::sonar::Target,
+    /// HC-SR04 pair's ΔD error budget (JSON, e.g. {"timing_us": 2}; fields not given keep their
+    /// defaults; see docs/ultrasonic.md).
+    #[arg(long, value_name = "FILE")]
+    pub error_budget: Option<PathBuf>,
+    /// TOF board geometry, dead times and mounting transforms (JSON; see docs/ultrasonic.md).
+    #[arg(long, value_name = "FILE")]
+    pub geometry: Option<PathBuf>,
+}
 
 pub struct SensorConfig {
     pub sonar: SonarGeometry,

@@ -7,7 +7,7 @@ use cobotsense_core::pipeline::Pipeline;
 use cobotsense_core::protocol::{Level, Message};
 use cobotsense_core::serial::{LineFramer, parse_line};
 
-use crate::hub::Hub;
+use crate::fanout::Fanout;
 
 /// Minimum time between two bad-line reports from one source.
 const REPORT_EVERY_NS: u64 = 1_000_000_000;
@@ -16,17 +16,17 @@ pub struct Ingest {
     name: String,
     framer: LineFramer,
     pipeline: Pipeline,
-    hub: Arc<Hub>,
+    fanout: Arc<Fanout>,
     last_report_ns: Option<u64>,
 }
 
 impl Ingest {
-    pub fn new(name: String, pipeline: Pipeline, hub: Arc<Hub>) -> Self {
+    pub fn new(name: String, pipeline: Pipeline, fanout: Arc<Fanout>) -> Self {
         Self {
             name,
             framer: LineFramer::new(),
             pipeline,
-            hub,
+            fanout,
             last_report_ns: None,
         }
     }
@@ -34,16 +34,16 @@ impl Ingest {
     /// Feeds bytes received at `t_ns`; `emit` gets one sample per complete good line.
     pub fn feed(&mut self, bytes: &[u8], t_ns: u64, mut emit: impl FnMut(Message)) {
         let mut problems = Vec::new();
-        let (pipeline, hub) = (&mut self.pipeline, &self.hub);
+        let (pipeline, fanout) = (&mut self.pipeline, &self.fanout);
         let name = &self.name;
         self.framer.push(bytes, |framed| {
             if let Ok(line) = framed {
-                hub.record_raw(name, line, t_ns);
+                fanout.record_raw(name, line, t_ns);
             }
             let parsed = framed
                 .map_err(|error| error.to_string())
                 .and_then(|line| parse_line(line).map_err(|e| e.to_string()));
-            hub.count_line(parsed.is_ok());
+            fanout.count_line(parsed.is_ok());
             match parsed {
                 Ok(line) => emit(pipeline.sample(&line, t_ns)),
                 Err(problem) => problems.push(problem),
@@ -68,13 +68,13 @@ impl Ingest {
         }
         self.last_report_ns = Some(t_ns);
         tracing::warn!(source = %self.name, problem, "bad serial line");
-        let status = self.hub.status(
+        let status = self.fanout.status(
             Level::Warning,
             format!("{}: bad line: {problem}", self.name),
             None,
             Some(self.name.clone()),
             0,
         );
-        self.hub.publish(status);
+        self.fanout.publish(status);
     }
 }

@@ -5,11 +5,11 @@ mod bus;
 mod channels;
 mod cli;
 mod config;
+mod fanout;
 mod foxglove;
 mod hub;
 mod ingest;
 mod offline;
-mod plant;
 mod record;
 mod serial;
 mod serve;
@@ -37,7 +37,7 @@ fn main() -> Result<()> {
         cli::Command::Classify(args) => offline::classify::run(&args),
         cli::Command::Detect(args) => offline::detect::run(&args),
         cli::Command::Cloud(args) => offline::cloud::run(&args),
-        cli::Command::Hub(args) => plant::run(args),
-        cli::Command::Router(args) => plant::run_router(args),
+        cli::Command::Hub(args) => hub::run(args),
+        cli::Command::Router(args) => hub::run_router(args),
     }
 }

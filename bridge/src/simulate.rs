@@ -9,12 +9,12 @@ use cobotsense_core::sim::{Scenario, Simulator, Truth};
 use tokio::sync::mpsc;
 use tokio::time::Instant;
 
-use crate::hub::{Hub, now_ns};
+use crate::fanout::{Fanout, now_ns};
 use crate::ingest::Ingest;
 
 /// Runs until the process ends; `control` switches the scenario (page control messages).
 pub async fn run(
-    hub: Arc<Hub>,
+    fanout: Arc<Fanout>,
     mut simulator: Simulator,
     mut ingest: Ingest,
     mut control: mpsc::Receiver<Scenario>,
@@ -39,7 +39,7 @@ pub async fn run(
                 (Message::Tof(sample), Truth::Tof(t)) => sample.truth = Some(t),
                 _ => {}
             }
-            hub.publish(message);
+            fanout.publish(message);
         });
     }
 }

@@ -14,6 +14,7 @@ pub mod safety;
 pub mod serial;
 pub mod shown;
 pub mod sim;
+pub mod truth;
 pub mod ultrasonic;
 pub mod vision;
 pub mod worker_protocol;

@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::truth::{SonarTruth, TofTruth};
+
 /// Version of the `/ws` protocol; bumped on any incompatible change to a message.
 pub const PROTOCOL_VERSION: u32 = 1;
 
@@ -90,15 +92,6 @@ pub struct Hcsr04Sample {
     pub cell: Option<String>,
 }
 
-/// The simulator's ground truth for a sonar sample.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SonarTruth {
-    #[serde(rename = "D_m")]
-    pub distance_m: f64,
-    pub x_m: f64,
-    pub y_m: f64,
-}
-
 /// One TOF board sample with its pose. Values that cannot be computed are `null`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TofSample {
@@ -125,13 +118,6 @@ pub struct TofSample {
     /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell: Option<String>,
-}
-
-/// The simulator's ground truth for a TOF sample.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct TofTruth {
-    pub xyz_mm: [f64; 3],
-    pub rpy_deg: [f64; 3],
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -7,18 +7,18 @@ use std::sync::Arc;
 use tokio::sync::broadcast::error::RecvError;
 
 use super::{CellName, key_for};
-use crate::hub::Hub;
+use crate::fanout::Fanout;
 
 /// Runs for the life of the bridge; a failure is logged and ends publishing (the bridge keeps serving
 /// its own pages).
-pub async fn publish(hub: Arc<Hub>, session: zenoh::Session, cell: CellName) {
-    if let Err(error) = run(&hub, &session, &cell).await {
+pub async fn publish(fanout: Arc<Fanout>, session: zenoh::Session, cell: CellName) {
+    if let Err(error) = run(&fanout, &session, &cell).await {
         tracing::error!("Zenoh publishing stopped: {error:#}");
     }
 }
 
-async fn run(hub: &Hub, session: &zenoh::Session, cell: &CellName) -> anyhow::Result<()> {
-    let mut messages = hub.subscribe();
+async fn run(fanout: &Fanout, session: &zenoh::Session, cell: &CellName) -> anyhow::Result<()> {
+    let mut messages = fanout.subscribe();
     let _token = session
         .liveliness()
         .declare_token(cell.alive_key())

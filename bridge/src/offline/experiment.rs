@@ -3,8 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cli::SensorArgs;
-use crate::config::SensorConfig;
+use crate::config::{SensorArgs, SensorConfig};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use cobotsense_core::chart::Chart;

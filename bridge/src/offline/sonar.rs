@@ -9,8 +9,7 @@ use cobotsense_core::serial::Line;
 use cobotsense_core::ultrasonic::sonar;
 
 use super::csv::CsvWriter;
-use crate::cli::SensorArgs;
-use crate::config::SensorConfig;
+use crate::config::{SensorArgs, SensorConfig};
 
 #[derive(Debug, Args)]
 pub struct SonarArgs {

@@ -11,7 +11,7 @@ use tokio::time::Instant;
 
 use super::raw_lines::RecordedLine;
 
-use crate::hub::Hub;
+use crate::fanout::Fanout;
 use crate::ingest::Ingest;
 
 /// A recording to replay: every client gets its own playback from the first sample (a page or a
@@ -23,13 +23,13 @@ pub struct Replay {
 }
 
 impl Replay {
-    /// Plays the recording once into `hub` at its recorded pace (scaled by the speed), then says so.
-    pub async fn play(&self, hub: Arc<Hub>) {
-        play(hub, self.lines.clone(), self.pipeline.clone(), self.speed).await;
+    /// Plays the recording once into `fanout` at its recorded pace (scaled by the speed), then says so.
+    pub async fn play(&self, fanout: Arc<Fanout>) {
+        play(fanout, self.lines.clone(), self.pipeline.clone(), self.speed).await;
     }
 }
 
-async fn play(hub: Arc<Hub>, lines: Arc<Vec<RecordedLine>>, pipeline: Pipeline, speed: f64) {
+async fn play(fanout: Arc<Fanout>, lines: Arc<Vec<RecordedLine>>, pipeline: Pipeline, speed: f64) {
     let mut ingests: HashMap<String, Ingest> = HashMap::new();
     let first_ns = lines.first().map_or(0, |line| line.t_ns);
     let start = Instant::now();
@@ -38,11 +38,11 @@ async fn play(hub: Arc<Hub>, lines: Arc<Vec<RecordedLine>>, pipeline: Pipeline, 
         tokio::time::sleep_until(start + Duration::from_secs_f64(offset_s)).await;
         let ingest = ingests
             .entry(recorded.topic.clone())
-            .or_insert_with(|| Ingest::new(recorded.topic.clone(), pipeline.clone(), hub.clone()));
+            .or_insert_with(|| Ingest::new(recorded.topic.clone(), pipeline.clone(), fanout.clone()));
         let mut bytes = recorded.line.clone().into_bytes();
         bytes.push(b'\n');
-        ingest.feed(&bytes, recorded.t_ns, |message| hub.publish(message));
+        ingest.feed(&bytes, recorded.t_ns, |message| fanout.publish(message));
     }
-    let done = hub.status(Level::Info, "replay finished".to_owned(), None, None, 0);
-    hub.publish(done);
+    let done = fanout.status(Level::Info, "replay finished".to_owned(), None, None, 0);
+    fanout.publish(done);
 }

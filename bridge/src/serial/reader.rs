@@ -16,7 +16,7 @@ use tokio::io::unix::AsyncFd;
 use cobotsense_core::protocol::{Level, Stream};
 
 use super::ports::{UsbId, find_usb, usb_id_of};
-use crate::hub::{Hub, now_ns};
+use crate::fanout::{Fanout, now_ns};
 use crate::ingest::Ingest;
 
 #[derive(Debug, Clone)]
@@ -30,7 +30,7 @@ pub struct PortReader {
     pub path: String,
     pub stream: Stream,
     pub settings: ReaderSettings,
-    pub hub: Arc<Hub>,
+    pub fanout: Arc<Fanout>,
     pub ingest: Ingest,
 }
 
@@ -51,9 +51,9 @@ impl PortReader {
             Level::Info => tracing::info!(port, "{message}"),
         }
         let status = self
-            .hub
+            .fanout
             .status(level, message, Some(self.stream), Some(port.to_owned()), 0);
-        self.hub.publish(status);
+        self.fanout.publish(status);
     }
 
     async fn run(mut self) {
@@ -134,9 +134,9 @@ impl PortReader {
                         self.status(Level::Info, "data again".to_owned(), path);
                         reported_silent = false;
                     }
-                    let hub = self.hub.clone();
+                    let fanout = self.fanout.clone();
                     self.ingest
-                        .feed(&buffer[..n], now_ns(), |message| hub.publish(message));
+                        .feed(&buffer[..n], now_ns(), |message| fanout.publish(message));
                 }
                 Ok(Err(error)) => return error.to_string(),
             }

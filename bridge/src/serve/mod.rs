@@ -2,6 +2,7 @@
 //! WebSocket and the Foxglove WebSocket protocol, on one port, fed by the sample sources (serial
 //! ports, simulator or replay).
 
+pub mod args;
 mod connection;
 mod host;
 mod origin;
@@ -23,12 +24,12 @@ use cobotsense_core::ultrasonic::sonar::Mode;
 
 use crate::assets::AssetKind;
 
-use crate::cli::{BridgeArgs, ServeArgs};
 use crate::config::SensorConfig;
-use crate::hub::Hub;
+use crate::fanout::Fanout;
 use crate::ingest::Ingest;
 use crate::record::Replay;
 use crate::serial::{PortReader, ReaderSettings};
+use args::{BridgeArgs, ServeArgs};
 use connection::Connection;
 pub use origin::OriginPolicy;
 pub use web_app::AppFiles;
@@ -47,7 +48,7 @@ const SHUTDOWN_GRACE: Duration = Duration::from_millis(500);
 pub struct ServerState {
     pub origins: OriginPolicy,
     pub hello: Hello,
-    pub hub: Arc<Hub>,
+    pub fanout: Arc<Fanout>,
     /// Scenario switches for the simulator; `None` when not simulating.
     pub simulator_control: Option<mpsc::Sender<Scenario>>,
     /// `--replay`: each client's own playback; `None` otherwise.
@@ -60,13 +61,13 @@ pub struct ServerState {
     pub foxglove: bool,
 }
 
-/// What one client (a page or a Foxglove client) reads: the shared hub, or, when replaying, a hub of its
-/// own whose playback starts when the client is ready for it ([`ClientFeed::start`]: a page at once, a
-/// Foxglove client at its first subscription), so every recorded sample reaches it once, and stops when
-/// the client goes.
+/// What one client (a page or a Foxglove client) reads: the shared fan-out, or, when replaying, a
+/// fan-out of its own whose playback starts when the client is ready for it ([`ClientFeed::start`]: a
+/// page at once, a Foxglove client at its first subscription), so every recorded sample reaches it
+/// once, and stops when the client goes.
 pub struct ClientFeed {
-    pub hub: Arc<Hub>,
-    pub samples: tokio::sync::broadcast::Receiver<Arc<crate::hub::Published>>,
+    pub fanout: Arc<Fanout>,
+    pub samples: tokio::sync::broadcast::Receiver<Arc<crate::fanout::Published>>,
     replay: Option<Arc<Replay>>,
     playback: Option<tokio::task::JoinHandle<()>>,
 }
@@ -75,8 +76,8 @@ impl ClientFeed {
     /// Starts this client's playback (replaying; once); nothing otherwise.
     pub fn start(&mut self) {
         if let (Some(replay), None) = (&self.replay, &self.playback) {
-            let (replay, hub) = (replay.clone(), self.hub.clone());
-            self.playback = Some(tokio::spawn(async move { replay.play(hub).await }));
+            let (replay, fanout) = (replay.clone(), self.fanout.clone());
+            self.playback = Some(tokio::spawn(async move { replay.play(fanout).await }));
         }
     }
 }
@@ -92,13 +93,13 @@ impl Drop for ClientFeed {
 impl ServerState {
     /// A new client's feed, subscribed (so nothing published from now on is missed).
     pub fn client_feed(&self) -> ClientFeed {
-        let hub = match &self.replay {
-            Some(_) => Arc::new(Hub::new(Source::Replay, None)),
-            None => self.hub.clone(),
+        let fanout = match &self.replay {
+            Some(_) => Arc::new(Fanout::new(Source::Replay, None)),
+            None => self.fanout.clone(),
         };
         ClientFeed {
-            samples: hub.subscribe(),
-            hub,
+            samples: fanout.subscribe(),
+            fanout,
             replay: self.replay.clone(),
             playback: None,
         }
@@ -116,10 +117,10 @@ pub fn run(args: BridgeArgs) -> Result<()> {
     runtime.block_on(async move {
         let listener = bind(&args.serve).await?;
         let sources = start_sources(&args, &sensors)?;
-        let hub = sources.hub.clone();
+        let fanout = sources.fanout.clone();
         if let Some(cell) = args.cell.as_ref().filter(|_| args.zenoh) {
             let session = args.zenoh_link.open().await?;
-            tokio::spawn(crate::bus::publish(hub.clone(), session, cell.clone()));
+            tokio::spawn(crate::bus::publish(fanout.clone(), session, cell.clone()));
         }
         let state = Arc::new(ServerState {
             origins: OriginPolicy::new(listener.local_addr()?, &args.serve.allow_origins)?,
@@ -127,10 +128,10 @@ pub fn run(args: BridgeArgs) -> Result<()> {
                 version: PROTOCOL_VERSION,
                 session_id,
                 bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
-                source: sources.hub.source,
+                source: sources.fanout.source,
                 sensors: sources.streams,
             },
-            hub: hub.clone(),
+            fanout: fanout.clone(),
             simulator_control: sources.simulator_control,
             replay: sources.replay,
             greeting: sources.greeting,
@@ -138,7 +139,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
             foxglove: true,
         });
         let served = serve(listener, state, &args.serve).await;
-        hub.finish_recording();
+        fanout.finish_recording();
         served
     })
 }
@@ -245,7 +246,7 @@ fn folder_or_none(dir: Option<&std::path::Path>) -> String {
 
 /// The running sample sources and what the pages are told about them.
 struct Sources {
-    hub: Arc<Hub>,
+    fanout: Arc<Fanout>,
     streams: Vec<Stream>,
     simulator_control: Option<mpsc::Sender<Scenario>>,
     greeting: String,
@@ -271,7 +272,7 @@ fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
     if !(args.silent_after_s.is_finite() && args.silent_after_s > 0.0) {
         bail!("--silent-after-s must be a positive number of seconds");
     }
-    let hub = Arc::new(Hub::new(Source::Serial, recorder));
+    let fanout = Arc::new(Fanout::new(Source::Serial, recorder));
     let settings = ReaderSettings {
         baud: args.baud,
         silent_after: Duration::from_secs_f64(args.silent_after_s),
@@ -282,14 +283,14 @@ fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Sources> {
             path: (*port).clone(),
             stream: *stream,
             settings: settings.clone(),
-            hub: hub.clone(),
-            ingest: Ingest::new((*port).clone(), sensors.pipeline(), hub.clone()),
+            fanout: fanout.clone(),
+            ingest: Ingest::new((*port).clone(), sensors.pipeline(), fanout.clone()),
         };
         reader.spawn();
         described.push(format!("{} on {port}", stream_name(*stream)));
     }
     Ok(Sources {
-        hub,
+        fanout,
         streams: ports.iter().map(|(stream, _)| *stream).collect(),
         simulator_control: None,
         greeting: format!("serial: {} at {} baud", described.join(", "), args.baud),
@@ -327,14 +328,14 @@ fn start_replay(
         pipeline: sensors.pipeline(),
         speed: args.speed,
     });
-    // The shared hub feeds the sinks that are not clients (the recording, Zenoh): one playback, now.
-    let hub = Arc::new(Hub::new(Source::Replay, recorder));
+    // The shared fan-out feeds the sinks that are not clients (the recording, Zenoh): one playback, now.
+    let fanout = Arc::new(Fanout::new(Source::Replay, recorder));
     if args.record.is_some() || args.raw_log.is_some() || args.zenoh {
-        let (replay, hub) = (replay.clone(), hub.clone());
-        tokio::spawn(async move { replay.play(hub).await });
+        let (replay, fanout) = (replay.clone(), fanout.clone());
+        tokio::spawn(async move { replay.play(fanout).await });
     }
     Ok(Sources {
-        hub,
+        fanout,
         streams: vec![Stream::Hcsr04, Stream::Tof],
         simulator_control: None,
         greeting,
@@ -355,7 +356,7 @@ fn start_simulator(
         tof_scenario: args.scenario.unwrap_or(Scenario::Triangle),
         ..SimConfig::default()
     };
-    let hub = Arc::new(Hub::new(Source::Simulator, recorder));
+    let fanout = Arc::new(Fanout::new(Source::Simulator, recorder));
     let (control_sender, control) = mpsc::channel(8);
     let mode = match sensors.sonar.mode {
         Mode::Monostatic => "monostatic",
@@ -369,10 +370,10 @@ fn start_simulator(
         sim_config.seed
     );
     let simulator = Simulator::new(sim_config, sensors.sonar, sensors.tof.clone());
-    let ingest = Ingest::new("simulator".into(), sensors.pipeline(), hub.clone());
-    tokio::spawn(crate::simulate::run(hub.clone(), simulator, ingest, control));
+    let ingest = Ingest::new("simulator".into(), sensors.pipeline(), fanout.clone());
+    tokio::spawn(crate::simulate::run(fanout.clone(), simulator, ingest, control));
     Sources {
-        hub,
+        fanout,
         streams: vec![Stream::Hcsr04, Stream::Tof],
         simulator_control: Some(control_sender),
         greeting,

@@ -75,13 +75,13 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
     let mut feed = state.client_feed();
     feed.start();
     let greeting = feed
-        .hub
+        .fanout
         .status(Level::Info, state.greeting.clone(), None, None, 0);
     if !send(&mut socket, &Message::Hello(state.hello.clone())).await || !send(&mut socket, &greeting).await {
         return;
     }
     // Subscribed first, then the snapshot: a port change in between is told twice, never missed.
-    for port_state in feed.hub.standing() {
+    for port_state in feed.fanout.standing() {
         if socket
             .send(WsMessage::Text(port_state.as_ref().into()))
             .await
@@ -110,7 +110,7 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
                 }
                 Err(RecvError::Lagged(lost)) => {
                     dropped += lost;
-                    let warning = feed.hub.status(
+                    let warning = feed.fanout.status(
                         Level::Warning,
                         format!("this page reads too slowly: {lost} samples dropped ({dropped} in all)"),
                         None, None, dropped,
@@ -152,14 +152,14 @@ async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
 
 /// Handles a page -> bridge text frame (parsed); the reply for the page, if any.
 async fn control(state: &ServerState, parsed: Result<Message, DecodeError>) -> Option<Message> {
-    let error = |message: String| Some(state.hub.status(Level::Error, message, None, None, 0));
+    let error = |message: String| Some(state.fanout.status(Level::Error, message, None, None, 0));
     match parsed {
         Ok(Message::Control(control)) => match &state.simulator_control {
             Some(sender) => {
                 if sender.send(control.scenario).await.is_err() {
                     return error("the simulator has stopped".into());
                 }
-                Some(state.hub.status(
+                Some(state.fanout.status(
                     Level::Info,
                     format!("simulator scenario: {}", control.scenario.name()),
                     None,

@@ -14,8 +14,8 @@ pub use scenario::Scenario;
 
 use serde::{Deserialize, Serialize};
 
-use crate::protocol::{SonarTruth, TofTruth};
 use crate::rng::Rng;
+use crate::truth::{SonarTruth, TofTruth};
 use crate::ultrasonic::sonar::SonarGeometry;
 use crate::ultrasonic::tof::Layout;
 

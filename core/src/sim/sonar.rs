@@ -5,8 +5,8 @@
 
 use super::scenario::{Scenario, sweep_step, triangle};
 use super::{SimConfig, SimLine, Truth, thermometer_c};
-use crate::protocol::SonarTruth;
 use crate::rng::Rng;
+use crate::truth::SonarTruth;
 use crate::ultrasonic::sonar::{Mode, SonarGeometry, Target};
 use crate::ultrasonic::sound::speed_of_sound_m_s;
 

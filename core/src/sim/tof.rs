@@ -4,8 +4,8 @@ use nalgebra::Isometry3;
 
 use super::scenario::{Scenario, sweep_step, triangle};
 use super::{SimConfig, SimLine, Truth, thermometer_c};
-use crate::protocol::TofTruth;
 use crate::rng::Rng;
+use crate::truth::TofTruth;
 use crate::ultrasonic::sound::speed_of_sound_m_s;
 use crate::ultrasonic::tof::calibrate::distances_at_mm;
 use crate::ultrasonic::tof::pose::{pose_from_xyz_rpy, wrap_deg};

@@ -21,7 +21,7 @@ pub struct Published {
     pub json: Arc<str>,
 }
 
-pub struct Hub {
+pub struct Fanout {
     sender: broadcast::Sender<Arc<Published>>,
     pub source: Source,
     lines_ok: AtomicU64,
@@ -40,7 +40,7 @@ pub fn now_ns() -> u64 {
         .map_or(0, |d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX))
 }
 
-impl Hub {
+impl Fanout {
     pub fn new(source: Source, recorder: Option<Recorder>) -> Self {
         let (sender, _) = broadcast::channel(CLIENT_QUEUE);
         Self {

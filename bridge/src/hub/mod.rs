@@ -17,8 +17,8 @@ use tokio::sync::Mutex;
 use zenoh::sample::SampleKind;
 
 use crate::bus::{self, ZenohArgs};
-use crate::cli::ServeArgs;
-use crate::hub::Hub;
+use crate::fanout::Fanout;
+use crate::serve::args::ServeArgs;
 use crate::serve::{self, ServerState};
 use cells::CellTable;
 
@@ -37,9 +37,9 @@ pub fn run(args: HubArgs) -> Result<()> {
     runtime.block_on(async move {
         let listener = serve::bind(&args.serve).await?;
         let session = args.zenoh.open().await?;
-        let hub = Arc::new(Hub::new(Source::Hub, None));
+        let fanout = Arc::new(Fanout::new(Source::Hub, None));
         let table = Arc::new(Mutex::new(CellTable::default()));
-        hub.publish(table.lock().await.message());
+        fanout.publish(table.lock().await.message());
         let samples = session
             .declare_subscriber(format!("{}/**", bus::ROOT))
             .await
@@ -50,11 +50,11 @@ pub fn run(args: HubArgs) -> Result<()> {
             .history(true)
             .await
             .map_err(|error| anyhow!("subscribing to the cells' liveliness: {error}"))?;
-        let (forward_hub, forward_table) = (hub.clone(), table.clone());
+        let (forward_fanout, forward_table) = (fanout.clone(), table.clone());
         tokio::spawn(async move {
             while let Ok(sample) = samples.recv_async().await {
                 forward(
-                    &forward_hub,
+                    &forward_fanout,
                     &forward_table,
                     sample.key_expr().as_str(),
                     &sample.payload().to_bytes(),
@@ -62,7 +62,7 @@ pub fn run(args: HubArgs) -> Result<()> {
                 .await;
             }
         });
-        let (alive_hub, alive_table) = (hub.clone(), table.clone());
+        let (alive_fanout, alive_table) = (fanout.clone(), table.clone());
         tokio::spawn(async move {
             while let Ok(sample) = alive.recv_async().await {
                 let Some(cell) = bus::cell_of_key(sample.key_expr().as_str()) else {
@@ -72,7 +72,7 @@ pub fn run(args: HubArgs) -> Result<()> {
                 let mut table = alive_table.lock().await;
                 if table.set_online(&cell, online) {
                     tracing::info!(%cell, online, "cell liveliness");
-                    alive_hub.publish(table.message());
+                    alive_fanout.publish(table.message());
                     let (level, said) = if online {
                         (Level::Info, format!("cell {cell} is online"))
                     } else {
@@ -81,8 +81,8 @@ pub fn run(args: HubArgs) -> Result<()> {
                             format!("cell {cell} went offline (its bridge stopped or the link is down)"),
                         )
                     };
-                    alive_hub.publish(
-                        alive_hub
+                    alive_fanout.publish(
+                        alive_fanout
                             .status(level, said, None, None, 0)
                             .with_cell(cell.as_str()),
                     );
@@ -98,7 +98,7 @@ pub fn run(args: HubArgs) -> Result<()> {
                 source: Source::Hub,
                 sensors: vec![Stream::Hcsr04, Stream::Tof],
             },
-            hub,
+            fanout,
             simulator_control: None,
             replay: None,
             greeting: format!(
@@ -118,7 +118,7 @@ pub fn run(args: HubArgs) -> Result<()> {
 
 /// One sample from Zenoh: parsed (a payload that is not ours is logged and dropped), named as from its
 /// cell, and sent to every page.
-async fn forward(hub: &Hub, table: &Mutex<CellTable>, key: &str, payload: &[u8]) {
+async fn forward(fanout: &Fanout, table: &Mutex<CellTable>, key: &str, payload: &[u8]) {
     let Some(cell) = bus::cell_of_key(key) else {
         tracing::debug!(key, "not a cell's key");
         return;
@@ -139,8 +139,8 @@ async fn forward(hub: &Hub, table: &Mutex<CellTable>, key: &str, payload: &[u8])
     {
         let mut table = table.lock().await;
         if table.heard(&cell, &message) {
-            hub.publish(table.message());
+            fanout.publish(table.message());
         }
     }
-    hub.publish(message);
+    fanout.publish(message);
 }
