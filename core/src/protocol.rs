@@ -13,6 +13,7 @@ pub const PROTOCOL_VERSION: u32 = 1;
 
 /// A sensor stream the bridge offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Stream {
     /// The HC-SR04 sonar pair.
@@ -23,6 +24,7 @@ pub enum Stream {
 
 /// Where the bridge's samples come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Source {
     /// Real boards on serial ports.
@@ -49,6 +51,7 @@ impl Source {
 
 /// First message on every connection: who is talking and what it will send.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Hello {
     /// [`PROTOCOL_VERSION`] of the sender.
     pub version: u32,
@@ -63,6 +66,7 @@ pub struct Hello {
 
 /// One HC-SR04 pair sample with its derived values. Values that cannot be computed are `null`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Hcsr04Sample {
     /// The board's counter; `null` for plain-cm lines, which carry none.
     pub seq: Option<u32>,
@@ -94,6 +98,7 @@ pub struct Hcsr04Sample {
 
 /// One TOF board sample with its pose. Values that cannot be computed are `null`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TofSample {
     pub seq: u32,
     pub t_ns: u64,
@@ -121,6 +126,7 @@ pub struct TofSample {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Level {
     Info,
@@ -130,6 +136,7 @@ pub enum Level {
 
 /// Port connected/disconnected, parse errors, drops: anything a user should know about the link.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Status {
     pub t_ns: u64,
     pub source: Source,
@@ -151,17 +158,20 @@ pub struct Status {
 /// Page -> hub: send this connection only `cell`'s samples (and messages about no cell). A plain bridge,
 /// whose messages name no cell, accepts it and sends as before.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Watch {
     pub cell: String,
 }
 
 /// `cobotsense hub` -> page: the cells it knows, sent when a page connects and whenever one comes or goes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Cells {
     pub cells: Vec<Cell>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Cell {
     pub name: String,
     /// Its bridge's Zenoh liveliness token is present.
@@ -174,12 +184,14 @@ pub struct Cell {
 
 /// Page -> bridge: change the simulator's scenario (answered with a `status` error outside `--simulate`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Control {
     pub scenario: crate::sim::Scenario,
 }
 
 /// Every message on `/ws`, tagged by `"type"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Message {
     Hello(Hello),

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// The simulator's ground truth for a sonar sample.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SonarTruth {
     #[serde(rename = "D_m")]
     pub distance_m: f64,
@@ -15,6 +16,7 @@ pub struct SonarTruth {
 
 /// The simulator's ground truth for a TOF sample.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TofTruth {
     pub xyz_mm: [f64; 3],
     pub rpy_deg: [f64; 3],

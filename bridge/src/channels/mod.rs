@@ -12,15 +12,15 @@
 //! Raw serial lines (`/serial/<port>`) are recorded but not streamed live (they are already in the
 //! samples' raw fields).
 
+mod messages;
 mod schemas;
-
-pub use schemas::SERIAL_LINE;
 
 use std::borrow::Cow;
 
-use cobotsense_core::protocol::{Hcsr04Sample, Message, TofSample};
+use cobotsense_core::protocol::{Hcsr04Sample, Message, Status, TofSample};
+use messages::{FrameTransform, Pose, PoseInFrame, Quaternion, SerialLine, Timestamp, Vector3};
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion};
-use serde_json::json;
+use schemas::schema_of;
 
 /// A derived channel.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -61,14 +61,16 @@ impl Topic {
         }
     }
 
-    /// Its JSON Schema (schema encoding `jsonschema`, message encoding `json`).
-    pub fn schema(self) -> &'static str {
+    /// Its JSON Schema (schema encoding `jsonschema`, message encoding `json`), generated from the
+    /// type its messages are.
+    pub fn schema(self) -> String {
+        let name = self.schema_name();
         match self {
-            Topic::Hcsr04 => schemas::HCSR04,
-            Topic::SonarPosition => schemas::SONAR_POSITION,
-            Topic::Tof => schemas::TOF,
-            Topic::TofTransform => schemas::FRAME_TRANSFORM,
-            Topic::Status => schemas::STATUS,
+            Topic::Hcsr04 => schema_of::<Hcsr04Sample>(name, Some("hcsr04")),
+            Topic::SonarPosition => schema_of::<PoseInFrame>(name, None),
+            Topic::Tof => schema_of::<TofSample>(name, Some("tof")),
+            Topic::TofTransform => schema_of::<FrameTransform>(name, None),
+            Topic::Status => schema_of::<Status>(name, Some("status")),
         }
     }
 
@@ -121,29 +123,41 @@ pub fn channel_messages<'a>(message: &Message, json: &'a str) -> Vec<ChannelMess
     }
 }
 
-/// Foxglove's `{sec, nsec}`.
-fn timestamp(t_ns: u64) -> serde_json::Value {
-    json!({ "sec": t_ns / 1_000_000_000, "nsec": t_ns % 1_000_000_000 })
+/// The schema of the recorded raw lines (`/serial/<port>`).
+pub fn serial_line_schema() -> String {
+    schema_of::<SerialLine>("cobotsense.SerialLine", None)
+}
+
+/// A recorded raw line's JSON (`/serial/<port>`).
+pub fn serial_line_json(line: &[u8], t_ns: u64) -> String {
+    let line = String::from_utf8_lossy(line);
+    let message = SerialLine { line: &line, t_ns };
+    serde_json::to_string(&message).unwrap_or_default()
 }
 
 fn sonar_position(sample: &Hcsr04Sample) -> Option<ChannelMessage<'static>> {
     let (x, y) = (sample.x_m?, sample.y_m?);
-    let payload = json!({
-        "timestamp": timestamp(sample.t_ns),
-        "frame_id": "sonar_pair",
-        "pose": {
-            "position": { "x": x, "y": y, "z": 0.0 },
-            "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 },
+    let message = PoseInFrame {
+        distance_m: sample.distance_m,
+        distance_err_m: sample.distance_err_m,
+        frame_id: "sonar_pair".into(),
+        in_beam: sample.in_beam,
+        pose: Pose {
+            orientation: Quaternion {
+                w: 1.0,
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            },
+            position: Vector3 { x, y, z: 0.0 },
         },
-        "D_m": sample.distance_m,
-        "dD_m": sample.distance_err_m,
-        "valid": sample.valid,
-        "in_beam": sample.in_beam,
-    });
+        timestamp: Timestamp::from_ns(sample.t_ns),
+        valid: sample.valid,
+    };
     Some(ChannelMessage {
         topic: Topic::SonarPosition,
         t_ns: sample.t_ns,
-        payload: Cow::Owned(payload.to_string()),
+        payload: Cow::Owned(serde_json::to_string(&message).ok()?),
     })
 }
 
@@ -159,18 +173,23 @@ pub fn transform_parts(emitter_from_receiver: &[f64; 16]) -> ([f64; 3], [f64; 4]
 
 fn tof_transform(sample: &TofSample) -> Option<ChannelMessage<'static>> {
     let pose = sample.emitter_from_receiver.as_ref().filter(|_| sample.valid)?;
-    let ([tx, ty, tz], [qx, qy, qz, qw]) = transform_parts(pose);
-    let payload = json!({
-        "timestamp": timestamp(sample.t_ns),
-        "parent_frame_id": "tof_emitter",
-        "child_frame_id": "tof_receiver",
-        "translation": { "x": tx, "y": ty, "z": tz },
-        "rotation": { "x": qx, "y": qy, "z": qz, "w": qw },
-    });
+    let ([x, y, z], [qx, qy, qz, qw]) = transform_parts(pose);
+    let message = FrameTransform {
+        child_frame_id: "tof_receiver".into(),
+        parent_frame_id: "tof_emitter".into(),
+        rotation: Quaternion {
+            w: qw,
+            x: qx,
+            y: qy,
+            z: qz,
+        },
+        timestamp: Timestamp::from_ns(sample.t_ns),
+        translation: Vector3 { x, y, z },
+    };
     Some(ChannelMessage {
         topic: Topic::TofTransform,
         t_ns: sample.t_ns,
-        payload: Cow::Owned(payload.to_string()),
+        payload: Cow::Owned(serde_json::to_string(&message).ok()?),
     })
 }
 
@@ -199,7 +218,7 @@ mod tests {
     fn topic_ids_round_trip_and_every_schema_parses() {
         for topic in Topic::ALL {
             assert_eq!(Topic::from_id(u64::from(topic.id())), Some(topic));
-            let schema: serde_json::Value = serde_json::from_str(topic.schema()).unwrap();
+            let schema: serde_json::Value = serde_json::from_str(&topic.schema()).unwrap();
             assert_eq!(schema["title"], topic.schema_name(), "{}", topic.name());
         }
         assert_eq!(Topic::from_id(0), None);

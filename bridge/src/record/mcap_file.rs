@@ -29,7 +29,7 @@ impl McapRecording {
         let raw_schema = writer.add_schema(
             "cobotsense.SerialLine",
             "jsonschema",
-            channels::SERIAL_LINE.as_bytes(),
+            channels::serial_line_schema().as_bytes(),
         )?;
         let mut derived = HashMap::new();
         for topic in Topic::ALL {
@@ -73,7 +73,7 @@ impl McapRecording {
                 id
             }
         };
-        let json = serde_json::json!({ "line": String::from_utf8_lossy(line), "t_ns": t_ns }).to_string();
+        let json = channels::serial_line_json(line, t_ns);
         self.write(channel_id, t_ns, json.as_bytes())
     }
 
