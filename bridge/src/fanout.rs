@@ -114,6 +114,19 @@ impl Fanout {
         port: Option<String>,
         dropped: u64,
     ) -> Message {
+        self.coded_status(level, message, stream, port, dropped, None)
+    }
+
+    /// [`Self::status`] with the stable `code` of what it reports.
+    pub fn coded_status(
+        &self,
+        level: Level,
+        message: String,
+        stream: Option<Stream>,
+        port: Option<String>,
+        dropped: u64,
+        code: Option<&str>,
+    ) -> Message {
         Message::Status(Status {
             t_ns: now_ns(),
             source: self.source,
@@ -124,6 +137,7 @@ impl Fanout {
             lines_ok: self.lines_ok.load(Ordering::Relaxed),
             lines_bad: self.lines_bad.load(Ordering::Relaxed),
             dropped,
+            code: code.map(str::to_owned),
             cell: None,
         })
     }

@@ -41,16 +41,16 @@ impl Ingest {
                 fanout.record_raw(name, line, t_ns);
             }
             let parsed = framed
-                .map_err(|error| error.to_string())
-                .and_then(|line| parse_line(line).map_err(|e| e.to_string()));
+                .map_err(|error| (error.to_string(), error.code()))
+                .and_then(|line| parse_line(line).map_err(|e| (e.to_string(), e.code())));
             fanout.count_line(parsed.is_ok());
             match parsed {
                 Ok(line) => emit(pipeline.sample(&line, t_ns)),
                 Err(problem) => problems.push(problem),
             }
         });
-        if let Some(problem) = problems.last() {
-            self.report(t_ns, problem);
+        if let Some((problem, code)) = problems.last() {
+            self.report(t_ns, problem, code);
         }
     }
 
@@ -59,7 +59,7 @@ impl Ingest {
         self.framer.reset();
     }
 
-    fn report(&mut self, t_ns: u64, problem: &str) {
+    fn report(&mut self, t_ns: u64, problem: &str, code: &str) {
         if self
             .last_report_ns
             .is_some_and(|last| t_ns.saturating_sub(last) < REPORT_EVERY_NS)
@@ -68,12 +68,13 @@ impl Ingest {
         }
         self.last_report_ns = Some(t_ns);
         tracing::warn!(source = %self.name, problem, "bad serial line");
-        let status = self.fanout.status(
+        let status = self.fanout.coded_status(
             Level::Warning,
             format!("{}: bad line: {problem}", self.name),
             None,
             Some(self.name.clone()),
             0,
+            Some(code),
         );
         self.fanout.publish(status);
     }

@@ -114,6 +114,12 @@ async fn pty_lines_reach_the_websocket_and_unplug_reconnects() {
     let mut bad_reported = false;
     let good = wait_for(&mut socket, |m| match m {
         Protocol::Status(s) if s.level == Level::Warning && s.message.contains("bad line") => {
+            // The code names the kind of the batch's last bad line, whichever read it came in.
+            let code = s.code.as_deref().unwrap_or_default();
+            assert!(
+                ["unknown_format", "line_too_long", "bad_field"].contains(&code),
+                "{s:?}"
+            );
             bad_reported = true;
             None
         }

@@ -88,6 +88,7 @@ impl Pipeline {
             corrected_periods: fix.corrected_periods,
             valid: fix.valid(),
             problem: fix.problem.map(|problem| problem.to_string()),
+            problem_code: fix.problem.map(|problem| problem.code().to_owned()),
             truth: None,
             cell: None,
         }
@@ -132,6 +133,7 @@ fn sonar_sample(
         valid: fix.valid(),
         in_beam: fix.in_beam,
         problem: fix.problem.map(|problem| problem.to_string()),
+        problem_code: fix.problem.map(|problem| problem.code().to_owned()),
         truth: None,
         cell: None,
     }

@@ -89,6 +89,8 @@ pub struct Hcsr04Sample {
     pub in_beam: bool,
     /// Why the sample is not valid, for people.
     pub problem: Option<String>,
+    /// The same problem's stable code, for tools (`no_echo`, `out_of_range`, ...: docs/protocol.md).
+    pub problem_code: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<SonarTruth>,
     /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
@@ -117,7 +119,10 @@ pub struct TofSample {
     /// Carrier periods the jump correction took off each channel.
     pub corrected_periods: [i32; 9],
     pub valid: bool,
+    /// Why the sample is not valid, for people.
     pub problem: Option<String>,
+    /// The same problem's stable code, for tools (`inconsistent`, `ambiguous_jump`, ...: docs/protocol.md).
+    pub problem_code: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<TofTruth>,
     /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
@@ -150,6 +155,10 @@ pub struct Status {
     pub lines_bad: u64,
     /// Messages this connection lost because it read too slowly.
     pub dropped: u64,
+    /// A stable code for what the status reports, for tools (a bad line's `line_too_long`,
+    /// `field_count`, ...: docs/protocol.md); absent where the message is the whole story.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub code: Option<String>,
     /// The cell this came from, added by `cobotsense hub` (absent from a bridge's own `/ws`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell: Option<String>,

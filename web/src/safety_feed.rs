@@ -174,6 +174,7 @@ mod tests {
             valid,
             in_beam,
             problem: None,
+            problem_code: None,
             truth: None,
             cell: None,
         }

@@ -94,6 +94,7 @@ mod tests {
             lines_ok: 0,
             lines_bad: 0,
             dropped: 0,
+            code: None,
             cell: None,
         })
     }

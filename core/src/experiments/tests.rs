@@ -20,6 +20,7 @@ fn sonar(distance_m: f64, valid: bool) -> Hcsr04Sample {
         valid,
         in_beam: true,
         problem: None,
+        problem_code: None,
         truth: None,
         cell: None,
     }
@@ -113,6 +114,7 @@ fn tof(z: f64, valid: bool) -> TofSample {
         corrected_periods: [0; 9],
         valid,
         problem: None,
+        problem_code: None,
         truth: None,
         cell: None,
     }

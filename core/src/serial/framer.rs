@@ -11,6 +11,15 @@ pub enum FrameError {
     TooLong(usize),
 }
 
+impl FrameError {
+    /// Its stable code on the wire (a bad-line status's `code`).
+    pub fn code(&self) -> &'static str {
+        match self {
+            FrameError::TooLong(_) => "line_too_long",
+        }
+    }
+}
+
 /// Accumulates bytes and hands out complete lines.
 #[derive(Debug, Default)]
 pub struct LineFramer {

@@ -46,6 +46,19 @@ pub enum LineError {
     },
 }
 
+impl LineError {
+    /// Its stable code on the wire (a bad-line status's `code`).
+    pub fn code(&self) -> &'static str {
+        match self {
+            LineError::Empty => "empty_line",
+            LineError::NotText => "not_text",
+            LineError::UnknownFormat => "unknown_format",
+            LineError::FieldCount { .. } => "field_count",
+            LineError::Field { .. } => "bad_field",
+        }
+    }
+}
+
 fn field_error(index: usize, text: &str, reason: &'static str) -> LineError {
     LineError::Field {
         index,

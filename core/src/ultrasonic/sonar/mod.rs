@@ -82,6 +82,19 @@ pub enum SonarProblem {
     NotFinite,
 }
 
+impl SonarProblem {
+    /// Its stable code on the wire (`problem_code`), for tools; the same word as its serde tag.
+    pub fn code(&self) -> &'static str {
+        match self {
+            SonarProblem::NoEcho { .. } => "no_echo",
+            SonarProblem::OutOfRange { .. } => "out_of_range",
+            SonarProblem::NoIntersection => "no_intersection",
+            SonarProblem::OnBaseline => "on_baseline",
+            SonarProblem::NotFinite => "not_finite",
+        }
+    }
+}
+
 /// One solved sample. Values that cannot be computed are `None`, never NaN.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SonarFix {

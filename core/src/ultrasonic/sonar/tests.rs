@@ -290,6 +290,24 @@ fn seed_formulas_with_the_seed_constants() {
 }
 
 #[test]
+fn problem_codes_are_the_serde_tags() {
+    let problems = [
+        SonarProblem::NoEcho { sensor: 1 },
+        SonarProblem::OutOfRange {
+            sensor: 2,
+            distance_m: 5.0,
+        },
+        SonarProblem::NoIntersection,
+        SonarProblem::OnBaseline,
+        SonarProblem::NotFinite,
+    ];
+    for problem in problems {
+        let tagged = serde_json::to_value(problem).expect("serialisable");
+        assert_eq!(tagged["problem"], problem.code(), "{problem:?}");
+    }
+}
+
+#[test]
 fn a_huge_time_gives_a_short_message() {
     let fix = solve_times(
         &SonarGeometry::default(),

@@ -21,6 +21,16 @@ pub enum AnalyticError {
     Degenerate,
 }
 
+impl AnalyticError {
+    /// Its stable code on the wire (`problem_code`).
+    pub fn code(&self) -> &'static str {
+        match self {
+            AnalyticError::NoIntersection { .. } => "no_sphere_intersection",
+            AnalyticError::Degenerate => "degenerate",
+        }
+    }
+}
+
 /// Spheres around the three emitters with radii `radii_mm` meet in two points mirrored in the emitters'
 /// plane; returns the one on the side of +z (in front), and how far the spheres miss meeting (mm², 0
 /// when they meet).

@@ -52,6 +52,20 @@ pub enum TofProblem {
     Analytic(#[from] analytic::AnalyticError),
 }
 
+impl TofProblem {
+    /// Its stable code on the wire (`problem_code`), for tools.
+    pub fn code(&self) -> &'static str {
+        match self {
+            TofProblem::BadTime { .. } => "bad_time",
+            TofProblem::Inconsistent { .. } => "inconsistent",
+            TofProblem::Behind => "behind",
+            TofProblem::FacingAway => "facing_away",
+            TofProblem::AmbiguousJump => "ambiguous_jump",
+            TofProblem::Analytic(error) => error.code(),
+        }
+    }
+}
+
 /// One solved sample.
 #[derive(Debug, Clone)]
 pub struct TofFix {
