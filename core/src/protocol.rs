@@ -62,6 +62,11 @@ pub struct Hello {
     pub source: Source,
     /// The streams this bridge will send samples for.
     pub sensors: Vec<Stream>,
+    /// The HC-SR04 pair's geometry this bridge solves with (`--baseline-m`, `--hcsr04-mode`,
+    /// `--target`, the axes' tilt and beams), so the page draws the pair as it is. Absent from a hub,
+    /// whose cells may differ; a page then draws the default pair.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sonar: Option<crate::ultrasonic::sonar::SonarGeometry>,
 }
 
 /// One HC-SR04 pair sample with its derived values. Values that cannot be computed are `null`.
@@ -288,6 +293,7 @@ mod tests {
             bridge_version: "0.1.0".into(),
             source: Source::Simulator,
             sensors: vec![Stream::Hcsr04, Stream::Tof],
+            sonar: Some(Default::default()),
         })
     }
 

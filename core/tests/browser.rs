@@ -15,6 +15,7 @@ fn protocol_round_trips_in_the_browser() {
         bridge_version: "0.1.0".into(),
         source: Source::Replay,
         sensors: vec![Stream::Tof],
+        sonar: Some(Default::default()),
     });
     let text = message.to_json();
     assert!(text.starts_with(r#"{"type":"hello","version":1,"#), "{text}");

@@ -56,7 +56,7 @@ pub fn App() -> impl IntoView {
                 <CameraPanel source=video vision=vision cloud=cloud_feed />
             </Panel>
             <Panel id="sonar" title="HC-SR04 sonar pair">
-                <SonarPanel sonar=live.sonar />
+                <SonarPanel sonar=live.sonar geometry=live.sonar_geometry />
             </Panel>
             <Panel id="safety" title="Safety view (camera + sonar)">
                 <SafetyPanel safety=safety />

@@ -9,7 +9,7 @@ use cobotsense_core::protocol::{Hcsr04Sample, Status, TofSample};
 #[cfg(target_arch = "wasm32")]
 mod signals;
 #[cfg(target_arch = "wasm32")]
-pub(crate) use signals::Live;
+pub use signals::Live;
 
 /// Seconds of history the scrolling plots keep.
 pub const HISTORY_S: f64 = 10.0;

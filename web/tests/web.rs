@@ -5,12 +5,13 @@
 use std::cell::RefCell;
 use std::rc::Rc;
 
+use cobotsense_core::ultrasonic::sonar::SonarGeometry;
 use cobotsense_web::ConnectionBadge;
 use cobotsense_web::cloud_view::feed::CloudFeed;
 use cobotsense_web::cloud_view::{CloudPanel, CloudStats};
 use cobotsense_web::connection::Connection;
 use cobotsense_web::lab::Lab;
-use cobotsense_web::live::TofView;
+use cobotsense_web::live::{Live, TofView};
 use leptos::prelude::*;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
@@ -27,6 +28,21 @@ fn badge_attribute_and_text() -> (String, String) {
         badge.get_attribute("data-state").unwrap_or_default(),
         badge.text_content().unwrap_or_default(),
     )
+}
+
+#[wasm_bindgen_test]
+fn the_pair_is_drawn_as_the_bridges_hello_describes_it() {
+    let live = Live::new();
+    assert_eq!(live.sonar_geometry.get_untracked(), SonarGeometry::default());
+    let hello = r#"{"type":"hello","version":1,"session_id":"a","bridge_version":"0.1.0","source":"serial","sensors":["hcsr04"],"sonar":{"mode":"bistatic","target":"plane","baseline_m":0.4,"axis_tilt_deg":0.0,"beam_half_angle_deg":15.0,"min_range_m":0.02,"max_range_m":4.0}}"#;
+    live.on_text(hello);
+    let geometry = live.sonar_geometry.get_untracked();
+    assert_eq!((geometry.baseline_m, geometry.axis_tilt_deg), (0.4, 0.0));
+    // A hub names no geometry: the default pair again.
+    live.on_text(
+        r#"{"type":"hello","version":1,"session_id":"b","bridge_version":"0.1.0","source":"hub","sensors":["hcsr04","tof"]}"#,
+    );
+    assert_eq!(live.sonar_geometry.get_untracked(), SonarGeometry::default());
 }
 
 #[wasm_bindgen_test]

@@ -97,6 +97,7 @@ pub fn run(args: HubArgs) -> Result<()> {
                 bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
                 source: Source::Hub,
                 sensors: vec![Stream::Hcsr04, Stream::Tof],
+                sonar: None,
             },
             fanout,
             simulator_control: None,

@@ -130,6 +130,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
                 bridge_version: env!("CARGO_PKG_VERSION").to_owned(),
                 source: sources.fanout.source,
                 sensors: sources.streams,
+                sonar: Some(sensors.sonar),
             },
             fanout: fanout.clone(),
             simulator_control: sources.simulator_control,

@@ -3,6 +3,7 @@
 //! and the test hook read these; `bridge_socket` hands over each message's text.
 
 use cobotsense_core::protocol::{Message, Watch};
+use cobotsense_core::ultrasonic::sonar::SonarGeometry;
 use leptos::prelude::*;
 
 use super::{LastStatus, SonarView, TofView};
@@ -15,6 +16,8 @@ use crate::lab::Lab;
 pub struct Live {
     pub connection: RwSignal<Connection>,
     pub sonar: RwSignal<SonarView>,
+    /// The HC-SR04 pair as the bridge's `hello` describes it (the default pair until then, or from a hub).
+    pub sonar_geometry: RwSignal<SonarGeometry>,
     pub tof: RwSignal<TofView>,
     pub status: RwSignal<LastStatus>,
     /// The experiment being run on the samples (fed every sample while it is active).
@@ -23,11 +26,18 @@ pub struct Live {
     pub cells: RwSignal<CellChoice>,
 }
 
+impl Default for Live {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Live {
     pub fn new() -> Self {
         Self {
             connection: RwSignal::new(Connection::Connecting { attempt: 1 }),
             sonar: RwSignal::new(SonarView::default()),
+            sonar_geometry: RwSignal::new(SonarGeometry::default()),
             tof: RwSignal::new(TofView::default()),
             status: RwSignal::new(None),
             lab: RwSignal::new(Lab::default()),
@@ -85,7 +95,8 @@ impl Live {
                 self.tof.update(|view| view.push(*sample));
             }
             Ok(Message::Status(status)) => self.status.set(Some(status)),
-            Ok(Message::Hello(_) | Message::Control(_) | Message::Watch(_)) | Err(_) => {}
+            Ok(Message::Hello(hello)) => self.sonar_geometry.set(hello.sonar.unwrap_or_default()),
+            Ok(Message::Control(_) | Message::Watch(_)) | Err(_) => {}
         }
         None
     }

@@ -1,16 +1,37 @@
-//! HC-SR04 pair panel: d1, d2, D ± ΔD, a top-down view of the pair with its 15° beams and the object,
-//! and distance over time (seed 000 Fig. 4).
+//! HC-SR04 pair panel: d1, d2, D ± ΔD, a top-down view of the pair as the bridge's `hello` describes it
+//! (sensors on the baseline, beams around the tilted axes: `SonarGeometry::beam_outline_m`) with the
+//! object, and distance over time (seed 000 Fig. 4).
 
 use leptos::prelude::*;
+
+use cobotsense_core::ultrasonic::sonar::SonarGeometry;
 
 use crate::live::SonarView;
 use crate::plot::{PLOT_H, PLOT_W, axis, fixed, polyline};
 
 /// Top-down view: metres to SVG units (2 m deep, ±1 m wide).
 const VIEW_SCALE: f64 = 100.0;
+/// How far the drawn beams reach along their axes, m.
+const BEAM_REACH_M: f64 = 2.0;
+
+/// The pair's frame (x along the baseline, y forward, m) to the view's SVG units.
+fn to_view((x_m, y_m): (f64, f64)) -> (f64, f64) {
+    (100.0 + x_m * VIEW_SCALE, 200.0 - y_m * VIEW_SCALE)
+}
+
+/// Sensor `sensor`'s beam as an SVG polygon.
+fn beam_points(geometry: &SonarGeometry, sensor: u8) -> String {
+    geometry
+        .beam_outline_m(sensor, BEAM_REACH_M)
+        .map(|point| {
+            let (x, y) = to_view(point);
+            format!("{x:.2},{y:.2}")
+        })
+        .join(" ")
+}
 
 #[component]
-pub fn SonarPanel(sonar: RwSignal<SonarView>) -> impl IntoView {
+pub fn SonarPanel(sonar: RwSignal<SonarView>, geometry: RwSignal<SonarGeometry>) -> impl IntoView {
     let latest = move || sonar.with(|view| view.latest.clone());
     // Readouts hold the last sample with a position: a single missed echo (common with HC-SR04s) must not
     // blank the numbers; the flag line below says when the newest sample had no echo.
@@ -18,23 +39,9 @@ pub fn SonarPanel(sonar: RwSignal<SonarView>) -> impl IntoView {
     let value = move |pick: fn(&cobotsense_core::protocol::Hcsr04Sample) -> Option<f64>, digits| {
         move || fixed(shown().as_ref().and_then(pick), digits)
     };
-    let object = move || {
-        shown()
-            .and_then(|s| Some((s.x_m?, s.y_m?)))
-            .map(|(x, y)| (100.0 + x * VIEW_SCALE, 200.0 - y * VIEW_SCALE))
-    };
-    let beam = |sensor_x: f64| {
-        let reach = 2.0 * VIEW_SCALE;
-        let spread = reach * 15f64.to_radians().tan();
-        let x = 100.0 + sensor_x * VIEW_SCALE;
-        format!(
-            "{x},200 {},{} {},{}",
-            x - spread,
-            200.0 - reach,
-            x + spread,
-            200.0 - reach
-        )
-    };
+    let object = move || shown().and_then(|s| Some(to_view((s.x_m?, s.y_m?))));
+    let beam = move |sensor: u8| move || geometry.with(|g| beam_points(g, sensor));
+    let sensor_x = move |sensor: u8| move || geometry.with(|g| to_view((g.sensor_x_m(sensor), 0.0)).0);
     view! {
         <div class="readout">
             <div class="big" data-field="D">
@@ -63,10 +70,10 @@ pub fn SonarPanel(sonar: RwSignal<SonarView>) -> impl IntoView {
         </div>
         <div class="plots">
             <svg class="topdown" viewBox="0 0 200 210" role="img" aria-label="top-down view of the sonar pair">
-                <polygon class="beam" points=beam(-0.1) />
-                <polygon class="beam" points=beam(0.1) />
-                <circle class="sensor" cx="90" cy="200" r="3" />
-                <circle class="sensor" cx="110" cy="200" r="3" />
+                <polygon class="beam" points=beam(1) />
+                <polygon class="beam" points=beam(2) />
+                <circle class="sensor" cx=sensor_x(1) cy="200" r="3" />
+                <circle class="sensor" cx=sensor_x(2) cy="200" r="3" />
                 {move || object().map(|(x, y)| view! { <circle class="object" cx=x cy=y r="4" /> })}
             </svg>
             <svg class="timeplot" viewBox=format!("0 0 {PLOT_W} {PLOT_H}") preserveAspectRatio="none"

@@ -23,6 +23,7 @@ use crate::shown::shown;
 
 /// How the two sensors are wired.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Mode {
     /// Each sensor pings and hears its own echo: d1 = v·t1/2, d2 = v·t2/2.
@@ -35,6 +36,7 @@ pub enum Mode {
 
 /// Where the sensors are and what they can see.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(default)]
 pub struct SonarGeometry {
     pub mode: Mode,
@@ -63,6 +65,32 @@ impl Default for SonarGeometry {
             min_range_m: 0.02,
             max_range_m: 4.0,
         }
+    }
+}
+
+impl SonarGeometry {
+    /// Where sensor `sensor` (1 or 2) sits on the baseline, m (sensor 1 at -L/2).
+    pub fn sensor_x_m(&self, sensor: u8) -> f64 {
+        let half = self.baseline_m / 2.0;
+        if sensor == 1 { -half } else { half }
+    }
+
+    /// The outline of sensor `sensor`'s beam out to `reach_m` along its axis, in the pair's frame (x
+    /// along the baseline, y forward, m): the sensor, then the two edges' ends (axis tilted toward the
+    /// midline by `axis_tilt_deg`, edges `beam_half_angle_deg` either side). What the page draws.
+    pub fn beam_outline_m(&self, sensor: u8, reach_m: f64) -> [(f64, f64); 3] {
+        let x = self.sensor_x_m(sensor);
+        // Sensor 1's axis leans to +x, sensor 2's to -x (both toward the midline).
+        let lean = if sensor == 1 { 1.0 } else { -1.0 };
+        let axis = lean * self.axis_tilt_deg.to_radians();
+        let half = self.beam_half_angle_deg.to_radians();
+        let edge = |angle: f64| {
+            (
+                x + reach_m * angle.sin() / half.cos(),
+                reach_m * angle.cos() / half.cos(),
+            )
+        };
+        [(x, 0.0), edge(axis - half), edge(axis + half)]
     }
 }
 

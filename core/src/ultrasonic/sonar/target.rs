@@ -27,6 +27,7 @@ use super::{Mode, SonarProblem};
 
 /// What the echoes come from.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Target {
     /// A small object: both ranges end at the same point.

@@ -354,3 +354,31 @@ proptest! {
         prop_assert!((fix.y_m.unwrap() - y_m).abs() < 1e-6);
     }
 }
+
+#[test]
+fn beam_outlines_follow_the_tilted_axes() {
+    let geometry = SonarGeometry {
+        baseline_m: 0.3,
+        ..SonarGeometry::default()
+    };
+    for (sensor, lean) in [(1u8, 1.0), (2, -1.0)] {
+        let [apex, a, b] = geometry.beam_outline_m(sensor, 2.0);
+        assert_eq!(apex, (lean * -0.15, 0.0));
+        let angle_deg = |(x, y): (f64, f64)| (x - apex.0).atan2(y - apex.1).to_degrees();
+        // Edges 15° either side of an axis tilted 7.5° toward the midline.
+        assert!(
+            (angle_deg(a) - (lean * 7.5 - 15.0)).abs() < 1e-9,
+            "{}",
+            angle_deg(a)
+        );
+        assert!(
+            (angle_deg(b) - (lean * 7.5 + 15.0)).abs() < 1e-9,
+            "{}",
+            angle_deg(b)
+        );
+        // The far chord's middle is on the axis, 2 m from the sensor.
+        let middle = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
+        assert!(((middle.0 - apex.0).hypot(middle.1) - 2.0).abs() < 1e-9);
+        assert!((angle_deg(middle) - lean * 7.5).abs() < 1e-9);
+    }
+}
