@@ -6,6 +6,10 @@
 //! build time by `build-web.sh`) and a content hash for its ETag. Without the variable, or with a folder
 //! that has no `index.html`, the binary is built without the app and the bridge says at `/` how to get
 //! it. Writes `$OUT_DIR/web_app.rs`: `pub static FILES: &[EmbeddedFile]`.
+#![allow(
+    clippy::expect_used,
+    reason = "a build script fails the build, and its message says why"
+)]
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -8,6 +8,12 @@
 //! tracker's own step, which back-projects only around its search (the same answer, see
 //! `core::vision::tracker`), from the BGR frames and from the clip's I420 frames (no BGR pass), which is
 //! what `cobotsense track` and the page run.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use std::hint::black_box;
 use std::time::Instant;

@@ -4,6 +4,12 @@
 //! same host clock), the hub's throughput and CPU, and the hub's and a bridge's memory.
 //! `cargo bench -p cobotsense-bridge --bench cells` (uses the release binary, or `COBOTSENSE_BIN`;
 //! `CELLS=1,10,50` picks the counts).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use std::path::Path;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};

@@ -1,6 +1,12 @@
 //! Depth -> coloured point cloud at 640x480 (issue 8 target: <= 1 ms native): the real bookshelf frame
 //! (273 k valid pixels of 307 k, colour from its colour image) and seed 004's pseudo-depth of a 640x480
 //! frame (every pixel a point). `cargo bench -p cobotsense-bridge --bench cloud`: medians and p95 of 200 runs.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use std::hint::black_box;
 

@@ -5,6 +5,12 @@
 //! relays each line between two ptys in user space; its own hop is measured alone for comparison).
 //! Last, the simulator's real mix (TOF 60 Hz + sonar ~16.7 Hz) to 100 pages, counting sequence gaps.
 //! `cargo bench -p cobotsense-bridge --bench latency` (needs socat and the debug or release binary).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use std::fs::File;
 use std::io::{Read, Write};

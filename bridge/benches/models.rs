@@ -5,6 +5,12 @@
 //! through our Pillow-exact preprocessing, written to `$CARGO_TARGET_DIR/bench-models/` for the other side.
 //! Prints medians and p95 over 30 runs (after 3 warm-up runs), then one JSON line. The detectors' figures
 //! include their decoding and NMS; the preprocessing (not in the figures) is timed on its own.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};

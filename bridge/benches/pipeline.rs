@@ -1,5 +1,11 @@
 //! Per-sample cost of the ultrasonic maths (issue targets: pose solve <= 5 µs native).
 //! `cargo bench -p cobotsense-bridge --bench pipeline`; prints median ns per sample over repeated runs.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use std::hint::black_box;
 use std::time::Instant;

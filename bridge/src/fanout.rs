@@ -89,7 +89,8 @@ impl Fanout {
         {
             standing.insert(key, json.clone());
         }
-        let _ = self.sender.send(Arc::new(Published { message, json }));
+        // With no client connected nobody is there to read it: not an error.
+        self.sender.send(Arc::new(Published { message, json })).ok();
     }
 
     /// The standing facts (each port's last status, the cell list), for a page that just connected.

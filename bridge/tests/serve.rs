@@ -1,4 +1,10 @@
 //! The real `cobotsense bridge` binary: serves the app, says hello on `/ws`, checks origins.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 mod common;
 

@@ -5,6 +5,12 @@
 //! tracker runs; real pixels: the reference clip's crop tiled to 640x480. Natively this file is empty
 //! (`cargo bench -p cobotsense-bridge --bench camshift` times the native step beside OpenCV).
 #![cfg(target_arch = "wasm32")]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 #[path = "../tests/common/tiled.rs"]
 mod tiled;

@@ -4,6 +4,12 @@
 //! --bench cloud`: MRPT's bookshelf frame (273 225 valid pixels, its colour image) and seed 004's
 //! pseudo-depth of that colour frame; natively this file is empty.
 #![cfg(target_arch = "wasm32")]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 mod wasm {
     use std::hint::black_box;

@@ -4,6 +4,12 @@
 //! The browser figures against onnxruntime-web are `scripts/bench_models_browser.sh`'s; natively this
 //! file is empty.
 #![cfg(all(target_arch = "wasm32", target_feature = "simd128", feature = "models"))]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 #[path = "../tests/common/public_models.rs"]
 mod public_models;

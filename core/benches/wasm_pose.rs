@@ -2,6 +2,12 @@
 //! `cargo bench -p cobotsense-core --target wasm32-unknown-unknown --bench wasm_pose` (runs in Node's V8).
 //! Native figures: `cargo bench -p cobotsense-bridge --bench pipeline`; natively this file is empty.
 #![cfg(target_arch = "wasm32")]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 mod wasm {
     use std::hint::black_box;

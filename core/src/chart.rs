@@ -1,5 +1,6 @@
 //! SVG charts for experiment results (seed figures): lines, points and error bars on linear axes,
 //! written as a standalone SVG document. Pure string building, used by the CLI and the app's exports.
+//! Writing into a `String` cannot fail, so each `write!` result is dropped with `.ok()`.
 
 use std::fmt::Write;
 
@@ -111,17 +112,18 @@ impl Chart {
         let px = |x: f64| LEFT + (x - x0) / (x1 - x0) * plot_w;
         let py = |y: f64| TOP + (1.0 - (y - y0) / (y1 - y0)) * plot_h;
         let mut svg = String::new();
-        let _ = write!(
+        write!(
             svg,
             r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
-        );
-        let _ = write!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
-        let _ = write!(
+        ).ok();
+        write!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#).ok();
+        write!(
             svg,
             r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
             WIDTH / 2.0,
             escape(&self.title)
-        );
+        )
+        .ok();
         for (axis, (lo, hi)) in [(0, (x0, x1)), (1, (y0, y1))] {
             let step = tick_step(hi - lo);
             let mut tick = (lo / step).ceil() * step;
@@ -129,57 +131,64 @@ impl Chart {
                 let label = tick_label(tick, step);
                 if axis == 0 {
                     let x = px(tick);
-                    let _ = write!(
+                    write!(
                         svg,
                         r##"<line x1="{x:.1}" y1="{TOP}" x2="{x:.1}" y2="{:.1}" stroke="#eee"/>"##,
                         TOP + plot_h
-                    );
-                    let _ = write!(
+                    )
+                    .ok();
+                    write!(
                         svg,
                         r#"<text x="{x:.1}" y="{:.1}" text-anchor="middle">{label}</text>"#,
                         TOP + plot_h + 16.0
-                    );
+                    )
+                    .ok();
                 } else {
                     let y = py(tick);
-                    let _ = write!(
+                    write!(
                         svg,
                         r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#eee"/>"##,
                         LEFT + plot_w
-                    );
-                    let _ = write!(
+                    )
+                    .ok();
+                    write!(
                         svg,
                         r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{label}</text>"#,
                         LEFT - 6.0,
                         y + 4.0
-                    );
+                    )
+                    .ok();
                 }
                 tick += step;
             }
         }
-        let _ = write!(
+        write!(
             svg,
             r#"<rect x="{LEFT}" y="{TOP}" width="{plot_w}" height="{plot_h}" fill="none" stroke="black"/>"#
-        );
-        let _ = write!(
+        )
+        .ok();
+        write!(
             svg,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
             LEFT + plot_w / 2.0,
             HEIGHT - 12.0,
             escape(&self.x_label)
-        );
-        let _ = write!(
+        )
+        .ok();
+        write!(
             svg,
             r#"<text transform="translate(16 {:.1}) rotate(-90)" text-anchor="middle">{}</text>"#,
             TOP + plot_h / 2.0,
             escape(&self.y_label)
-        );
+        )
+        .ok();
         let legend_h = 16.0 * self.series.len() as f64 + 6.0;
-        let _ = write!(
+        write!(
             svg,
             r#"<rect x="{:.1}" y="{:.1}" width="260" height="{legend_h:.1}" fill="white" fill-opacity="0.85"/>"#,
             LEFT + 4.0,
             TOP + 3.0
-        );
+        ).ok();
         for (index, series) in self.series.iter().enumerate() {
             let colour = COLOURS[index % COLOURS.len()];
             let finite = series
@@ -191,45 +200,49 @@ impl Chart {
                     let points: Vec<String> = finite
                         .map(|&(x, y, _)| format!("{:.1},{:.1}", px(x), py(y)))
                         .collect();
-                    let _ = write!(
+                    write!(
                         svg,
                         r#"<polyline fill="none" stroke="{colour}" stroke-width="1.5" points="{}"/>"#,
                         points.join(" ")
-                    );
+                    )
+                    .ok();
                 }
                 Style::Points | Style::ErrorBars => {
                     for &(x, y, e) in finite {
                         if series.style == Style::ErrorBars && e.is_finite() {
-                            let _ = write!(
+                            write!(
                                 svg,
                                 r#"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="{colour}"/>"#,
                                 px(x),
                                 py(y - e.abs()),
                                 py(y + e.abs())
-                            );
+                            ).ok();
                         }
-                        let _ = write!(
+                        write!(
                             svg,
                             r#"<circle cx="{:.1}" cy="{:.1}" r="2.5" fill="{colour}"/>"#,
                             px(x),
                             py(y)
-                        );
+                        )
+                        .ok();
                     }
                 }
             }
             let legend_y = TOP + 16.0 + 16.0 * index as f64;
-            let _ = write!(
+            write!(
                 svg,
                 r#"<rect x="{:.1}" y="{:.1}" width="10" height="10" fill="{colour}"/>"#,
                 LEFT + 10.0,
                 legend_y - 9.0
-            );
-            let _ = write!(
+            )
+            .ok();
+            write!(
                 svg,
                 r#"<text x="{:.1}" y="{legend_y:.1}">{}</text>"#,
                 LEFT + 26.0,
                 escape(&series.name)
-            );
+            )
+            .ok();
         }
         svg.push_str("</svg>\n");
         svg

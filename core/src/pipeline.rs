@@ -140,6 +140,11 @@ fn sonar_sample(
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
+#[allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "tests: a panic is a failed test with its message"
+)]
 mod tests {
     use super::*;
     use crate::serial::parse_line;

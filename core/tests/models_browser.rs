@@ -6,6 +6,12 @@
 //! `wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install
 //! core --test models_browser`
 #![cfg(all(target_arch = "wasm32", feature = "models"))]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use cobotsense_core::models::{ClassDetector, ImageClassifier, Labels, ModelCard};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
@@ -199,6 +205,7 @@ mod gemm {
         ];
         list.extend_from_slice(ops);
         list.extend([FusedKerSpec::Store(store), FusedKerSpec::Done]);
+        // SAFETY: `a`, `b` and `store` above are live buffers of the tile's size for this call.
         assert_eq!(unsafe { run_tile(&list) }, 0);
         let mut tile = [[0.0; COLS]; ROWS];
         for (r, row) in tile.iter_mut().enumerate() {
@@ -413,6 +420,7 @@ mod gemm {
             FusedKerSpec::Store(f16_store),
             FusedKerSpec::Done,
         ];
+        // SAFETY: `f16_store` points at `c`, a live buffer of the tile's size.
         assert_eq!(unsafe { run_tile(&ops) }, 1);
         assert!(c.iter().all(|&v| v == 0));
     }

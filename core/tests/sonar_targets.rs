@@ -2,6 +2,12 @@
 //! 000's accuracy instructions place a flat object in front of the pair; its echoes come back along
 //! the perpendiculars, and the point model then reads the distance short.
 #![cfg(not(target_arch = "wasm32"))]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 use cobotsense_core::pipeline::Pipeline;
 use cobotsense_core::protocol::Message;

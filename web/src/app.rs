@@ -105,8 +105,9 @@ fn feed_safety(live: Live, vision: Vision, safety: RwSignal<SafetyState>) {
     });
     if let Some(window) = web_sys::window() {
         use wasm_bindgen::JsCast;
-        let _ =
-            window.set_interval_with_callback_and_timeout_and_arguments_0(tick.as_ref().unchecked_ref(), 250);
+        window
+            .set_interval_with_callback_and_timeout_and_arguments_0(tick.as_ref().unchecked_ref(), 250)
+            .ok();
     }
     // The interval runs for the life of the page.
     tick.forget();

@@ -62,7 +62,7 @@ impl BridgeLink {
         if let Some(old) = self.slot.borrow_mut().take() {
             old.socket.set_onclose(None);
             old.socket.set_onmessage(None);
-            let _ = old.socket.close();
+            old.socket.close().ok();
         }
         self.open(1);
     }
@@ -75,7 +75,7 @@ impl BridgeLink {
         })
         .to_json();
         if let Some(live) = self.slot.borrow().as_ref() {
-            let _ = live.socket.send_with_str(&text);
+            live.socket.send_with_str(&text).ok();
         }
     }
 
@@ -107,7 +107,7 @@ impl BridgeLink {
             if let Some(text) = event.data().as_string()
                 && let Some(reply) = live.on_text(&text)
             {
-                let _ = replies.send_with_str(&reply);
+                replies.send_with_str(&reply).ok();
             }
         });
         let link = self.clone();
@@ -156,8 +156,9 @@ impl BridgeLink {
         });
         if let Some(window) = web_sys::window() {
             let delay = i32::try_from(delay_ms).unwrap_or(i32::MAX);
-            let _ =
-                window.set_timeout_with_callback_and_timeout_and_arguments_0(reopen.unchecked_ref(), delay);
+            window
+                .set_timeout_with_callback_and_timeout_and_arguments_0(reopen.unchecked_ref(), delay)
+                .ok();
         }
     }
 }

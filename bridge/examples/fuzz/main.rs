@@ -7,6 +7,12 @@
 //! `cargo run --release -p cobotsense-bridge --example fuzz -- [TARGET|all] [--inputs N] [--seed S]`
 //! (BENCHMARKS.md has the campaign's figures; not part of `make test`). `--write-mcap-seed FILE` writes
 //! the small recording in `corpus/mcap/minimal.mcap` (a bridge recording is ~70 kB of schemas).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::let_underscore_must_use,
+    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+)]
 
 mod mutate;
 mod targets;

@@ -211,12 +211,12 @@ pub async fn serve(
     let (stopping, mut stopped) = tokio::sync::watch::channel(false);
     let server = axum::serve(listener, app).with_graceful_shutdown(async move {
         shutdown_signal().await;
-        let _ = stopping.send(true);
+        stopping.send(true).ok();
     });
     tokio::select! {
         served = server => served.context("server stopped"),
         _ = async {
-            let _ = stopped.wait_for(|stop| *stop).await;
+            stopped.wait_for(|stop| *stop).await.ok();
             tokio::time::sleep(SHUTDOWN_GRACE).await;
         } => Ok(()),
     }
@@ -237,7 +237,7 @@ pub async fn close_too_big(socket: &mut axum::extract::ws::WebSocket, error: &ax
             code: close_code::SIZE,
             reason: format!("messages are limited to {MAX_INBOUND_BYTES} bytes").into(),
         };
-        let _ = socket.send(Message::Close(Some(close))).await;
+        socket.send(Message::Close(Some(close))).await.ok();
     }
 }
 

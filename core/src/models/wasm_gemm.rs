@@ -150,6 +150,7 @@ impl Tile {
     #[inline(always)]
     unsafe fn with_rows(&mut self, values: *const f32, op: Bin, operand_first: bool) {
         for r in 0..ROWS {
+            // SAFETY: the caller passes `values` valid for ROWS reads (tract's per-row operand).
             let s = f32x4_splat(unsafe { *values.add(r) });
             self.lo[r] = op.combine(s, self.lo[r], operand_first);
             self.hi[r] = op.combine(s, self.hi[r], operand_first);
@@ -159,6 +160,8 @@ impl Tile {
     /// Per-column operand: column `c` against `values[c]`.
     #[inline(always)]
     unsafe fn with_cols(&mut self, values: *const f32, op: Bin, operand_first: bool) {
+        // SAFETY: the caller passes `values` valid for 8 reads (tract's per-column operand); v128 loads
+        // need no alignment.
         let (lo, hi) = unsafe {
             (
                 v128_load(values as *const v128),
@@ -186,6 +189,8 @@ impl Tile {
     #[inline(always)]
     unsafe fn add_mat_mul(&mut self, k: usize, a: *const f32, b: *const f32) {
         for i in 0..k {
+            // SAFETY: the caller passes A valid for k·ROWS reads and B for k·8 (tract's packed
+            // panels); v128 loads need no alignment.
             unsafe {
                 let a = a.add(ROWS * i);
                 self.add_outer(
@@ -200,6 +205,7 @@ impl Tile {
     /// Adds a tile of another matrix laid out like C (tract's `AddUnicast`) to the accumulators.
     #[inline(always)]
     unsafe fn add_tile(&mut self, tile: &OutputStoreKer) {
+        // SAFETY: the caller passes a tile whose pointer and strides address ROWS x 8 readable f32s.
         unsafe {
             for r in 0..ROWS {
                 let row = tile.ptr.offset(tile.row_byte_stride * r as isize);
@@ -224,6 +230,7 @@ impl Tile {
     /// Writes the tile to C: rows `row_byte_stride` apart, columns `col_byte_stride` apart.
     #[inline(always)]
     unsafe fn store(&self, tile: &OutputStoreKer) {
+        // SAFETY: the caller passes a tile whose pointer and strides address ROWS x 8 writable f32s.
         unsafe {
             if tile.col_byte_stride == 4 {
                 for r in 0..ROWS {
@@ -277,6 +284,8 @@ pub unsafe fn run_tile(ops: &[FusedKerSpec<f32>]) -> isize {
     use FusedKerSpec as S;
     let mut t = Tile::zero();
     for op in ops {
+        // SAFETY: every pointer in `ops` is valid for its tile (this function's contract), which is
+        // what each step below reads or writes.
         unsafe {
             match *op {
                 S::Done => break,

@@ -255,7 +255,7 @@ mod tests {
     proptest! {
         #[test]
         fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
-            let _ = parse_line(&bytes);
+            drop(parse_line(&bytes));
         }
 
         #[test]

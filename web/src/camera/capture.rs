@@ -105,7 +105,7 @@ impl Capture {
 /// Closes a `VideoFrame` (frees the camera's buffer; a camera stalls when too many stay open).
 pub fn close(frame: &JsValue) {
     if let Ok(close) = Reflect::get(frame, &"close".into()).and_then(|f| f.dyn_into::<Function>()) {
-        let _ = close.call0(frame);
+        close.call0(frame).ok();
     }
 }
 

@@ -103,11 +103,11 @@ fn request_frame(video: &HtmlVideoElement, callback: &Function) {
     let rvfc = Reflect::get(video, &"requestVideoFrameCallback".into()).ok();
     match rvfc.and_then(|f| f.dyn_into::<Function>().ok()) {
         Some(rvfc) => {
-            let _ = rvfc.call1(video, callback);
+            rvfc.call1(video, callback).ok();
         }
         None => {
             if let Some(window) = web_sys::window() {
-                let _ = window.request_animation_frame(callback);
+                window.request_animation_frame(callback).ok();
             }
         }
     }

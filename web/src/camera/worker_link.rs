@@ -44,7 +44,7 @@ pub struct WorkerLink {
 
 fn message(json: &str) -> Object {
     let object = Object::new();
-    let _ = Reflect::set(&object, &"json".into(), &json.into());
+    Reflect::set(&object, &"json".into(), &json.into()).ok();
     object
 }
 
@@ -70,7 +70,7 @@ impl WorkerLink {
                                 card_url: card_url(role).into(),
                             };
                             if let Ok(json) = serde_json::to_string(&load) {
-                                let _ = worker.post_message(&message(&json));
+                                worker.post_message(&message(&json)).ok();
                             }
                         }
                     }
@@ -162,7 +162,7 @@ impl WorkerLink {
         };
         let object = message(&json);
         let buffer = captured.pixels.buffer();
-        let _ = Reflect::set(&object, &"pixels".into(), &buffer);
+        Reflect::set(&object, &"pixels".into(), &buffer).ok();
         let transfer = Array::of1(&buffer);
         if self.worker.post_message_with_transfer(&object, &transfer).is_ok() {
             self.busy.set(true);

@@ -56,7 +56,7 @@ impl AnimationLoop {
 impl Drop for AnimationLoop {
     fn drop(&mut self) {
         if let (Some(window), Some(id)) = (web_sys::window(), self.armed.requested.take()) {
-            let _ = window.cancel_animation_frame(id);
+            window.cancel_animation_frame(id).ok();
         }
     }
 }

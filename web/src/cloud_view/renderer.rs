@@ -100,10 +100,12 @@ const MAP_WAIT_TICKS: usize = 5000;
 async fn next_tick() {
     let promise = js_sys::Promise::new(&mut |resolve, _| {
         if let Some(window) = web_sys::window() {
-            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 1);
+            window
+                .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, 1)
+                .ok();
         }
     });
-    let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
+    wasm_bindgen_futures::JsFuture::from(promise).await.ok();
 }
 
 /// The view's background (the e2e and offscreen tests look for it).
@@ -467,7 +469,7 @@ impl Renderer {
         // WebGPU maps from the browser's event loop; WebGL2 when the device is polled. Either way the
         // page's thread must not block: poll, then yield to the event loop, until the mapping is done.
         for _ in 0..MAP_WAIT_TICKS {
-            let _ = self.device.poll(wgpu::PollType::Poll);
+            self.device.poll(wgpu::PollType::Poll).ok();
             if mapped.borrow().is_some() {
                 break;
             }

@@ -27,8 +27,8 @@ fn post(message: &FromWorker) {
         return;
     };
     let object = Object::new();
-    let _ = Reflect::set(&object, &"json".into(), &json.into());
-    let _ = scope().post_message(&object);
+    Reflect::set(&object, &"json".into(), &json.into()).ok();
+    scope().post_message(&object).ok();
 }
 
 fn js_error(error: JsValue) -> String {
