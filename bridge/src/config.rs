@@ -8,15 +8,17 @@ use cobotsense_core::pipeline::Pipeline;
 use cobotsense_core::ultrasonic::sonar::{ErrorBudget, Mode, SonarGeometry};
 use cobotsense_core::ultrasonic::tof::{Layout, TofGeometry};
 
-use clap::{Args, ValueEnum};
+use clap::Args;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 
-/// How the HC-SR04 pair is wired.
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum HcMode {
-    /// Each sensor pings and hears its own echo.
-    Monostatic,
-    /// Sensor 2's TRIG is blocked: it only hears sensor 1's burst.
-    Bistatic,
+/// `--hcsr04-mode`'s values: core's `Mode` names, each with what it means for the wiring.
+fn hcsr04_modes() -> impl TypedValueParser<Value = Mode> {
+    let help = |mode: Mode| match mode {
+        Mode::Monostatic => "Each sensor pings and hears its own echo",
+        Mode::Bistatic => "Sensor 2's TRIG is blocked: it only hears sensor 1's burst",
+    };
+    PossibleValuesParser::new(Mode::ALL.map(|mode| PossibleValue::new(mode.name()).help(help(mode))))
+        .try_map(|name| name.parse::<Mode>())
 }
 
 /// Sensor geometry shared by the bridge and the offline tools.
@@ -29,10 +31,10 @@ pub struct SensorArgs {
         long = "hcsr04-mode",
         visible_alias = "mode",
         value_name = "MODE",
-        value_enum,
+        value_parser = hcsr04_modes(),
         default_value = "monostatic"
     )]
-    pub hcsr04_mode: HcMode,
+    pub hcsr04_mode: Mode,
     /// Distance between the two HC-SR04 sensors, m.
     #[arg(long, default_value_t = 0.2)]
     pub baseline_m: f64,
@@ -64,10 +66,6 @@ impl SensorConfig {
                 args.baseline_m
             );
         }
-        let mode = match args.hcsr04_mode {
-            HcMode::Monostatic => Mode::Monostatic,
-            HcMode::Bistatic => Mode::Bistatic,
-        };
         let geometry = match &args.geometry {
             Some(path) => {
                 TofGeometry::from_json(&read(path)?).with_context(|| format!("in {}", path.display()))?
@@ -83,7 +81,7 @@ impl SensorConfig {
         let tof = geometry.layout().context("TOF board geometry")?;
         Ok(Self {
             sonar: SonarGeometry {
-                mode,
+                mode: args.hcsr04_mode,
                 target: args.target,
                 baseline_m: args.baseline_m,
                 ..SonarGeometry::default()

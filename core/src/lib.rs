@@ -7,6 +7,7 @@ pub mod chart;
 pub mod cloud;
 pub mod experiments;
 pub mod models;
+pub mod names;
 pub mod pipeline;
 pub mod protocol;
 pub mod rng;

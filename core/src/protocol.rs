@@ -22,30 +22,19 @@ pub enum Stream {
     Tof,
 }
 
-/// Where the bridge's samples come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(rename_all = "snake_case")]
-pub enum Source {
-    /// Real boards on serial ports.
-    Serial,
-    /// The built-in physical simulator (no hardware attached).
-    Simulator,
-    /// A recording played back.
-    Replay,
-    /// `cobotsense hub`: many cells' bridges over Zenoh; each sample names its cell.
-    Hub,
-}
-
-impl Source {
-    /// Its word on the wire.
-    pub fn name(self) -> &'static str {
-        match self {
-            Source::Serial => "serial",
-            Source::Simulator => "simulator",
-            Source::Replay => "replay",
-            Source::Hub => "hub",
-        }
+crate::named_enum! {
+    /// Where the bridge's samples come from.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+    #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+    pub enum Source("source") {
+        /// Real boards on serial ports.
+        Serial = "serial",
+        /// The built-in physical simulator (no hardware attached).
+        Simulator = "simulator",
+        /// A recording played back.
+        Replay = "replay",
+        /// `cobotsense hub`: many cells' bridges over Zenoh; each sample names its cell.
+        Hub = "hub",
     }
 }
 

@@ -8,29 +8,20 @@ use serde::{Deserialize, Serialize};
 use crate::models::{Detection, NodeTime, OpTime, Prediction};
 use crate::vision::{AnyFrame, I420Frame, PackedFrame, PixelFormat, VisionError};
 
-/// What a model is used for in the app.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Role {
-    /// Starts and restarts the CAMShift track (seed 002).
-    Person,
-    /// Top-3 labels of the frame (seed 004).
-    Classify,
-    /// The 24-class OIDv4 detector.
-    Objects,
+crate::named_enum! {
+    /// What a model is used for in the app.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+    pub enum Role("role") {
+        /// Starts and restarts the CAMShift track (seed 002).
+        Person = "person",
+        /// Top-3 labels of the frame (seed 004).
+        Classify = "classify",
+        /// The 24-class OIDv4 detector.
+        Objects = "objects",
+    }
 }
 
 impl Role {
-    pub const ALL: [Role; 3] = [Role::Person, Role::Classify, Role::Objects];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Role::Person => "person",
-            Role::Classify => "classify",
-            Role::Objects => "objects",
-        }
-    }
-
     /// The name of the model-alone time in the page's timings (`person_model`, ...).
     pub fn model_timing(self) -> &'static str {
         match self {

@@ -20,7 +20,6 @@ use tokio::sync::mpsc;
 
 use std::time::Duration;
 
-use cobotsense_core::ultrasonic::sonar::Mode;
 
 use crate::assets::AssetKind;
 
@@ -359,10 +358,7 @@ fn start_simulator(
     };
     let fanout = Arc::new(Fanout::new(Source::Simulator, recorder));
     let (control_sender, control) = mpsc::channel(8);
-    let mode = match sensors.sonar.mode {
-        Mode::Monostatic => "monostatic",
-        Mode::Bistatic => "bistatic",
-    };
+    let mode = sensors.sonar.mode.name();
     let greeting = format!(
         "simulated sensors: HC-SR04 pair {} ({mode}, {} target), TOF board {} (seed {})",
         sim_config.sonar_scenario.name(),

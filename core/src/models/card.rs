@@ -6,20 +6,12 @@ use serde::Deserialize;
 
 use super::ModelError;
 
-/// What the model is for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Task {
-    Classify,
-    Detect,
-}
-
-impl Task {
-    pub fn name(self) -> &'static str {
-        match self {
-            Task::Classify => "classify",
-            Task::Detect => "detect",
-        }
+crate::named_enum! {
+    /// What the model is for.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+    pub enum Task("task") {
+        Classify = "classify",
+        Detect = "detect",
     }
 }
 

@@ -8,39 +8,22 @@ use serde::Serialize;
 
 use super::{ApproachSpeed, SafetyConfig, Separation, ZoneModel, protective_separation};
 
-/// The cell's state, strictest last.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Zone {
-    Safe,
-    Warning,
-    ProtectiveStop,
-}
-
-impl Zone {
-    pub fn name(self) -> &'static str {
-        match self {
-            Zone::Safe => "safe",
-            Zone::Warning => "warning",
-            Zone::ProtectiveStop => "protective_stop",
-        }
+crate::named_enum! {
+    /// The cell's state, strictest last.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+    pub enum Zone("zone") {
+        Safe = "safe",
+        Warning = "warning",
+        ProtectiveStop = "protective_stop",
     }
 }
 
-/// Which input a distance comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum InputKind {
-    Sonar,
-    Camera,
-}
-
-impl InputKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            InputKind::Sonar => "sonar",
-            InputKind::Camera => "camera",
-        }
+crate::named_enum! {
+    /// Which input a distance comes from.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+    pub enum InputKind("input") {
+        Sonar = "sonar",
+        Camera = "camera",
     }
 }
 

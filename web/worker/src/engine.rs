@@ -161,7 +161,10 @@ fn run_one(
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
-#[allow(clippy::unwrap_used, reason = "tests: a panic is a failed test with its message")]
+#[allow(
+    clippy::unwrap_used,
+    reason = "tests: a panic is a failed test with its message"
+)]
 mod tests {
     use super::*;
     use std::path::Path;

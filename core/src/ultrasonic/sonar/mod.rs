@@ -21,17 +21,18 @@ use serde::{Deserialize, Serialize};
 use super::sound::{air_temp_c, speed_of_sound_m_s};
 use crate::shown::shown;
 
-/// How the two sensors are wired.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(rename_all = "snake_case")]
-pub enum Mode {
-    /// Each sensor pings and hears its own echo: d1 = v·t1/2, d2 = v·t2/2.
-    #[default]
-    Monostatic,
-    /// Sensor 2's TRIG is blocked: it only hears sensor 1's burst, so v·t2 is the path
-    /// sensor 1 -> object -> sensor 2 and d2 = v·t2 - d1 (the circle-ellipse intersection).
-    Bistatic,
+crate::named_enum! {
+    /// How the two sensors are wired.
+    #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+    #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+    pub enum Mode("HC-SR04 mode") {
+        /// Each sensor pings and hears its own echo: d1 = v·t1/2, d2 = v·t2/2.
+        #[default]
+        Monostatic = "monostatic",
+        /// Sensor 2's TRIG is blocked: it only hears sensor 1's burst, so v·t2 is the path
+        /// sensor 1 -> object -> sensor 2 and d2 = v·t2 - d1 (the circle-ellipse intersection).
+        Bistatic = "bistatic",
+    }
 }
 
 /// Where the sensors are and what they can see.

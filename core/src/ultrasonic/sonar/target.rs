@@ -25,38 +25,16 @@ use serde::{Deserialize, Serialize};
 
 use super::{Mode, SonarProblem};
 
-/// What the echoes come from.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(rename_all = "lowercase")]
-pub enum Target {
-    /// A small object: both ranges end at the same point.
-    #[default]
-    Point,
-    /// A flat surface: each sensor hears its perpendicular (monostatic) or the mirror path.
-    Plane,
-}
-
-impl Target {
-    pub const ALL: [Target; 2] = [Target::Point, Target::Plane];
-
-    /// The name on the command line and in configuration files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Target::Point => "point",
-            Target::Plane => "plane",
-        }
-    }
-}
-
-impl std::str::FromStr for Target {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<Self, String> {
-        Target::ALL
-            .into_iter()
-            .find(|target| target.name() == text)
-            .ok_or_else(|| format!("unknown target {text:?} (one of point, plane)"))
+crate::named_enum! {
+    /// What the echoes come from.
+    #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+    #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+    pub enum Target("target") {
+        /// A small object: both ranges end at the same point.
+        #[default]
+        Point = "point",
+        /// A flat surface: each sensor hears its perpendicular (monostatic) or the mirror path.
+        Plane = "plane",
     }
 }
 
