@@ -6,6 +6,7 @@ pub mod args;
 mod connection;
 mod host;
 mod origin;
+pub mod session;
 mod web_app;
 mod ws;
 
@@ -19,7 +20,6 @@ use cobotsense_core::sim::{Scenario, SimConfig, Simulator};
 use tokio::sync::mpsc;
 
 use std::time::Duration;
-
 
 use crate::assets::AssetKind;
 

@@ -10,9 +10,9 @@ use axum::extract::{ConnectInfo, State};
 use axum::http::{HeaderMap, Method, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use cobotsense_core::protocol::{DecodeError, Level, Message};
-use tokio::sync::broadcast::error::RecvError;
 
-use super::{Connection, MAX_INBOUND_BYTES, PING_EVERY, ServerState, close_too_big};
+use super::{Connection, MAX_INBOUND_BYTES, ServerState, session};
+use crate::fanout::{Fanout, Published};
 
 pub async fn upgrade(
     State(state): State<Arc<ServerState>>,
@@ -64,89 +64,90 @@ pub async fn root(
     super::web_app::index(&state.app, method, &headers).await
 }
 
-async fn send(socket: &mut WebSocket, message: &Message) -> bool {
-    socket
-        .send(WsMessage::Text(message.to_json().into()))
-        .await
-        .is_ok()
+fn text_frame(message: &Message) -> WsMessage {
+    WsMessage::Text(message.to_json().into())
 }
 
 async fn serve(mut socket: WebSocket, state: Arc<ServerState>) {
-    let mut feed = state.client_feed();
-    feed.start();
+    let feed = state.client_feed();
     let greeting = feed
         .fanout
         .status(Level::Info, state.greeting.clone(), None, None, 0);
-    if !send(&mut socket, &Message::Hello(state.hello.clone())).await || !send(&mut socket, &greeting).await {
+    let mut opening = vec![
+        text_frame(&Message::Hello(state.hello.clone())),
+        text_frame(&greeting),
+    ];
+    // Subscribed first (the feed), then the snapshot: a port change in between is told twice, never
+    // missed.
+    opening.extend(
+        feed.fanout
+            .standing()
+            .into_iter()
+            .map(|port_state| WsMessage::Text(port_state.as_ref().into())),
+    );
+    if !session::send_all(&mut socket, opening).await {
         return;
     }
-    // Subscribed first, then the snapshot: a port change in between is told twice, never missed.
-    for port_state in feed.fanout.standing() {
-        if socket
-            .send(WsMessage::Text(port_state.as_ref().into()))
-            .await
-            .is_err()
+    let page = Page {
+        state: state.clone(),
+        fanout: feed.fanout.clone(),
+        watching: None,
+    };
+    session::run(socket, feed, page).await;
+}
+
+/// A `/ws` page's side of the session: every message's JSON, control messages answered.
+struct Page {
+    state: Arc<ServerState>,
+    /// The fan-out this page's feed reads (its own while replaying): its counters go in the warnings.
+    fanout: Arc<Fanout>,
+    /// A hub page's `watch`: only that cell's messages (and those about no cell) are sent.
+    watching: Option<String>,
+}
+
+impl session::Encoder for Page {
+    fn published(&mut self, published: &Published) -> Vec<WsMessage> {
+        if let (Some(watched), Some(cell)) = (&self.watching, published.message.cell())
+            && watched != cell
         {
-            return;
+            return Vec::new();
         }
+        vec![WsMessage::Text(published.json.as_ref().into())]
     }
-    let mut dropped = 0u64;
-    // A hub page's `watch`: only that cell's messages (and those about no cell) are sent.
-    let mut watching: Option<String> = None;
-    let mut ping = tokio::time::interval(PING_EVERY);
-    ping.tick().await;
-    loop {
-        tokio::select! {
-            sample = feed.samples.recv() => match sample {
-                Ok(published) => {
-                    if let (Some(watched), Some(cell)) = (&watching, published.message.cell())
-                        && watched != cell
-                    {
-                        continue;
-                    }
-                    if socket.send(WsMessage::Text(published.json.as_ref().into())).await.is_err() {
-                        break;
-                    }
-                }
-                Err(RecvError::Lagged(lost)) => {
-                    dropped += lost;
-                    let warning = feed.fanout.status(
-                        Level::Warning,
-                        format!("this page reads too slowly: {lost} samples dropped ({dropped} in all)"),
-                        None, None, dropped,
-                    );
-                    if !send(&mut socket, &warning).await {
-                        break;
-                    }
-                }
-                Err(RecvError::Closed) => break,
-            },
-            frame = socket.recv() => match frame {
-                Some(Ok(WsMessage::Text(text))) => {
-                    let parsed = match Message::from_json(&text) {
-                        Ok(Message::Watch(watch)) => {
-                            watching = Some(watch.cell);
-                            continue;
-                        }
-                        parsed => parsed,
-                    };
-                    if let Some(reply) = control(&state, parsed).await && !send(&mut socket, &reply).await {
-                        break;
-                    }
-                }
-                Some(Err(error)) => {
-                    close_too_big(&mut socket, &error).await;
-                    break;
-                }
-                Some(Ok(WsMessage::Close(_))) | None => break,
-                Some(Ok(_)) => {}
-            },
-            _ = ping.tick() => {
-                if socket.send(WsMessage::Ping(Vec::new().into())).await.is_err() {
-                    break;
-                }
+
+    fn lagged(&mut self, lost: u64, dropped: u64) -> Vec<WsMessage> {
+        let warning = self.fanout.status(
+            Level::Warning,
+            format!("this page reads too slowly: {lost} samples dropped ({dropped} in all)"),
+            None,
+            None,
+            dropped,
+        );
+        vec![text_frame(&warning)]
+    }
+
+    async fn text(&mut self, text: &str) -> Vec<WsMessage> {
+        let parsed = match Message::from_json(text) {
+            Ok(Message::Watch(watch)) => {
+                self.watching = Some(watch.cell);
+                return Vec::new();
             }
-        }
+            parsed => parsed,
+        };
+        control(&self.state, parsed)
+            .await
+            .map(|reply| text_frame(&reply))
+            .into_iter()
+            .collect()
+    }
+
+    fn binary(&mut self, _bytes: &[u8]) -> Vec<WsMessage> {
+        Vec::new()
+    }
+
+    fn ready(&self) -> bool {
+        // A page reads from its first message on: a replay plays for it at once.
+        true
     }
 }
 
