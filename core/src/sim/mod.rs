@@ -2,15 +2,22 @@
 //! real boards send, with the ground truth beside each line. Deterministic for a given seed.
 //!
 //! Physics: echo times from the true geometry at the speed of sound of a simulated (slowly drifting)
-//! air temperature, which the lines report as a thermometer would; HC-SR04 3 mm range noise, times in
-//! whole µs, no echo outside the beams (soft edge) and on random dropouts, one ping every 60 ms; TOF board at
-//! 60 Hz with σ = 0.53 mm per distance (seed 003 Fig. 3a) and occasional one-period (25 µs) jumps.
+//! air temperature, which the lines report as each board's thermometer would (with its calibration
+//! bias and lag, `thermometer`); HC-SR04 3 mm range noise, times in whole µs, no echo outside the beams
+//! (soft edge) and on random dropouts, one ping cycle every 60 ms with sensor 2 pinged 30 ms after
+//! sensor 1 (the firmware's stagger); TOF board at 60 Hz with σ = 0.53 mm per distance (seed 003
+//! Fig. 3a), occasional one-period (25 µs) jumps, and what its receivers hear (`tof_reception`: field
+//! of view, range, near-field bias; seed 003 Figs. 4, 5).
 
 mod scenario;
 mod sonar;
+mod thermometer;
 mod tof;
+pub mod tof_reception;
+pub mod tof_sweeps;
 
 pub use scenario::Scenario;
+pub use thermometer::Thermometer;
 
 use serde::{Deserialize, Serialize};
 
@@ -54,6 +61,17 @@ pub struct SimConfig {
     pub sonar_dropout: f64,
     /// Probability per channel and sample of a one-period TOF jump.
     pub tof_jump: f64,
+    /// The thermometers' calibration error: what they read above the air, °C (0: calibrated).
+    pub thermometer_bias_c: f64,
+    /// The thermometers' first-order lag behind the air, s (0: none; a DS18B20 in still air is of the
+    /// order of a minute).
+    pub thermometer_lag_s: f64,
+    /// Time between the pair's two pings in one cycle, ms (the firmware: half the 60 ms cycle). Sensor 2's
+    /// echo sees the object where it is this much after sensor 1's.
+    pub sonar_stagger_ms: f64,
+    /// How long the `step` scenario's hand takes to move the object (or the receiver) from the first
+    /// level to the second, s (0: an instantaneous jump).
+    pub step_ramp_s: f64,
 }
 
 impl Default for SimConfig {
@@ -67,6 +85,10 @@ impl Default for SimConfig {
             temp_c: 22.0,
             sonar_dropout: 0.02,
             tof_jump: 0.002,
+            thermometer_bias_c: 0.0,
+            thermometer_lag_s: 0.0,
+            sonar_stagger_ms: 30.0,
+            step_ramp_s: 0.5,
         }
     }
 }
@@ -77,7 +99,17 @@ pub struct Simulator {
     config: SimConfig,
     sonar: sonar::SonarBoard,
     tof: tof::TofBoard,
+    /// Each board's own thermometer: sonar, TOF.
+    thermometers: [Thermometer; 2],
     rng: Rng,
+}
+
+/// The air a sample is taken in: its true temperature (the physics) and what the board's thermometer
+/// reports on the line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Air {
+    pub true_c: f64,
+    pub reported_c: f64,
 }
 
 impl Simulator {
@@ -86,6 +118,7 @@ impl Simulator {
         Self {
             sonar: sonar::SonarBoard::new(sonar_geometry),
             tof: tof::TofBoard::new(tof_layout),
+            thermometers: [Thermometer::default(); 2],
             rng,
             config,
         }
@@ -109,21 +142,31 @@ impl Simulator {
         self.config.temp_c + 0.5 * (std::f64::consts::TAU * t_s / 600.0).sin()
     }
 
+    /// The air at `at_ns` and what thermometer `board` (0 sonar, 1 TOF) reports of it.
+    fn air(&mut self, board: usize, at_ns: u64) -> Air {
+        let true_c = self.air_temp_c(at_ns);
+        let read_c = self.thermometers[board].read_c(
+            true_c,
+            at_ns,
+            self.config.thermometer_bias_c,
+            self.config.thermometer_lag_s,
+        );
+        Air {
+            true_c,
+            reported_c: thermometer::reported_c(read_c),
+        }
+    }
+
     /// The next line in time order.
     pub fn next_line(&mut self) -> SimLine {
         if self.sonar.next_at_ns() <= self.tof.next_at_ns() {
-            let temp_c = self.air_temp_c(self.sonar.next_at_ns());
-            self.sonar.step(&self.config, temp_c, &mut self.rng)
+            let air = self.air(0, self.sonar.next_at_ns());
+            self.sonar.step(&self.config, air, &mut self.rng)
         } else {
-            let temp_c = self.air_temp_c(self.tof.next_at_ns());
-            self.tof.step(&self.config, temp_c, &mut self.rng)
+            let air = self.air(1, self.tof.next_at_ns());
+            self.tof.step(&self.config, air, &mut self.rng)
         }
     }
-}
-
-/// The reported temperature: the thermometer's 0.1 °C resolution.
-fn thermometer_c(temp_c: f64) -> f64 {
-    (temp_c * 10.0).round() / 10.0
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

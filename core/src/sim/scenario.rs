@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 pub enum Scenario {
     /// Held still (sonar 0.5 m ahead; TOF receiver 400 mm ahead, facing).
     Static,
-    /// 0.5 m, then 1.0 m after 5 s (seed 000 exp. 2); TOF 400 -> 450 mm.
+    /// 0.5 m, then moved by hand to 1.0 m from 5 s on, in `step_ramp_s` (seed 000 exp. 2); TOF 400 -> 450 mm.
     Step,
     /// 0.10 m to 1.00 m in 0.10 m steps, `dwell` samples each, then again (seed 000 exp. 1).
     Sweep,
@@ -16,15 +16,26 @@ pub enum Scenario {
     Triangle,
     /// A bounded random walk.
     RandomWalk,
+    /// TOF only (the pair's object as in `static`): the receiver turned to put three pairs on the axis,
+    /// moved along it through seed 003 Fig. 4's distances (`tof_sweeps`), then again.
+    AxialSweep,
+    /// TOF only: at each of seed 003 Fig. 5's distances, the receiver moved sideways without
+    /// re-orientation, 0° to 80° off the axis (`tof_sweeps`), then again.
+    LateralSweep,
+    /// TOF only: the receiver held still, facing, at seed 003 Fig. 8's pose (140, 80, 410) mm.
+    OffsetStatic,
 }
 
 impl Scenario {
-    pub const ALL: [Scenario; 5] = [
+    pub const ALL: [Scenario; 8] = [
         Scenario::Static,
         Scenario::Step,
         Scenario::Sweep,
         Scenario::Triangle,
         Scenario::RandomWalk,
+        Scenario::AxialSweep,
+        Scenario::LateralSweep,
+        Scenario::OffsetStatic,
     ];
 
     /// The name used on the command line and in control messages.
@@ -35,6 +46,9 @@ impl Scenario {
             Scenario::Sweep => "sweep",
             Scenario::Triangle => "triangle",
             Scenario::RandomWalk => "random-walk",
+            Scenario::AxialSweep => "axial-sweep",
+            Scenario::LateralSweep => "lateral-sweep",
+            Scenario::OffsetStatic => "offset-static",
         }
     }
 }
@@ -67,4 +81,18 @@ pub fn triangle(t_s: f64, low: f64, high: f64, speed: f64) -> f64 {
 pub fn sweep_step(n: u64, dwell: u32) -> f64 {
     let step = (n / u64::from(dwell.max(1))) % 10;
     (step + 1) as f64 / 10.0
+}
+
+/// The step scenario's level at `t_s`: `before` until `at_s`, then moved at a steady speed to reach
+/// `after` `ramp_s` later (at once when `ramp_s` is 0).
+pub fn step_level(t_s: f64, before: f64, after: f64, at_s: f64, ramp_s: f64) -> f64 {
+    if t_s < at_s {
+        return before;
+    }
+    let done = if ramp_s > 0.0 {
+        ((t_s - at_s) / ramp_s).min(1.0)
+    } else {
+        1.0
+    };
+    before + (after - before) * done
 }

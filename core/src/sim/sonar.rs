@@ -2,9 +2,14 @@
 //! when the geometry's target is `plane`, moving per scenario, pinged every 60 ms. The range noise is
 //! each sensor's echo-time error (the module's 3 mm, as a monostatic range): in bistatic mode sensor
 //! 2 times the whole path, so its path carries twice it.
+//!
+//! Stagger: the firmware pings sensor 1, then (half a cycle later, `sonar_stagger_ms`) sensor 2 in
+//! monostatic mode or sensor 1 again in bistatic mode, whose burst sensor 2 times; so t2 sees the object
+//! where it is then, and a moving object gives the two readings of two positions. The truth is where
+//! the object is at the cycle's first ping. The random walk moves once per cycle, between cycles.
 
-use super::scenario::{Scenario, sweep_step, triangle};
-use super::{SimConfig, SimLine, Truth, thermometer_c};
+use super::scenario::{Scenario, step_level, sweep_step, triangle};
+use super::{Air, SimConfig, SimLine, Truth};
 use crate::protocol::SonarTruth;
 use crate::rng::Rng;
 use crate::ultrasonic::sonar::{Mode, SonarGeometry, Target};
@@ -48,21 +53,25 @@ impl SonarBoard {
         self.walk = (0.0, 0.5);
     }
 
-    /// Where the object is now.
-    fn object_m(&mut self, config: &SimConfig, rng: &mut Rng) -> (f64, f64) {
+    /// Where the object is at this cycle's first ping and `stagger_s` later.
+    fn object_m(&mut self, config: &SimConfig, stagger_s: f64, rng: &mut Rng) -> [(f64, f64); 2] {
         let t_s = (self.next_at_ns - self.scenario_start_ns) as f64 * 1e-9;
+        let pings_s = [t_s, t_s + stagger_s];
         match config.sonar_scenario {
-            Scenario::Static => (0.0, 0.5),
-            Scenario::Step => (0.0, if t_s < 5.0 { 0.5 } else { 1.0 }),
-            Scenario::Sweep => (0.0, sweep_step(self.scenario_samples, config.dwell)),
-            Scenario::Triangle => (0.0, triangle(t_s, 0.3, 1.0, 0.2)),
+            Scenario::Step => pings_s.map(|t| (0.0, step_level(t, 0.5, 1.0, 5.0, config.step_ramp_s))),
+            Scenario::Sweep => [(0.0, sweep_step(self.scenario_samples, config.dwell)); 2],
+            Scenario::Triangle => pings_s.map(|t| (0.0, triangle(t, 0.3, 1.0, 0.2))),
             Scenario::RandomWalk => {
                 let (x, y) = self.walk;
                 self.walk = (
                     (x + rng.normal() * 0.005).clamp(-0.1, 0.1),
                     (y + rng.normal() * 0.01).clamp(0.2, 1.5),
                 );
-                self.walk
+                [self.walk; 2]
+            }
+            // The TOF board's scenarios leave the object where `static` has it.
+            Scenario::Static | Scenario::AxialSweep | Scenario::LateralSweep | Scenario::OffsetStatic => {
+                [(0.0, 0.5); 2]
             }
         }
     }
@@ -99,13 +108,16 @@ impl SonarBoard {
         }
     }
 
-    pub fn step(&mut self, config: &SimConfig, temp_c: f64, rng: &mut Rng) -> SimLine {
-        let (x_m, y_m) = self.object_m(config, rng);
-        let speed_m_s = speed_of_sound_m_s(temp_c);
-        let [(r1, direction_1), (r2, mut direction_2)] = self.echoes(x_m, y_m);
+    pub fn step(&mut self, config: &SimConfig, air: Air, rng: &mut Rng) -> SimLine {
+        let stagger_s = config.sonar_stagger_ms.max(0.0) * 1e-3;
+        let [(x_m, y_m), (x2_m, y2_m)] = self.object_m(config, stagger_s, rng);
+        let speed_m_s = speed_of_sound_m_s(air.true_c);
+        // Sensor 1's echo of the first ping; sensor 2's of the second.
+        let [(r1, direction_1), _] = self.echoes(x_m, y_m);
+        let [_, (r2, mut direction_2)] = self.echoes(x2_m, y2_m);
         if (self.geometry.mode, self.geometry.target) == (Mode::Bistatic, Target::Plane) {
             // Sensor 2 hears sensor 1's burst off the plate half-way between them.
-            direction_2 = (-self.geometry.baseline_m / 2.0).atan2(y_m);
+            direction_2 = (-self.geometry.baseline_m / 2.0).atan2(y2_m);
         }
         // Each sensor's echo-time error, as the range it stands for.
         let e1 = rng.normal() * RANGE_NOISE_M;
@@ -118,7 +130,7 @@ impl SonarBoard {
             (_, false) => 0.0,
             (Mode::Monostatic, true) => to_us(2.0 * (r2 + e2)),
             // Sensor 2 only hears sensor 1's burst, so it needs sensor 1's beam too.
-            (Mode::Bistatic, true) if heard_1 => to_us(self.bistatic_path_m(x_m, y_m) + 2.0 * e2),
+            (Mode::Bistatic, true) if heard_1 => to_us(self.bistatic_path_m(x2_m, y2_m) + 2.0 * e2),
             (Mode::Bistatic, true) => 0.0,
         };
         let (truth_x_m, truth_distance_m) = match self.geometry.target {
@@ -128,7 +140,7 @@ impl SonarBoard {
         };
         let line = SimLine {
             at_ns: self.next_at_ns,
-            text: format!("HC,{},{t1_us},{t2_us},{:.1}", self.seq, thermometer_c(temp_c)),
+            text: format!("HC,{},{t1_us},{t2_us},{:.1}", self.seq, air.reported_c),
             truth: Truth::Sonar(SonarTruth {
                 distance_m: truth_distance_m,
                 x_m: truth_x_m,

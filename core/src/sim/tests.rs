@@ -3,6 +3,7 @@ use crate::pipeline::Pipeline;
 use crate::protocol::Message;
 use crate::serial::parse_line;
 use crate::ultrasonic::sonar::ErrorBudget;
+use crate::ultrasonic::sound::speed_of_sound_m_s;
 use crate::ultrasonic::tof::TofGeometry;
 
 fn simulator(config: SimConfig) -> Simulator {
@@ -126,4 +127,277 @@ fn sweep_steps_through_ten_distances() {
     assert_eq!(truths[9], 0.1);
     assert_eq!(truths[10], 0.2);
     assert!((truths[99] - 1.0).abs() < 1e-12);
+}
+
+/// The TOF lines' reported temperature field.
+fn reported_temp_c(line: &SimLine) -> f64 {
+    line.text
+        .rsplit(',')
+        .next()
+        .and_then(|t| t.parse().ok())
+        .expect("a temperature field")
+}
+
+#[test]
+fn a_lagging_thermometer_follows_a_step_in_the_air_exponentially() {
+    // A first-order lag's step response: T_air + (T_0 - T_air)·e^(-t/τ) at every reading.
+    let mut thermometer = Thermometer::default();
+    assert_eq!(thermometer.read_c(20.0, 0, 0.0, 30.0), 20.0);
+    for n in 1..=200u64 {
+        let t_s = n as f64 * 0.5;
+        let read = thermometer.read_c(25.0, n * 500_000_000, 0.0, 30.0);
+        let expected = 25.0 - 5.0 * (-t_s / 30.0).exp();
+        assert!((read - expected).abs() < 1e-9, "{t_s} s: {read} vs {expected}");
+    }
+    // A bias adds to what the element senses; no lag follows the air at once.
+    let mut calibrated_off = Thermometer::default();
+    calibrated_off.read_c(20.0, 0, 1.5, 0.0);
+    assert_eq!(calibrated_off.read_c(25.0, 1, 1.5, 0.0), 26.5);
+}
+
+#[test]
+fn a_lagging_thermometer_reports_the_drifting_air_late_and_damped() {
+    // The air drifts 0.5·sin(ωt) about its mean (10 minute period); a lag τ reports, once settled,
+    // 0.5·sin(ωt - atan(ωτ))/sqrt(1 + (ωτ)²), to 0.1 °C.
+    let tau_s = 60.0;
+    let config = SimConfig {
+        thermometer_lag_s: tau_s,
+        ..SimConfig::default()
+    };
+    let omega = std::f64::consts::TAU / 600.0;
+    let mut sim = simulator(config);
+    let mut checked = 0;
+    let mut worst_lag_error: f64 = 0.0;
+    loop {
+        let line = sim.next_line();
+        let t_s = line.at_ns as f64 * 1e-9;
+        if t_s > 1200.0 {
+            break;
+        }
+        if t_s < 600.0 || !line.text.starts_with("TOF,") {
+            continue;
+        }
+        let expected = 22.0
+            + 0.5 * (omega * t_s - (omega * tau_s).atan()).sin() / (1.0 + (omega * tau_s).powi(2)).sqrt();
+        let reported = reported_temp_c(&line);
+        assert!(
+            (reported - expected).abs() <= 0.05 + 1e-3,
+            "{t_s} s: {reported} vs {expected}"
+        );
+        worst_lag_error = worst_lag_error.max((reported - sim.air_temp_c(line.at_ns)).abs());
+        checked += 1;
+    }
+    assert!(checked > 30_000);
+    // The reading's error against the air: 0.5·ωτ/sqrt(1 + (ωτ)²) = 0.27 °C (plus the resolution).
+    let amplitude = 0.5 * omega * tau_s / (1.0 + (omega * tau_s).powi(2)).sqrt();
+    assert!(
+        (worst_lag_error - amplitude).abs() < 0.06,
+        "{worst_lag_error} vs {amplitude}"
+    );
+}
+
+/// Mean measured z of valid TOF samples over `n` lines.
+fn mean_tof_z(config: SimConfig, n: usize) -> f64 {
+    let zs: Vec<f64> = run(config, n)
+        .into_iter()
+        .filter_map(|(_, m)| match m {
+            Message::Tof(s) if s.valid => s.xyz_mm.map(|p| p[2]),
+            _ => None,
+        })
+        .collect();
+    assert!(zs.len() > n / 2, "{}", zs.len());
+    zs.iter().sum::<f64>() / zs.len() as f64
+}
+
+#[test]
+fn a_thermometer_reading_5_degrees_high_makes_distances_0_85_percent_long() {
+    // v ∝ sqrt(273.15 K + T): reading 5 °C high at 22 °C scales every distance by
+    // sqrt(300.15/295.15) = 1.00843; at 20 °C by sqrt(298.15/293.15) = 1.00849: 3.4 mm at 400 mm.
+    let scale = |temp_c: f64| speed_of_sound_m_s(temp_c + 5.0) / speed_of_sound_m_s(temp_c);
+    assert_eq!(((scale(20.0) - 1.0) * 1e4).round() / 100.0, 0.85);
+    assert_eq!((400.0 * (scale(20.0) - 1.0) * 10.0).round() / 10.0, 3.4);
+    let config = |bias_c: f64| SimConfig {
+        tof_scenario: Scenario::Static,
+        thermometer_bias_c: bias_c,
+        ..SimConfig::default()
+    };
+    let calibrated = mean_tof_z(config(0.0), 2000);
+    let biased = mean_tof_z(config(5.0), 2000);
+    assert!((calibrated - 400.0).abs() < 0.05, "{calibrated}");
+    assert!(
+        (biased - 400.0 * scale(22.0)).abs() < 0.05,
+        "{biased} vs {}",
+        400.0 * scale(22.0)
+    );
+}
+
+#[test]
+fn an_unheard_tof_channel_is_sent_as_no_edge_and_read_as_a_bad_time() {
+    // Beyond the range (750 mm, the axial sweep's last distance) no channel has an edge.
+    let config = SimConfig {
+        tof_scenario: Scenario::AxialSweep,
+        ..SimConfig::default()
+    };
+    let mut sim = simulator(config);
+    let mut pipeline = pipeline();
+    let beyond = (0..200_000)
+        .map(|_| sim.next_line())
+        .find(|line| matches!(line.truth, Truth::Tof(t) if t.xyz_mm[2] > 720.0))
+        .expect("the sweep reaches 750 mm");
+    let fields: Vec<&str> = beyond.text.split(',').collect();
+    assert_eq!(&fields[2..11], &["0.00"; 9], "{}", beyond.text);
+    match pipeline.sample(&parse_line(beyond.text.as_bytes()).unwrap(), beyond.at_ns) {
+        Message::Tof(sample) => {
+            assert!(!sample.valid);
+            assert_eq!(
+                sample.problem.as_deref(),
+                Some("pair 11 time is missing, negative or not a number")
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_field_of_view_is_fig_5s_angle_against_axial_distance() {
+    use nalgebra::{Point3, Vector3};
+    use tof_reception::{RANGE_MM, hears, max_angle_deg};
+    // 71° up to 100 mm, 44° from 400 mm, linear between.
+    assert_eq!(max_angle_deg(10.0), 71.0);
+    assert_eq!(max_angle_deg(100.0), 71.0);
+    assert!((max_angle_deg(250.0) - 57.5).abs() < 1e-12);
+    assert_eq!(max_angle_deg(410.0), 44.0);
+    // Parallel boards (receiver facing back along -z): heard while atan(lateral/axial) <= θ_max(axial)
+    // and the path is within the range.
+    let facing = -Vector3::z();
+    let emitter = Point3::origin();
+    for axial in [20.0, 50.0, 100.0, 250.0, 410.0, 600.0, 690.0] {
+        let widest = max_angle_deg(axial).min((axial / RANGE_MM).acos().to_degrees());
+        for (angle, expected) in [(widest - 0.01, true), (widest + 0.01, false)] {
+            let lateral = axial * angle.to_radians().tan();
+            let receiver = Point3::new(lateral, 0.0, axial);
+            assert_eq!(
+                hears(&emitter, &receiver, &facing),
+                expected,
+                "{axial} mm, {angle}°"
+            );
+        }
+    }
+    // Behind the emitter, or facing away, nothing.
+    assert!(!hears(&emitter, &Point3::new(0.0, 0.0, -100.0), &facing));
+    assert!(!hears(&emitter, &Point3::new(0.0, 0.0, 100.0), &Vector3::z()));
+}
+
+#[test]
+fn near_field_bias_keeps_fig_4s_bounds() {
+    use tof_reception::near_field_bias_mm;
+    let nonlinearity_pct = |d: f64| 100.0 * near_field_bias_mm(d) / d;
+    assert!((near_field_bias_mm(0.0) - 1.0).abs() < 1e-12);
+    assert!(nonlinearity_pct(10.0) > 1.0);
+    for d in [20.0, 25.0, 100.0, 300.0] {
+        assert!(nonlinearity_pct(d) < 1.0, "{d}");
+    }
+    assert!(nonlinearity_pct(30.0) < 0.1);
+}
+
+/// Sonar samples (truth y, measured x) of the pair's triangle motion at 0.2 m/s, with the object
+/// moving away (+1) or closer (-1).
+fn triangle_x_errors(stagger_ms: f64) -> Vec<(f64, f64, f64)> {
+    let config = SimConfig {
+        sonar_scenario: Scenario::Triangle,
+        sonar_stagger_ms: stagger_ms,
+        sonar_dropout: 0.0,
+        ..SimConfig::default()
+    };
+    let samples: Vec<(f64, Option<f64>)> = run(config, 40_000)
+        .into_iter()
+        .filter_map(|(truth, m)| match (truth, m) {
+            (Truth::Sonar(t), Message::Hcsr04(s)) => Some((t.y_m, s.valid.then_some(s.x_m).flatten())),
+            _ => None,
+        })
+        .collect();
+    samples
+        .windows(3)
+        .filter_map(|w| {
+            let (before, now, after) = (w[0].0, w[1].0, w[2].0);
+            // Away from the reversals: moving the same way before and after.
+            let direction = (after - now).signum();
+            ((now - before).signum() == direction).then_some((now, direction, w[1].1?))
+        })
+        .collect()
+}
+
+#[test]
+fn the_pairs_30_ms_stagger_makes_a_moving_object_read_sideways() {
+    // Sensor 2 pings 30 ms after sensor 1: an object on the axis at y moving at s gives d2 of y + δ,
+    // δ = s·30 ms, and x = (d1² - d2²)/(2L) = -(2yδ + δ²)/(2L): -15 mm at 0.5 m and 0.2 m/s.
+    let baseline = SonarGeometry::default().baseline_m;
+    let expected_x = |y: f64, direction: f64| {
+        let delta = direction * 0.2 * 0.030;
+        -(2.0 * y * delta + delta * delta) / (2.0 * baseline)
+    };
+    assert!((expected_x(0.5, 1.0) * 1000.0 + 15.09).abs() < 0.01);
+    for stagger_ms in [30.0, 0.0] {
+        let samples = triangle_x_errors(stagger_ms);
+        for direction in [1.0, -1.0] {
+            let side: Vec<&(f64, f64, f64)> = samples.iter().filter(|s| s.1 == direction).collect();
+            assert!(side.len() > 1500, "{}", side.len());
+            let n = side.len() as f64;
+            let mean_x = side.iter().map(|s| s.2).sum::<f64>() / n;
+            let expected = if stagger_ms > 0.0 {
+                side.iter().map(|s| expected_x(s.0, direction)).sum::<f64>() / n
+            } else {
+                0.0
+            };
+            // σx ≈ 3 mm·sqrt(2)·D/L per sample: about 0.4 mm on the mean of 1500.
+            assert!(
+                (mean_x - expected).abs() < 0.0015,
+                "stagger {stagger_ms} ms, direction {direction}: mean x {mean_x} vs {expected}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_step_is_a_ramp_of_the_configured_duration() {
+    let truths = |ramp_s: f64| {
+        let config = SimConfig {
+            sonar_scenario: Scenario::Step,
+            tof_scenario: Scenario::Step,
+            step_ramp_s: ramp_s,
+            ..SimConfig::default()
+        };
+        let mut sim = simulator(config);
+        let mut sonar = Vec::new();
+        let mut tof = Vec::new();
+        loop {
+            let line = sim.next_line();
+            if line.at_ns > 7_000_000_000 {
+                break;
+            }
+            let t_s = line.at_ns as f64 * 1e-9;
+            match line.truth {
+                Truth::Sonar(t) => sonar.push((t_s, t.y_m)),
+                Truth::Tof(t) => tof.push((t_s, t.xyz_mm[2])),
+            }
+        }
+        (sonar, tof)
+    };
+    let (sonar, tof) = truths(1.0);
+    for (t_s, y) in &sonar {
+        let expected = 0.5 + 0.5 * ((t_s - 5.0) / 1.0).clamp(0.0, 1.0);
+        assert!((y - expected).abs() < 1e-9, "{t_s}: {y}");
+    }
+    for (t_s, z) in &tof {
+        let expected = 400.0 + 50.0 * ((t_s - 5.0) / 1.0).clamp(0.0, 1.0);
+        assert!((z - expected).abs() < 1e-9, "{t_s}: {z}");
+    }
+    assert!(
+        sonar
+            .iter()
+            .any(|(t, y)| *t > 5.2 && *t < 5.8 && (0.6..0.9).contains(y))
+    );
+    // No ramp: a jump at 5 s.
+    let (sonar, _) = truths(0.0);
+    assert!(sonar.iter().all(|(t, y)| *y == if *t < 5.0 { 0.5 } else { 1.0 }));
 }

@@ -1,9 +1,12 @@
-//! The simulated TOF board: a receiver moving per scenario in front of the emitters, sampled at 60 Hz.
+//! The simulated TOF board: a receiver moving per scenario in front of the emitters, sampled at 60 Hz;
+//! each channel heard or not, and biased close in, as `tof_reception` says.
 
 use nalgebra::Isometry3;
 
-use super::scenario::{Scenario, sweep_step, triangle};
-use super::{SimConfig, SimLine, Truth, thermometer_c};
+use super::scenario::{Scenario, step_level, sweep_step, triangle};
+use super::tof_reception::{heard_channels, near_field_bias_mm};
+use super::tof_sweeps::{COAXIAL_RPY_DEG, FIG8_XYZ_MM, axial_sweep_mm, lateral_sweep};
+use super::{Air, SimConfig, SimLine, Truth};
 use crate::protocol::TofTruth;
 use crate::rng::Rng;
 use crate::ultrasonic::sound::speed_of_sound_m_s;
@@ -56,7 +59,7 @@ impl TofBoard {
         let at_z = |z: f64| ([0.0, 0.0, z], FACING_RPY_DEG);
         match config.tof_scenario {
             Scenario::Static => at_z(400.0),
-            Scenario::Step => at_z(if t_s < 5.0 { 400.0 } else { 450.0 }),
+            Scenario::Step => at_z(step_level(t_s, 400.0, 450.0, 5.0, config.step_ramp_s)),
             Scenario::Sweep => at_z(100.0 + 500.0 * sweep_step(self.scenario_samples, config.dwell)),
             Scenario::Triangle => at_z(triangle(t_s, 300.0, 500.0, config.speed_mm_s)),
             Scenario::RandomWalk => {
@@ -78,33 +81,42 @@ impl TofBoard {
                 );
                 self.walk
             }
+            Scenario::AxialSweep => ([0.0, 0.0, axial_sweep_mm(self.scenario_samples)], COAXIAL_RPY_DEG),
+            Scenario::LateralSweep => {
+                let (z, angle_deg) = lateral_sweep(self.scenario_samples);
+                ([z * angle_deg.to_radians().tan(), 0.0, z], COAXIAL_RPY_DEG)
+            }
+            Scenario::OffsetStatic => (FIG8_XYZ_MM, FACING_RPY_DEG),
         }
     }
 
-    pub fn step(&mut self, config: &SimConfig, temp_c: f64, rng: &mut Rng) -> SimLine {
+    pub fn step(&mut self, config: &SimConfig, air: Air, rng: &mut Rng) -> SimLine {
         let (xyz_mm, rpy_deg) = self.pose(config, rng);
         let pose: Isometry3<f64> = pose_from_xyz_rpy(xyz_mm, rpy_deg);
-        let speed_mm_us = speed_of_sound_m_s(temp_c) / 1000.0;
+        let speed_mm_us = speed_of_sound_m_s(air.true_c) / 1000.0;
         let period_us = 1e6 / self.layout.carrier_hz;
         let distances = distances_at_mm(&self.layout, &pose);
+        let heard = heard_channels(&self.layout, &pose);
         let times_us: [f64; PAIRS] = std::array::from_fn(|k| {
-            let flight_us = (distances[k] + rng.normal() * DISTANCE_NOISE_MM) / speed_mm_us;
+            // Drawn for every channel, heard or not, so the noise does not depend on what is heard.
+            let noise_mm = rng.normal() * DISTANCE_NOISE_MM;
             let jump_us = if rng.chance(config.tof_jump) {
                 period_us
             } else {
                 0.0
             };
-            flight_us + jump_us + self.layout.dead_times_us[k]
+            let flight_us = (distances[k] + near_field_bias_mm(distances[k]) + noise_mm) / speed_mm_us;
+            // An unheard channel: the firmware's "no edge".
+            if heard[k] {
+                flight_us + jump_us + self.layout.dead_times_us[k]
+            } else {
+                0.0
+            }
         });
         let fields: Vec<String> = times_us.iter().map(|t| format!("{t:.2}")).collect();
         let line = SimLine {
             at_ns: self.next_at_ns,
-            text: format!(
-                "TOF,{},{},{:.1}",
-                self.seq,
-                fields.join(","),
-                thermometer_c(temp_c)
-            ),
+            text: format!("TOF,{},{},{:.1}", self.seq, fields.join(","), air.reported_c),
             truth: Truth::Tof(TofTruth {
                 xyz_mm,
                 rpy_deg: rpy_deg.map(wrap_deg),

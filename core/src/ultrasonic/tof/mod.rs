@@ -93,16 +93,26 @@ pub fn distances_from_times_mm(
     raw_times_us: &[f64; PAIRS],
     temp_c: Option<f64>,
 ) -> Result<[f64; PAIRS], TofProblem> {
-    let speed_mm_us = speed_of_sound_m_s(air_temp_c(temp_c)) / 1000.0;
     let mut distances = [0.0; PAIRS];
     for (k, distance) in distances.iter_mut().enumerate() {
-        let flight_us = raw_times_us[k] - layout.dead_times_us[k];
-        if !(flight_us.is_finite() && flight_us > 0.0) {
-            return Err(TofProblem::BadTime { pair: pair_number(k) });
-        }
-        *distance = flight_us * speed_mm_us;
+        *distance = distance_from_time_mm(layout, k, raw_times_us[k], temp_c)
+            .ok_or(TofProblem::BadTime { pair: pair_number(k) })?;
     }
     Ok(distances)
+}
+
+/// Channel `k`'s distance (mm, line order) from its raw time (µs) at `temp_c` (as for
+/// [`distances_from_times_mm`]), its dead time off; `None` when the time is missing (`0`: no edge),
+/// not after the dead time or not a number.
+pub fn distance_from_time_mm(
+    layout: &Layout,
+    k: usize,
+    raw_time_us: f64,
+    temp_c: Option<f64>,
+) -> Option<f64> {
+    let flight_us = raw_time_us - layout.dead_times_us.get(k)?;
+    let speed_mm_us = speed_of_sound_m_s(air_temp_c(temp_c)) / 1000.0;
+    (flight_us.is_finite() && flight_us > 0.0).then_some(flight_us * speed_mm_us)
 }
 
 /// "ij" as a number (11, 12, ... 33) for messages.
