@@ -131,7 +131,9 @@ fn static_noise_of_the_tof_board() {
     assert_eq!(sigma_at(20.0, 400.0), [3.63, 3.63, 0.25]);
     // `cobotsense experiment tof-static-noise` (seed 1): 599 of 600 samples valid.
     let noise = tof_static_noise(1);
-    let std = noise.stats().map(|(_, std)| (std * 100.0).round() / 100.0);
+    let std = noise.poses()[0]
+        .stats()
+        .map(|(_, std)| (std * 100.0).round() / 100.0);
     // 599 of the 600 samples valid: the fourth has a channel a period off and comes before the history
     // holds the eight samples it predicts from, so it is flagged (`Inconsistent`), not corrected.
     assert_eq!(noise.len(), 599);

@@ -6,9 +6,13 @@
 pub use cobotsense_core::experiments::Kind;
 use cobotsense_core::experiments::{
     CloudRateRun, DISTANCES_M, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep,
-    TofSawtooth, TofStaticNoise,
+    TofFov, TofHistogram, TofLinearity, TofSawtooth, TofStaticNoise, tof_histogram,
 };
 use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
+use cobotsense_core::sim::tof_sweeps::{
+    AXIAL_SWEEP_SAMPLES, FOV_DISTANCES_MM, LATERAL_SWEEP_SAMPLES, LINEARITY_DISTANCES_MM,
+};
+use cobotsense_core::ultrasonic::tof::{Layout, TofGeometry};
 
 /// The step experiment records this long after the step.
 const AFTER_STEP_S: f64 = 5.0;
@@ -25,6 +29,9 @@ enum Accumulator {
     Step(SonarStep),
     Noise(TofStaticNoise),
     Sawtooth(TofSawtooth),
+    Linearity(TofLinearity),
+    Fov(TofFov),
+    Histogram(TofHistogram),
     Rates(CloudRateRun),
 }
 
@@ -83,6 +90,11 @@ pub struct Lab {
     pub samples: usize,
     /// The 3D view's clock at its last poll (the Table 1 run's progress).
     view_now_ms: f64,
+    /// The TOF board's layout the single-pair runs convert times with: the default geometry, as the
+    /// 3D view draws it (`None` if it does not solve).
+    layout: Option<Layout>,
+    /// TOF samples a single-pair run has taken (its schedule's length ends it).
+    tof_samples: u64,
 }
 
 impl Default for Lab {
@@ -109,6 +121,8 @@ impl Lab {
             report: None,
             samples: 0,
             view_now_ms: 0.0,
+            layout: TofGeometry::default().layout().ok(),
+            tof_samples: 0,
         }
     }
 
@@ -119,6 +133,9 @@ impl Lab {
             Kind::SonarStep => Accumulator::Step(SonarStep::new(step_to_m)),
             Kind::TofStaticNoise => Accumulator::Noise(TofStaticNoise::default()),
             Kind::TofSawtooth => Accumulator::Sawtooth(TofSawtooth::default()),
+            Kind::TofLinearity => Accumulator::Linearity(TofLinearity::default()),
+            Kind::TofFov => Accumulator::Fov(TofFov::default()),
+            Kind::TofHistogram => Accumulator::Histogram(TofHistogram::default()),
             Kind::CloudRates => Accumulator::Rates(CloudRateRun::default()),
         }
     }
@@ -199,6 +216,9 @@ impl Lab {
             },
             Accumulator::Noise(_) => elapsed(STATIC_NOISE_S),
             Accumulator::Sawtooth(_) => elapsed(SAWTOOTH_S),
+            Accumulator::Linearity(_) => self.tof_samples as f64 / AXIAL_SWEEP_SAMPLES as f64,
+            Accumulator::Fov(_) => self.tof_samples as f64 / LATERAL_SWEEP_SAMPLES as f64,
+            Accumulator::Histogram(histogram) => histogram.len() as f64 / tof_histogram::RECORDS as f64,
             Accumulator::Rates(run) => run.progress(self.view_now_ms),
         }
     }
@@ -304,32 +324,60 @@ impl Lab {
     }
 
     pub fn on_tof(&mut self, sample: &TofSample) {
-        let truth = sample.truth.map(|t| t.xyz_mm);
+        let truth = sample.truth;
+        let at = |t: &[f64; 3], xyz: [f64; 3]| t.iter().zip(xyz).all(|(a, b)| (a - b).abs() < 1e-6);
         let started = self.phase == Phase::WaitingForScenario
             && match self.kind {
-                Kind::TofStaticNoise => truth.is_some_and(|t| (t[2] - SIM_STATIC_Z_MM).abs() < 1e-9),
+                Kind::TofStaticNoise => truth.is_some_and(|t| (t.xyz_mm[2] - SIM_STATIC_Z_MM).abs() < 1e-9),
                 Kind::TofSawtooth => truth.is_some(),
+                // The sweeps' first sample: their first distance, on the axis.
+                Kind::TofLinearity => {
+                    truth.is_some_and(|t| at(&t.xyz_mm, [0.0, 0.0, LINEARITY_DISTANCES_MM[0]]))
+                }
+                Kind::TofFov => truth.is_some_and(|t| at(&t.xyz_mm, [0.0, 0.0, FOV_DISTANCES_MM[0]])),
+                // Held still or by hand on hardware: every sample counts.
+                Kind::TofHistogram => {
+                    !self.simulated || truth.is_some_and(|t| (t.xyz_mm[2] - SIM_STATIC_Z_MM).abs() < 1e-9)
+                }
                 _ => false,
             };
         let Some(t_s) = self.running_at(started, sample.t_ns) else {
             return;
         };
-        let (recorded, total) = match &mut self.accumulator {
-            Accumulator::Noise(noise) => {
+        let layout = self.layout.as_ref();
+        let done = match (&mut self.accumulator, truth, layout) {
+            (Accumulator::Noise(noise), _, _) => {
                 noise.push(t_s, sample);
-                (true, STATIC_NOISE_S)
+                self.samples += 1;
+                t_s >= STATIC_NOISE_S
             }
-            Accumulator::Sawtooth(sawtooth) => match truth {
-                Some(t) => {
-                    sawtooth.push(t_s, t[2], sample);
-                    (true, SAWTOOTH_S)
+            (Accumulator::Sawtooth(sawtooth), truth, _) => {
+                if let Some(t) = truth {
+                    sawtooth.push(t_s, t.xyz_mm[2], sample);
+                    self.samples += 1;
                 }
-                None => (false, SAWTOOTH_S),
-            },
+                t_s >= SAWTOOTH_S
+            }
+            (Accumulator::Linearity(linearity), Some(truth), Some(layout)) => {
+                linearity.push_sample(layout, &truth, sample);
+                self.tof_samples += 1;
+                self.samples += 1;
+                self.tof_samples >= AXIAL_SWEEP_SAMPLES
+            }
+            (Accumulator::Fov(fov), Some(truth), Some(layout)) => {
+                fov.push_sample(layout, &truth, sample);
+                self.tof_samples += 1;
+                self.samples += 1;
+                self.tof_samples >= LATERAL_SWEEP_SAMPLES
+            }
+            (Accumulator::Histogram(histogram), _, Some(layout)) => {
+                histogram.push_sample(layout, sample);
+                self.samples = histogram.len();
+                histogram.is_full()
+            }
             _ => return,
         };
-        self.samples += usize::from(recorded);
-        if t_s >= total {
+        if done {
             self.complete();
         }
     }
@@ -356,6 +404,9 @@ impl Lab {
             Accumulator::Step(step) => step.report(),
             Accumulator::Noise(noise) => noise.report(),
             Accumulator::Sawtooth(sawtooth) => sawtooth.report(),
+            Accumulator::Linearity(linearity) => linearity.report(),
+            Accumulator::Fov(fov) => fov.report(),
+            Accumulator::Histogram(histogram) => histogram.report(),
             Accumulator::Rates(run) => run.rates().report(),
         });
         self.phase = Phase::Done;
@@ -450,6 +501,27 @@ mod tests {
             report.summary
         );
         assert!(!report.summary.ends_with("never") && !report.summary.ends_with("no step seen"));
+    }
+
+    #[test]
+    fn unattended_single_pair_runs_take_their_schedule() {
+        for (kind, rows) in [(Kind::TofLinearity, 25), (Kind::TofFov, FOV_DISTANCES_MM.len())] {
+            let mut lab = Lab::start(kind, true, 1.0);
+            feed(&mut lab, Scenario::Static, 100, 200_000);
+            assert_eq!(lab.phase, Phase::Done, "{kind:?}");
+            assert_eq!(lab.report.as_ref().unwrap().table.rows.len(), rows, "{kind:?}");
+        }
+        let mut lab = Lab::start(Kind::TofHistogram, true, 1.0);
+        feed(&mut lab, Scenario::Step, 100, 200_000);
+        assert_eq!(lab.phase, Phase::Done);
+        let report = lab.report.as_ref().unwrap();
+        let records: usize = report
+            .table
+            .rows
+            .iter()
+            .map(|r| r[1].parse::<usize>().unwrap())
+            .sum();
+        assert_eq!(records, tof_histogram::RECORDS);
     }
 
     #[test]

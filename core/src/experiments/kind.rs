@@ -2,7 +2,7 @@
 //! scenario a sensor experiment runs on, how long the timed ones take, and what a user does on real
 //! hardware.
 
-use crate::sim::Scenario;
+use crate::sim::{Scenario, SimConfig};
 
 /// Seconds of samples the TOF static-noise run takes (seed 003 Fig. 8: 10 s).
 pub const STATIC_NOISE_S: f64 = 10.0;
@@ -15,17 +15,23 @@ pub enum Kind {
     SonarStep,
     TofStaticNoise,
     TofSawtooth,
+    TofLinearity,
+    TofFov,
+    TofHistogram,
     /// Seed 004 Table 1: the 3D view driven at several input frame rates (the page only: it needs the
     /// renderer).
     CloudRates,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 5] = [
+    pub const ALL: [Kind; 8] = [
         Kind::SonarAccuracy,
         Kind::SonarStep,
         Kind::TofStaticNoise,
         Kind::TofSawtooth,
+        Kind::TofLinearity,
+        Kind::TofFov,
+        Kind::TofHistogram,
         Kind::CloudRates,
     ];
 
@@ -36,6 +42,9 @@ impl Kind {
             Kind::SonarStep => "sonar-step",
             Kind::TofStaticNoise => "tof-static-noise",
             Kind::TofSawtooth => "tof-sawtooth",
+            Kind::TofLinearity => "tof-linearity",
+            Kind::TofFov => "tof-fov",
+            Kind::TofHistogram => "tof-histogram",
             Kind::CloudRates => "cloud-rates",
         }
     }
@@ -46,6 +55,9 @@ impl Kind {
             Kind::SonarStep => "Seed 000 exp. 2: step response and update time (Fig. 4)",
             Kind::TofStaticNoise => "Seed 003: static noise of X, Y, Z (Fig. 8)",
             Kind::TofSawtooth => "Seed 003: triangle motion, measured vs true z (Fig. 6)",
+            Kind::TofLinearity => "Seed 003: measured vs true distance of one pair, 0-70 cm (Fig. 4)",
+            Kind::TofFov => "Seed 003: field of view, widest receiving angle vs distance (Fig. 5)",
+            Kind::TofHistogram => "Seed 003: histogram of one pair's distance, 4200 records (Fig. 3a)",
             Kind::CloudRates => {
                 "Seed 004 Table 1: point cloud FPS, processing time, refresh delay at 15-50 FPS"
             }
@@ -63,7 +75,22 @@ impl Kind {
             Kind::SonarStep => Some(Scenario::Step),
             Kind::TofStaticNoise => Some(Scenario::Static),
             Kind::TofSawtooth => Some(Scenario::Triangle),
+            Kind::TofLinearity => Some(Scenario::AxialSweep),
+            Kind::TofFov => Some(Scenario::LateralSweep),
+            Kind::TofHistogram => Some(Scenario::Static),
             Kind::CloudRates => None,
+        }
+    }
+
+    /// The simulator settings of the unattended run with `seed`: both boards on `scenario()` (`static`
+    /// for a run that uses no sensor), the rest as default.
+    pub fn sim_config(self, seed: u64) -> SimConfig {
+        let scenario = self.scenario().unwrap_or(Scenario::Static);
+        SimConfig {
+            seed,
+            sonar_scenario: scenario,
+            tof_scenario: scenario,
+            ..SimConfig::default()
         }
     }
 
@@ -79,7 +106,10 @@ impl Kind {
                  \"moved\" at that moment.",
             ),
             Kind::TofStaticNoise => Some("Keep the receiver board still for 10 s."),
-            Kind::TofSawtooth => None,
+            Kind::TofSawtooth | Kind::TofLinearity | Kind::TofFov => None,
+            Kind::TofHistogram => {
+                Some("Keep the receiver board still until 4200 records of pair 11 are in (70 s at 60 Hz).")
+            }
             Kind::CloudRates => Some(
                 "Needs camera frames (the webcam or the demo video) and the 3D view: the view is driven with \
                  the newest frame at 15, 20, 25, 30, 35, 40 and 50 FPS, 3 s each.",

@@ -4,18 +4,28 @@
 
 mod cloud_rates;
 mod kind;
+mod pair_distance;
+mod simulated;
 mod sonar_accuracy;
 mod sonar_step;
 mod table;
-mod tof_noise;
+pub mod tof_fov;
+pub mod tof_histogram;
+pub mod tof_linearity;
+pub mod tof_noise;
 mod tof_sawtooth;
 
 pub use cloud_rates::{CloudRateRow, CloudRateRun, CloudRates, PER_RATE_S, RATES_FPS};
 pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S};
+pub use pair_distance::{PAIR_11, measured_distance_mm, true_distance_mm};
+pub use simulated::{SimulatedRun, TofRecord, UnparsedLine};
 pub use sonar_accuracy::{AccuracyStep, DISTANCES_M, PER_STEP, SonarAccuracy};
 pub use sonar_step::SonarStep;
-pub use table::{Table, csv_field, mean_std};
-pub use tof_noise::TofStaticNoise;
+pub use table::{Table, csv_field, mean_std, median};
+pub use tof_fov::TofFov;
+pub use tof_histogram::TofHistogram;
+pub use tof_linearity::TofLinearity;
+pub use tof_noise::{FIG8_POSE, HeldPose, ON_AXIS, TofStaticNoise};
 pub use tof_sawtooth::TofSawtooth;
 
 use crate::chart::Chart;

@@ -1,5 +1,5 @@
 //! A CSV table built in memory (fields that cannot be computed are empty, docs/cli.md), and the
-//! mean/standard deviation every experiment needs.
+//! mean/standard deviation and median the experiments need.
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
@@ -44,4 +44,16 @@ pub fn mean_std(values: &[f64]) -> (f64, f64) {
     let mean = values.iter().sum::<f64>() / n;
     let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
     (mean, var.sqrt())
+}
+
+/// The median (the mean of the middle two for an even count); `None` for no values.
+pub fn median(values: &[f64]) -> Option<f64> {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(sorted[n / 2]),
+        _ => Some((sorted[n / 2 - 1] + sorted[n / 2]) / 2.0),
+    }
 }

@@ -125,7 +125,7 @@ fn static_noise_is_the_spread_of_valid_poses() {
         run.push(i as f64 * 0.02, &tof(*z, i < 4));
     }
     assert_eq!(run.len(), 4);
-    let [x, _, z] = run.stats();
+    let [x, _, z] = run.poses()[0].stats();
     assert_eq!(x, (1.0, 0.0));
     assert!((z.0 - 400.0).abs() < 1e-12 && (z.1 - (4.0f64 / 3.0).sqrt()).abs() < 1e-12);
     assert!(run.report().summary.contains("Z 1.15 mm over 4 samples"));
@@ -160,4 +160,50 @@ fn cloud_rates_table_has_processing_and_delay_per_rate() {
         "target_fps,cloud_fps,build_ms,render_ms,processing_ms,refresh_delay_ms,points\n15,14.90,1.500,0.500,2.000,67.2,19200\n"
     );
     assert!(report.summary.contains("at most 2.00 ms"));
+}
+
+#[test]
+fn linearity_rows_are_medians_of_what_was_received() {
+    let mut linearity = TofLinearity::default();
+    for measured in [Some(10.2), None, Some(10.4), Some(19.0)] {
+        linearity.push(10.0, measured);
+    }
+    linearity.push(20.0, None);
+    let rows = linearity.rows();
+    assert_eq!(rows.len(), 1);
+    assert!((rows[0].measured_mm - 10.4).abs() < 1e-12 && (rows[0].nonlinearity_pct - 4.0).abs() < 1e-9);
+}
+
+#[test]
+fn fov_rows_are_the_widest_received_angle_per_distance() {
+    let mut fov = TofFov::default();
+    for (angle, received) in [(0.0, true), (10.0, true), (20.0, false), (15.0, true)] {
+        fov.push(100.0, angle, received);
+    }
+    fov.push(800.0, 0.0, false);
+    fov.push(50.0, 0.0, true);
+    assert_eq!(fov.rows(), vec![(100.0, 15.0), (50.0, 0.0)]);
+    let csv = fov.report().table.to_csv();
+    assert_eq!(csv, "distance_mm,max_angle_deg\n100,15\n50,0\n");
+}
+
+#[test]
+fn histogram_counts_every_record_once_in_0_2_mm_bins() {
+    let mut histogram = TofHistogram::default();
+    for d in [400.05, 400.15, 400.19, 400.61, 409.1] {
+        histogram.push(d);
+    }
+    // 400.0-400.2 holds three, 400.6-400.8 one, 409.0-409.2 the jump; the bins between are empty.
+    let bins = histogram.bins();
+    assert_eq!(bins.len(), 46);
+    assert_eq!(bins.iter().map(|b| b.1).sum::<usize>(), 5);
+    assert!((bins[0].0 - 400.1).abs() < 1e-9 && bins[0].1 == 3);
+    assert_eq!(bins[3].1, 1);
+    let (_, (mean, _), jump_free) = histogram.stats();
+    assert_eq!(jump_free, 4);
+    assert!((mean - 400.25).abs() < 1e-9);
+    for _ in 0..5000 {
+        histogram.push(400.0);
+    }
+    assert_eq!(histogram.len(), tof_histogram::RECORDS);
 }

@@ -188,8 +188,15 @@ fn a_lagging_thermometer_reports_the_drifting_air_late_and_damped() {
         checked += 1;
     }
     assert!(checked > 30_000);
-    // The reading's error against the air: 0.5·ωτ/sqrt(1 + (ωτ)²) = 0.27 °C (plus the resolution).
+    // The reading's error against the air: 0.5·ωτ/sqrt(1 + (ωτ)²) = 0.27 °C (plus the resolution), a
+    // distance error of 0.045 %, 0.18 mm at 400 mm; it trails by atan(ωτ) = 32°, 54 s.
     let amplitude = 0.5 * omega * tau_s / (1.0 + (omega * tau_s).powi(2)).sqrt();
+    let lag_deg = (omega * tau_s).atan().to_degrees();
+    assert_eq!((lag_deg.round(), (lag_deg / 360.0 * 600.0).round()), (32.0, 54.0));
+    let error_pct = 100.0 * ((1.0 + amplitude / (273.15 + 22.0)).sqrt() - 1.0);
+    assert_eq!((amplitude * 100.0).round() / 100.0, 0.27);
+    assert_eq!((error_pct * 1000.0).round() / 1000.0, 0.045);
+    assert_eq!((4.0 * error_pct * 100.0).round() / 100.0, 0.18);
     assert!(
         (worst_lag_error - amplitude).abs() < 0.06,
         "{worst_lag_error} vs {amplitude}"
@@ -216,6 +223,15 @@ fn a_thermometer_reading_5_degrees_high_makes_distances_0_85_percent_long() {
     let scale = |temp_c: f64| speed_of_sound_m_s(temp_c + 5.0) / speed_of_sound_m_s(temp_c);
     assert_eq!(((scale(20.0) - 1.0) * 1e4).round() / 100.0, 0.85);
     assert_eq!((400.0 * (scale(20.0) - 1.0) * 10.0).round() / 10.0, 3.4);
+    // The linear v = 331.3 + 0.606·T m/s: 0.88 %, 3.5 mm (the seed rounds to 1 %, 4 mm).
+    let linear: f64 = 0.606 * 5.0 / (331.3 + 0.606 * 20.0);
+    assert_eq!(
+        (
+            (linear * 1e4).round() / 100.0,
+            (400.0 * linear * 10.0).round() / 10.0
+        ),
+        (0.88, 3.5)
+    );
     let config = |bias_c: f64| SimConfig {
         tof_scenario: Scenario::Static,
         thermometer_bias_c: bias_c,
@@ -293,6 +309,36 @@ fn near_field_bias_keeps_fig_4s_bounds() {
     use tof_reception::near_field_bias_mm;
     let nonlinearity_pct = |d: f64| 100.0 * near_field_bias_mm(d) / d;
     assert!((near_field_bias_mm(0.0) - 1.0).abs() < 1e-12);
+    // The figures docs/ultrasonic.md quotes: b and b/d at 2, 10, 20 and 30 mm.
+    let rounded = |v: f64, digits: i32| (v * 10f64.powi(digits)).round() / 10f64.powi(digits);
+    assert_eq!(
+        (
+            rounded(near_field_bias_mm(2.0), 2),
+            rounded(nonlinearity_pct(2.0), 0)
+        ),
+        (0.72, 36.0)
+    );
+    assert_eq!(
+        (
+            rounded(near_field_bias_mm(10.0), 2),
+            rounded(nonlinearity_pct(10.0), 1)
+        ),
+        (0.19, 1.9)
+    );
+    assert_eq!(
+        (
+            rounded(near_field_bias_mm(20.0), 3),
+            rounded(nonlinearity_pct(20.0), 2)
+        ),
+        (0.036, 0.18)
+    );
+    assert_eq!(
+        (
+            rounded(near_field_bias_mm(30.0), 4),
+            rounded(nonlinearity_pct(30.0), 2)
+        ),
+        (0.0067, 0.02)
+    );
     assert!(nonlinearity_pct(10.0) > 1.0);
     for d in [20.0, 25.0, 100.0, 300.0] {
         assert!(nonlinearity_pct(d) < 1.0, "{d}");
@@ -336,7 +382,9 @@ fn the_pairs_30_ms_stagger_makes_a_moving_object_read_sideways() {
         let delta = direction * 0.2 * 0.030;
         -(2.0 * y * delta + delta * delta) / (2.0 * baseline)
     };
+    // -15.1 mm moving away, +14.9 mm coming closer.
     assert!((expected_x(0.5, 1.0) * 1000.0 + 15.09).abs() < 0.01);
+    assert!((expected_x(0.5, -1.0) * 1000.0 - 14.91).abs() < 0.01);
     for stagger_ms in [30.0, 0.0] {
         let samples = triangle_x_errors(stagger_ms);
         for direction in [1.0, -1.0] {

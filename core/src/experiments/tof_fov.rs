@@ -1,0 +1,102 @@
+//! Seed 003 Fig. 5: at each initial distance the receiver is moved sideways without re-orientation; the
+//! widest angle (of the receiver seen from the emitters, off the axis) at which pair 11 still hears its
+//! emitter. Only distances where something was received make rows.
+
+use super::pair_distance::{PAIR_11, measured_distance_mm};
+use super::simulated::{SimulatedRun, UnparsedLine};
+use super::{Report, Table};
+use crate::chart::{Chart, Series, Style};
+use crate::protocol::{TofSample, TofTruth};
+use crate::sim::tof_sweeps::LATERAL_SWEEP_SAMPLES;
+use crate::ultrasonic::tof::Layout;
+
+/// What seed 003 reads off Fig. 5: (distance mm, widest angle degrees).
+pub const SEED_ANGLES: [(f64, f64); 2] = [(100.0, 71.0), (410.0, 45.0)];
+
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TofFov {
+    /// (axial distance mm, widest angle received so far, degrees), in the order met.
+    widest: Vec<(f64, Option<f64>)>,
+}
+
+impl TofFov {
+    /// Adds a sample with the receiver `angle_deg` off the axis at `distance_mm` (axial), `received`
+    /// or not; a new distance starts a new row.
+    pub fn push(&mut self, distance_mm: f64, angle_deg: f64, received: bool) {
+        if self
+            .widest
+            .last()
+            .is_none_or(|w| (w.0 - distance_mm).abs() > 1e-9)
+        {
+            self.widest.push((distance_mm, None));
+        }
+        if let (Some(last), true) = (self.widest.last_mut(), received) {
+            last.1 = Some(last.1.map_or(angle_deg, |a: f64| a.max(angle_deg)));
+        }
+    }
+
+    /// Adds `sample`, taken with the receiver at `truth`: its axial distance, its angle off the axis
+    /// (to a thousandth of a degree, the scenario's angles off the pose's rounding), pair 11 heard or not.
+    pub fn push_sample(&mut self, layout: &Layout, truth: &TofTruth, sample: &TofSample) {
+        let [x, y, z] = truth.xyz_mm;
+        let angle_deg = (x.hypot(y).atan2(z).to_degrees() * 1e3).round() / 1e3;
+        let received = measured_distance_mm(layout, sample, PAIR_11).is_some();
+        self.push((z * 1e3).round() / 1e3, angle_deg, received);
+    }
+
+    /// (distance mm, widest angle degrees) where something was received.
+    pub fn rows(&self) -> Vec<(f64, f64)> {
+        self.widest
+            .iter()
+            .filter_map(|(distance, angle)| angle.map(|a| (*distance, a)))
+            .collect()
+    }
+
+    pub fn report(&self) -> Report {
+        let rows = self.rows();
+        let mut table = Table::new(&["distance_mm", "max_angle_deg"]);
+        for (distance, angle) in &rows {
+            table.push(vec![distance.to_string(), angle.to_string()]);
+        }
+        let at = |mm: f64| {
+            rows.iter()
+                .find(|r| (r.0 - mm).abs() < 1e-9)
+                .map_or("nothing".to_owned(), |r| format!("{:.1}°", r.1))
+        };
+        let seed: Vec<String> = SEED_ANGLES
+            .iter()
+            .map(|(mm, deg)| format!("{deg}° at {mm} mm"))
+            .collect();
+        let chart = Chart {
+            title: "Seed 003 Fig. 5: widest receiving angle, receiver moved sideways".into(),
+            x_label: "initial (axial) distance (mm)".into(),
+            y_label: "widest angle (degrees)".into(),
+            series: vec![Series {
+                name: "pair 11".into(),
+                style: Style::Line,
+                points: rows.iter().map(|r| (r.0, r.1, 0.0)).collect(),
+            }],
+        };
+        Report {
+            table,
+            chart,
+            summary: format!(
+                "tof-fov: pair 11's widest angle {} at 100 mm, {} at 410 mm, over {} distances (seed 003 Fig. 5: {}, under 44° for longer distances)",
+                at(100.0),
+                at(410.0),
+                rows.len(),
+                seed.join(", ")
+            ),
+        }
+    }
+}
+
+/// One pass of the lateral sweep (`tof_sweeps`): whether pair 11 hears at each distance and angle.
+pub fn simulate(run: &mut SimulatedRun) -> Result<Report, UnparsedLine> {
+    let mut fov = TofFov::default();
+    for _ in 0..LATERAL_SWEEP_SAMPLES {
+        let record = run.next_tof()?;
+        fov.push_sample(run.layout(), &record.truth, &record.sample);
+    }
+    Ok(fov.report())
+}
