@@ -318,13 +318,42 @@ fn pose_in_the_parts_frames_applies_the_geometry_files_transforms() {
 #[test]
 fn experiments_write_csv_svg_and_summary() {
     let dir = temp_dir("experiments");
-    for name in ["sonar-accuracy", "sonar-step", "tof-static-noise", "tof-sawtooth"] {
+    for (name, header) in [
+        ("sonar-accuracy", "true_m,n,mean_m,std_m,dD_m,seed_eq3_mean_m"),
+        ("sonar-step", "t_s,D_m,dD_m,valid,true_D_m"),
+        ("tof-static-noise", "t_s,x_mm,y_mm,z_mm,pose"),
+        ("tof-sawtooth", "t_s,z_mm,true_z_mm"),
+        ("tof-linearity", "true_mm,measured_mm,error_mm,nonlinearity_pct"),
+        ("tof-fov", "distance_mm,max_angle_deg"),
+        ("tof-histogram", "bin_mm,count"),
+    ] {
         let output = cobotsense(&["experiment", name, "--out", dir.to_str().unwrap()]);
         let stdout = String::from_utf8_lossy(&output.stdout);
         assert!(stdout.starts_with(name), "{stdout}");
         let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && !svg.contains("NaN"));
-        assert!(rows(&dir.join(format!("{name}.csv"))).len() > 5);
+        let summary = std::fs::read_to_string(dir.join(format!("{name}.summary.txt"))).unwrap();
+        assert!(summary.starts_with(name), "{summary}");
+        let table = rows(&dir.join(format!("{name}.csv")));
+        assert_eq!(table[0].join(","), header);
+        assert!(table.len() > 5);
+        // No empty cells in the TOF board's tables.
+        if name.starts_with("tof-") {
+            assert!(table.iter().all(|r| r.iter().all(|f| !f.is_empty())), "{name}");
+        }
+    }
+    // Fig. 3a: the histogram's counts are its 4200 records.
+    let histogram = rows(&dir.join("tof-histogram.csv"));
+    let records: u64 = histogram
+        .iter()
+        .skip(1)
+        .map(|r| r[1].parse::<u64>().unwrap())
+        .sum();
+    assert_eq!(records, 4200);
+    // Fig. 8: both poses.
+    let noise = rows(&dir.join("tof-static-noise.csv"));
+    for pose in ["on-axis", "fig8"] {
+        assert!(noise.iter().filter(|r| r[4] == pose).count() > 500, "{pose}");
     }
     let accuracy = rows(&dir.join("sonar-accuracy.csv"));
     for row in accuracy.iter().skip(1).filter(|r| !r[2].is_empty()) {

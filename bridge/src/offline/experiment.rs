@@ -9,12 +9,11 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use cobotsense_core::chart::Chart;
 use cobotsense_core::experiments::{
-    DISTANCES_M, Kind, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep, TofSawtooth,
-    TofStaticNoise,
+    DISTANCES_M, Kind, PER_STEP, Report, SAWTOOTH_S, SimulatedRun, SonarAccuracy, SonarStep, TofSawtooth,
+    tof_fov, tof_histogram, tof_linearity, tof_noise,
 };
-use cobotsense_core::protocol::{Message, TofSample, TofTruth};
-use cobotsense_core::serial::parse_line;
-use cobotsense_core::sim::{Scenario, SimConfig, Simulator, Truth};
+use cobotsense_core::protocol::Message;
+use cobotsense_core::sim::{Simulator, Truth};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Experiment {
@@ -22,10 +21,17 @@ pub enum Experiment {
     SonarAccuracy,
     /// Seed 000 exp. 2: step 50 -> 100 cm: distance vs time and the update time (Fig. 4).
     SonarStep,
-    /// Seed 003 Fig. 8: static receiver, standard deviation of X, Y, Z over 10 s.
+    /// Seed 003 Fig. 8: static receiver, standard deviation of X, Y, Z over 10 s on the axis and 10 s at
+    /// the seed's Fig. 8 pose (140, 80, 410) mm.
     TofStaticNoise,
     /// Seed 003 Fig. 6: sawtooth (triangle) motion along the axis, measured vs true.
     TofSawtooth,
+    /// Seed 003 Fig. 4: one pair's measured vs true distance over 2-750 mm along the axis.
+    TofLinearity,
+    /// Seed 003 Fig. 5: the widest receiving angle at 20-700 mm, receiver moved sideways.
+    TofFov,
+    /// Seed 003 Fig. 3a: histogram and σ of 4200 records of one pair's distance.
+    TofHistogram,
     /// Seed 004 Table 2: photos (--images) re-exposed from 100 to 1500 lux; top-1 agreement, person
     /// recall and time per level (the models from $COBOTSENSE_MODELS or public/models).
     Lighting,
@@ -47,21 +53,6 @@ pub struct ExperimentArgs {
     pub sensors: SensorArgs,
 }
 
-/// Simulated samples with their truth, through the live pipeline.
-struct Run {
-    simulator: Simulator,
-    pipeline: cobotsense_core::pipeline::Pipeline,
-}
-
-impl Run {
-    fn next(&mut self) -> Result<(u64, Truth, Message)> {
-        let line = self.simulator.next_line();
-        let parsed =
-            parse_line(line.text.as_bytes()).with_context(|| format!("simulator line {:?}", line.text))?;
-        Ok((line.at_ns, line.truth, self.pipeline.sample(&parsed, line.at_ns)))
-    }
-}
-
 pub fn run(args: &ExperimentArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let sensors = SensorConfig::from_args(&args.sensors)?;
@@ -71,22 +62,9 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         .map(|v| v.get_name().to_owned())
         .unwrap_or_default();
     let path = |extension: &str| args.out.join(format!("{name}.{extension}"));
-    // Every kind the CLI runs is a sensor experiment with a scenario.
     let simulate = |kind: Kind| {
-        let scenario = kind.scenario().unwrap_or(Scenario::Static);
-        Run {
-            simulator: Simulator::new(
-                SimConfig {
-                    seed: args.seed,
-                    sonar_scenario: scenario,
-                    tof_scenario: scenario,
-                    ..SimConfig::default()
-                },
-                sensors.sonar,
-                sensors.tof.clone(),
-            ),
-            pipeline: sensors.pipeline(),
-        }
+        let simulator = Simulator::new(kind.sim_config(args.seed), sensors.sonar, sensors.tof.clone());
+        SimulatedRun::new(simulator, sensors.pipeline(), sensors.tof.clone())
     };
     let report = match args.name {
         Experiment::Lighting => {
@@ -99,20 +77,11 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         }
         Experiment::SonarAccuracy => sonar_accuracy(&mut simulate(Kind::SonarAccuracy))?,
         Experiment::SonarStep => sonar_step(&mut simulate(Kind::SonarStep))?,
-        Experiment::TofStaticNoise => {
-            let mut noise = TofStaticNoise::default();
-            let mut run = simulate(Kind::TofStaticNoise);
-            tof_samples(&mut run, STATIC_NOISE_S, |t_s, _, sample| noise.push(t_s, sample))?;
-            noise.report()
-        }
-        Experiment::TofSawtooth => {
-            let mut sawtooth = TofSawtooth::default();
-            let mut run = simulate(Kind::TofSawtooth);
-            tof_samples(&mut run, SAWTOOTH_S, |t_s, truth, sample| {
-                sawtooth.push(t_s, truth.xyz_mm[2], sample)
-            })?;
-            sawtooth.report()
-        }
+        Experiment::TofStaticNoise => tof_noise::simulate(&mut simulate(Kind::TofStaticNoise))?.report(),
+        Experiment::TofSawtooth => tof_sawtooth(&mut simulate(Kind::TofSawtooth))?,
+        Experiment::TofLinearity => tof_linearity::simulate(&mut simulate(Kind::TofLinearity))?,
+        Experiment::TofFov => tof_fov::simulate(&mut simulate(Kind::TofFov))?,
+        Experiment::TofHistogram => tof_histogram::simulate(&mut simulate(Kind::TofHistogram))?,
     };
     write_report(&report, &path)
 }
@@ -142,11 +111,11 @@ fn write(path: &Path, text: &str) -> Result<()> {
 }
 
 /// Seed 000 exp. 1: the sweep's 10 distances, 10 pings each.
-fn sonar_accuracy(run: &mut Run) -> Result<Report> {
+fn sonar_accuracy(run: &mut SimulatedRun) -> Result<Report> {
     let mut accuracy = SonarAccuracy::default();
     let mut pings = 0;
     while pings < DISTANCES_M.len() * PER_STEP {
-        if let (_, Truth::Sonar(truth), Message::Hcsr04(sample)) = run.next()? {
+        if let (_, Truth::Sonar(truth), Message::Hcsr04(sample)) = run.next_sample()? {
             pings += 1;
             accuracy.push(truth.distance_m, &sample);
         }
@@ -155,11 +124,10 @@ fn sonar_accuracy(run: &mut Run) -> Result<Report> {
 }
 
 /// Seed 000 exp. 2: 10 s of the step scenario (0.5 m, 1.0 m from 5 s).
-fn sonar_step(run: &mut Run) -> Result<Report> {
+fn sonar_step(run: &mut SimulatedRun) -> Result<Report> {
     let mut step = SonarStep::new(1.0);
     loop {
-        let (at_ns, truth, message) = run.next()?;
-        let t_s = at_ns as f64 * 1e-9;
+        let (t_s, truth, message) = run.next_sample()?;
         if t_s > 10.0 {
             return Ok(step.report());
         }
@@ -169,20 +137,14 @@ fn sonar_step(run: &mut Run) -> Result<Report> {
     }
 }
 
-/// Runs the simulator for `duration_s`, handing each TOF sample with its truth to `take`.
-fn tof_samples(
-    run: &mut Run,
-    duration_s: f64,
-    mut take: impl FnMut(f64, &TofTruth, &TofSample),
-) -> Result<()> {
+/// Seed 003 Fig. 6: the triangle motion for `SAWTOOTH_S`, measured z against the true z.
+fn tof_sawtooth(run: &mut SimulatedRun) -> Result<Report> {
+    let mut sawtooth = TofSawtooth::default();
     loop {
-        let (at_ns, truth, message) = run.next()?;
-        let t_s = at_ns as f64 * 1e-9;
-        if t_s > duration_s {
-            return Ok(());
+        let record = run.next_tof()?;
+        if record.t_s > SAWTOOTH_S {
+            return Ok(sawtooth.report());
         }
-        if let (Truth::Tof(truth), Message::Tof(sample)) = (truth, message) {
-            take(t_s, &truth, &sample);
-        }
+        sawtooth.push(record.t_s, record.truth.xyz_mm[2], &record.sample);
     }
 }
