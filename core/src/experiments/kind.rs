@@ -103,7 +103,7 @@ impl Kind {
             ),
             Kind::SonarStep => Some(
                 "Hold the object at the first distance; after the run starts, move it to the second and press \
-                 \"moved\" at that moment.",
+                 \"moved\" when it has arrived (the step is timed from there).",
             ),
             Kind::TofStaticNoise => Some("Keep the receiver board still for 10 s."),
             Kind::TofSawtooth | Kind::TofLinearity | Kind::TofFov => None,

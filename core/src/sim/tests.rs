@@ -445,7 +445,40 @@ fn the_step_is_a_ramp_of_the_configured_duration() {
             .iter()
             .any(|(t, y)| *t > 5.2 && *t < 5.8 && (0.6..0.9).contains(y))
     );
+    // With the default 0.5 s ramp the first ping at the new distance is the one at 5.52 s (pings every
+    // 60 ms from 0): the ramp ended 20 ms before it and began 520 ms before it.
+    let (sonar, _) = truths(SimConfig::default().step_ramp_s);
+    let arrived = sonar.iter().find(|(_, y)| *y == 1.0).expect("the object arrives");
+    assert!((arrived.0 - 5.52).abs() < 1e-9, "{arrived:?}");
     // No ramp: a jump at 5 s.
     let (sonar, _) = truths(0.0);
     assert!(sonar.iter().all(|(t, y)| *y == if *t < 5.0 { 0.5 } else { 1.0 }));
+}
+
+#[test]
+fn the_older_scenarios_hear_every_channel() {
+    // Their receiver stays inside the field of view and the range: no channel is ever sent as no edge.
+    for scenario in [
+        Scenario::Static,
+        Scenario::Step,
+        Scenario::Sweep,
+        Scenario::Triangle,
+        Scenario::RandomWalk,
+    ] {
+        let mut sim = simulator(SimConfig {
+            tof_scenario: scenario,
+            ..SimConfig::default()
+        });
+        let tof_lines: Vec<String> = (0..20_000)
+            .map(|_| sim.next_line().text)
+            .filter(|text| text.starts_with("TOF,"))
+            .collect();
+        assert!(tof_lines.len() > 15_000);
+        for text in &tof_lines {
+            assert!(
+                !text.split(',').any(|field| field == "0.00"),
+                "{scenario:?}: {text}"
+            );
+        }
+    }
 }
