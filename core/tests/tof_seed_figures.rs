@@ -6,30 +6,17 @@
 use cobotsense_core::experiments::{
     Kind, Report, SimulatedRun, tof_fov, tof_histogram, tof_linearity, tof_noise,
 };
-use cobotsense_core::pipeline::Pipeline;
-use cobotsense_core::sim::Simulator;
 use cobotsense_core::sim::tof_reception::{RANGE_MM, max_angle_deg, near_field_bias_mm};
 use cobotsense_core::sim::tof_sweeps::{
     FIG8_XYZ_MM, FOV_ANGLE_STEP_DEG, FOV_DISTANCES_MM, LINEARITY_DISTANCES_MM,
 };
-use cobotsense_core::ultrasonic::sonar::{ErrorBudget, SonarGeometry};
 use cobotsense_core::ultrasonic::tof::calibrate::distances_at_mm;
 use cobotsense_core::ultrasonic::tof::pose::pose_from_xyz_rpy;
 use cobotsense_core::ultrasonic::tof::{TofGeometry, solve_distances};
 
 /// The run of `cobotsense experiment KIND --seed SEED`.
 fn run(kind: Kind, seed: u64) -> SimulatedRun {
-    let layout = TofGeometry::default().layout().expect("default layout");
-    SimulatedRun::new(
-        Simulator::new(kind.sim_config(seed), SonarGeometry::default(), layout.clone()),
-        Pipeline::new(
-            SonarGeometry::default(),
-            ErrorBudget::default(),
-            layout.clone(),
-            true,
-        ),
-        layout,
-    )
+    SimulatedRun::with_default_sensors(kind, seed).expect("the default sensors")
 }
 
 /// The CSV's rows as numbers, header checked.

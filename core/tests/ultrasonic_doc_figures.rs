@@ -5,93 +5,28 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use cobotsense_core::experiments::{
-    DISTANCES_M, Kind, PER_STEP, Report, STATIC_NOISE_S, SonarAccuracy, SonarStep, TofStaticNoise,
+    Kind, Report, SimulatedRun, SonarAccuracy, TofStaticNoise, sonar_accuracy, sonar_step, tof_noise,
 };
-use cobotsense_core::pipeline::Pipeline;
-use cobotsense_core::protocol::Message;
-use cobotsense_core::serial::parse_line;
-use cobotsense_core::sim::{Scenario, SimConfig, Simulator, Truth};
-use cobotsense_core::ultrasonic::sonar::{ErrorBudget, SonarGeometry};
 use cobotsense_core::ultrasonic::sound::{SEED_000_SPEED_M_S, speed_of_sound_m_s};
 use cobotsense_core::ultrasonic::tof::calibrate::distances_at_mm;
 use cobotsense_core::ultrasonic::tof::pose::pose_from_xyz_rpy;
 use cobotsense_core::ultrasonic::tof::{TofGeometry, solve_distances};
 
 /// The simulator and pipeline of `cobotsense experiment KIND --seed SEED`.
-struct Run {
-    simulator: Simulator,
-    pipeline: Pipeline,
-}
-
-impl Run {
-    fn new(kind: Kind, seed: u64) -> Self {
-        let scenario = kind.scenario().unwrap_or(Scenario::Static);
-        let layout = TofGeometry::default().layout().expect("default layout");
-        Self {
-            simulator: Simulator::new(
-                SimConfig {
-                    seed,
-                    sonar_scenario: scenario,
-                    tof_scenario: scenario,
-                    ..SimConfig::default()
-                },
-                SonarGeometry::default(),
-                layout.clone(),
-            ),
-            pipeline: Pipeline::new(SonarGeometry::default(), ErrorBudget::default(), layout, true),
-        }
-    }
-
-    fn next(&mut self) -> (f64, Truth, Message) {
-        let line = self.simulator.next_line();
-        let parsed = parse_line(line.text.as_bytes()).expect("simulator lines parse");
-        (
-            line.at_ns as f64 * 1e-9,
-            line.truth,
-            self.pipeline.sample(&parsed, line.at_ns),
-        )
-    }
+fn run(kind: Kind, seed: u64) -> SimulatedRun {
+    SimulatedRun::with_default_sensors(kind, seed).expect("the default sensors")
 }
 
 fn sonar_accuracy(seed: u64) -> SonarAccuracy {
-    let mut run = Run::new(Kind::SonarAccuracy, seed);
-    let mut accuracy = SonarAccuracy::default();
-    let mut pings = 0;
-    while pings < DISTANCES_M.len() * PER_STEP {
-        if let (_, Truth::Sonar(truth), Message::Hcsr04(sample)) = run.next() {
-            pings += 1;
-            accuracy.push(truth.distance_m, &sample);
-        }
-    }
-    accuracy
+    sonar_accuracy::simulate(&mut run(Kind::SonarAccuracy, seed)).expect("runs")
 }
 
 fn sonar_step(seed: u64) -> Report {
-    let mut run = Run::new(Kind::SonarStep, seed);
-    let mut step = SonarStep::new(1.0);
-    loop {
-        let (t_s, truth, message) = run.next();
-        if t_s > 10.0 {
-            return step.report();
-        }
-        if let (Truth::Sonar(truth), Message::Hcsr04(sample)) = (truth, message) {
-            step.push(t_s, Some(truth.distance_m), &sample);
-        }
-    }
+    sonar_step::simulate(&mut run(Kind::SonarStep, seed)).expect("runs")
 }
 
 fn tof_static_noise(seed: u64) -> TofStaticNoise {
-    let mut run = Run::new(Kind::TofStaticNoise, seed);
-    let mut noise = TofStaticNoise::default();
-    loop {
-        let (t_s, _, message) = run.next();
-        if t_s > STATIC_NOISE_S {
-            return noise;
-        }
-        if let Message::Tof(sample) = message {
-            noise.push(t_s, &sample);
-        }
-    }
+    tof_noise::simulate(&mut run(Kind::TofStaticNoise, seed)).expect("runs")
 }
 
 /// `value` to one decimal.
@@ -131,12 +66,11 @@ fn static_noise_of_the_tof_board() {
     assert_eq!(sigma_at(20.0, 400.0), [3.63, 3.63, 0.25]);
     // `cobotsense experiment tof-static-noise` (seed 1): 599 of 600 samples valid.
     let noise = tof_static_noise(1);
-    let std = noise.poses()[0]
-        .stats()
-        .map(|(_, std)| (std * 100.0).round() / 100.0);
+    let on_axis = &noise.poses()[0];
+    let std = on_axis.stats().map(|(_, std)| (std * 100.0).round() / 100.0);
     // 599 of the 600 samples valid: the fourth has a channel a period off and comes before the history
     // holds the eight samples it predicts from, so it is flagged (`Inconsistent`), not corrected.
-    assert_eq!(noise.len(), 599);
+    assert_eq!(on_axis.len(), 599);
     assert_eq!(std, [3.76, 3.43, 0.18]);
 }
 

@@ -9,11 +9,10 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use cobotsense_core::chart::Chart;
 use cobotsense_core::experiments::{
-    DISTANCES_M, Kind, PER_STEP, Report, SAWTOOTH_S, SimulatedRun, SonarAccuracy, SonarStep, TofSawtooth,
-    tof_fov, tof_histogram, tof_linearity, tof_noise,
+    Kind, Report, SimulatedRun, sonar_accuracy, sonar_step, tof_fov, tof_histogram, tof_linearity, tof_noise,
+    tof_sawtooth,
 };
-use cobotsense_core::protocol::Message;
-use cobotsense_core::sim::{Simulator, Truth};
+use cobotsense_core::sim::Simulator;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Experiment {
@@ -75,10 +74,10 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             let (chart, summary) = super::lighting::run(images, &args.out, args.seed)?;
             return finish(&chart, &summary, &path);
         }
-        Experiment::SonarAccuracy => sonar_accuracy(&mut simulate(Kind::SonarAccuracy))?,
-        Experiment::SonarStep => sonar_step(&mut simulate(Kind::SonarStep))?,
+        Experiment::SonarAccuracy => sonar_accuracy::simulate(&mut simulate(Kind::SonarAccuracy))?.report(),
+        Experiment::SonarStep => sonar_step::simulate(&mut simulate(Kind::SonarStep))?,
         Experiment::TofStaticNoise => tof_noise::simulate(&mut simulate(Kind::TofStaticNoise))?.report(),
-        Experiment::TofSawtooth => tof_sawtooth(&mut simulate(Kind::TofSawtooth))?,
+        Experiment::TofSawtooth => tof_sawtooth::simulate(&mut simulate(Kind::TofSawtooth))?,
         Experiment::TofLinearity => tof_linearity::simulate(&mut simulate(Kind::TofLinearity))?,
         Experiment::TofFov => tof_fov::simulate(&mut simulate(Kind::TofFov))?,
         Experiment::TofHistogram => tof_histogram::simulate(&mut simulate(Kind::TofHistogram))?,
@@ -108,43 +107,4 @@ fn finish(chart: &Chart, summary: &str, path: &dyn Fn(&str) -> PathBuf) -> Resul
 
 fn write(path: &Path, text: &str) -> Result<()> {
     std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// Seed 000 exp. 1: the sweep's 10 distances, 10 pings each.
-fn sonar_accuracy(run: &mut SimulatedRun) -> Result<Report> {
-    let mut accuracy = SonarAccuracy::default();
-    let mut pings = 0;
-    while pings < DISTANCES_M.len() * PER_STEP {
-        if let (_, Truth::Sonar(truth), Message::Hcsr04(sample)) = run.next_sample()? {
-            pings += 1;
-            accuracy.push(truth.distance_m, &sample);
-        }
-    }
-    Ok(accuracy.report())
-}
-
-/// Seed 000 exp. 2: 10 s of the step scenario (0.5 m, 1.0 m from 5 s).
-fn sonar_step(run: &mut SimulatedRun) -> Result<Report> {
-    let mut step = SonarStep::new(1.0);
-    loop {
-        let (t_s, truth, message) = run.next_sample()?;
-        if t_s > 10.0 {
-            return Ok(step.report());
-        }
-        if let (Truth::Sonar(truth), Message::Hcsr04(sample)) = (truth, message) {
-            step.push(t_s, Some(truth.distance_m), &sample);
-        }
-    }
-}
-
-/// Seed 003 Fig. 6: the triangle motion for `SAWTOOTH_S`, measured z against the true z.
-fn tof_sawtooth(run: &mut SimulatedRun) -> Result<Report> {
-    let mut sawtooth = TofSawtooth::default();
-    loop {
-        let record = run.next_tof()?;
-        if record.t_s > SAWTOOTH_S {
-            return Ok(sawtooth.report());
-        }
-        sawtooth.push(record.t_s, record.truth.xyz_mm[2], &record.sample);
-    }
 }

@@ -6,14 +6,14 @@ mod cloud_rates;
 mod kind;
 mod pair_distance;
 mod simulated;
-mod sonar_accuracy;
-mod sonar_step;
+pub mod sonar_accuracy;
+pub mod sonar_step;
 mod table;
 pub mod tof_fov;
 pub mod tof_histogram;
 pub mod tof_linearity;
 pub mod tof_noise;
-mod tof_sawtooth;
+pub mod tof_sawtooth;
 
 pub use cloud_rates::{CloudRateRow, CloudRateRun, CloudRates, PER_RATE_S, RATES_FPS};
 pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S};

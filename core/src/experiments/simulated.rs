@@ -2,11 +2,13 @@
 //! live port's, with the truth beside each sample (what `cobotsense experiment` and the figures in
 //! docs/ultrasonic.md run).
 
+use super::Kind;
 use crate::pipeline::Pipeline;
 use crate::protocol::{Message, TofSample, TofTruth};
 use crate::serial::{LineError, parse_line};
 use crate::sim::{Scenario, Simulator, Truth};
-use crate::ultrasonic::tof::Layout;
+use crate::ultrasonic::sonar::{ErrorBudget, SonarGeometry};
+use crate::ultrasonic::tof::{GeometryError, Layout, TofGeometry};
 
 /// A simulator line the parser refused (a bug in the simulator, never bad input).
 #[derive(Debug, thiserror::Error)]
@@ -41,6 +43,18 @@ impl SimulatedRun {
             pipeline,
             layout,
         }
+    }
+
+    /// `cobotsense experiment KIND --seed SEED` with the default sensors (the figures docs/ultrasonic.md
+    /// quotes).
+    pub fn with_default_sensors(kind: Kind, seed: u64) -> Result<Self, GeometryError> {
+        let layout = TofGeometry::default().layout()?;
+        let sonar = SonarGeometry::default();
+        Ok(Self::new(
+            Simulator::new(kind.sim_config(seed), sonar, layout.clone()),
+            Pipeline::new(sonar, ErrorBudget::default(), layout.clone(), true),
+            layout,
+        ))
     }
 
     /// The next line's sample: (simulated seconds, truth, message).

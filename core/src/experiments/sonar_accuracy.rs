@@ -1,9 +1,11 @@
 //! Seed 000 exp. 1: the object at 10..100 cm, 10 measurements at each distance; mean ± ΔD against the
 //! true distance (seed Fig. 3), beside the seed's eq. 3 for comparison.
 
+use super::simulated::{SimulatedRun, UnparsedLine};
 use super::{Report, Table, csv_field, mean_std};
 use crate::chart::{Chart, Series, Style};
-use crate::protocol::Hcsr04Sample;
+use crate::protocol::{Hcsr04Sample, Message};
+use crate::sim::Truth;
 use crate::ultrasonic::sonar::seed_000;
 
 /// The distances the seed measured at, m.
@@ -128,4 +130,17 @@ impl SonarAccuracy {
             ),
         }
     }
+}
+
+/// The `sweep`'s 10 distances, `PER_STEP` pings each.
+pub fn simulate(run: &mut SimulatedRun) -> Result<SonarAccuracy, UnparsedLine> {
+    let mut accuracy = SonarAccuracy::default();
+    let mut pings = 0;
+    while pings < DISTANCES_M.len() * PER_STEP {
+        if let (_, Truth::Sonar(truth), Message::Hcsr04(sample)) = run.next_sample()? {
+            pings += 1;
+            accuracy.push(truth.distance_m, &sample);
+        }
+    }
+    Ok(accuracy)
 }

@@ -1,9 +1,16 @@
 //! Seed 000 exp. 2: the object steps from one distance to another; distance against time (seed Fig. 4),
 //! the mean update time, and how long after the step the reading is within 2ΔD of the new distance.
 
+use super::simulated::{SimulatedRun, UnparsedLine};
 use super::{Report, Table, csv_field, mean_std};
 use crate::chart::{Chart, Series, Style};
-use crate::protocol::Hcsr04Sample;
+use crate::protocol::{Hcsr04Sample, Message};
+use crate::sim::Truth;
+
+/// Seconds of the simulated run: the `step` scenario moves the object at 5 s.
+pub const STEP_RUN_S: f64 = 10.0;
+/// Where the `step` scenario's object ends up, m.
+pub const STEP_TO_M: f64 = 1.0;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SonarStep {
@@ -101,6 +108,20 @@ impl SonarStep {
                 update_s * 1000.0,
                 self.after_m
             ),
+        }
+    }
+}
+
+/// `STEP_RUN_S` of the `step` scenario (0.5 m, moved to `STEP_TO_M` from 5 s on).
+pub fn simulate(run: &mut SimulatedRun) -> Result<Report, UnparsedLine> {
+    let mut step = SonarStep::new(STEP_TO_M);
+    loop {
+        let (t_s, truth, message) = run.next_sample()?;
+        if t_s > STEP_RUN_S {
+            return Ok(step.report());
+        }
+        if let (Truth::Sonar(truth), Message::Hcsr04(sample)) = (truth, message) {
+            step.push(t_s, Some(truth.distance_m), &sample);
         }
     }
 }

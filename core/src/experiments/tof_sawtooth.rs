@@ -1,6 +1,7 @@
 //! Seed 003 Fig. 6: the receiver moved back and forth along the axis; measured z against the truth.
 
-use super::{Report, Table, mean_std};
+use super::simulated::{SimulatedRun, UnparsedLine};
+use super::{Report, SAWTOOTH_S, Table, mean_std};
 use crate::chart::{Chart, Series, Style};
 use crate::protocol::TofSample;
 
@@ -50,5 +51,17 @@ impl TofSawtooth {
                 self.samples.len()
             ),
         }
+    }
+}
+
+/// `SAWTOOTH_S` of the `triangle` motion, measured z against the true z.
+pub fn simulate(run: &mut SimulatedRun) -> Result<Report, UnparsedLine> {
+    let mut sawtooth = TofSawtooth::default();
+    loop {
+        let record = run.next_tof()?;
+        if record.t_s > SAWTOOTH_S {
+            return Ok(sawtooth.report());
+        }
+        sawtooth.push(record.t_s, record.truth.xyz_mm[2], &record.sample);
     }
 }
