@@ -161,6 +161,18 @@ pub struct BridgeArgs {
     /// Speed of the TOF `triangle` scenario, mm/s.
     #[arg(long, default_value_t = 150.0)]
     pub speed_mm_s: f64,
+    /// Simulated thermometers read the air this much high, °C (a calibration error).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_finite, allow_negative_numbers = true)]
+    pub thermometer_bias_c: f64,
+    /// Simulated thermometers lag the air with this first-order time constant, s (0: none).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    pub thermometer_lag_s: f64,
+    /// The simulated pair pings sensor 2 this long after sensor 1, ms (the firmware: 30).
+    #[arg(long, default_value_t = 30.0, value_parser = parse_non_negative)]
+    pub sonar_stagger_ms: f64,
+    /// The `step` scenario's move takes this long, s (0: a jump).
+    #[arg(long, default_value_t = 0.5, value_parser = parse_non_negative)]
+    pub step_ramp_s: f64,
     #[command(flatten)]
     pub sensors: SensorArgs,
     /// Publish every sample on Zenoh as `cobotsense/<cell>/<stream>` (for `cobotsense hub`).
@@ -177,6 +189,21 @@ fn parse_scenario(text: &str) -> Result<Scenario, String> {
     text.parse()
 }
 
+fn parse_finite(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("{text:?} is not a finite number"))
+}
+
+fn parse_non_negative(text: &str) -> Result<f64, String> {
+    let value = parse_finite(text)?;
+    if value < 0.0 {
+        return Err(format!("{text:?} must not be negative"));
+    }
+    Ok(value)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -185,5 +212,43 @@ mod tests {
     fn every_subcommands_arguments_are_consistent() {
         use clap::CommandFactory;
         Cli::command().debug_assert();
+    }
+
+    fn bridge(extra: &[&str]) -> Result<BridgeArgs, clap::Error> {
+        let args = ["cobotsense", "bridge", "--simulate"].iter().chain(extra);
+        match Cli::try_parse_from(args)?.command {
+            Command::Bridge(bridge) => Ok(*bridge),
+            other => panic!("not the bridge: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn simulator_physics_flags_default_to_the_simulators_defaults_and_refuse_bad_values() {
+        let defaults = cobotsense_core::sim::SimConfig::default();
+        let args = bridge(&[]).expect("parses");
+        assert_eq!(
+            [
+                args.thermometer_bias_c,
+                args.thermometer_lag_s,
+                args.sonar_stagger_ms,
+                args.step_ramp_s
+            ],
+            [
+                defaults.thermometer_bias_c,
+                defaults.thermometer_lag_s,
+                defaults.sonar_stagger_ms,
+                defaults.step_ramp_s
+            ]
+        );
+        let args = bridge(&["--thermometer-bias-c", "-5", "--thermometer-lag-s", "60"]).expect("parses");
+        assert_eq!((args.thermometer_bias_c, args.thermometer_lag_s), (-5.0, 60.0));
+        for bad in [
+            ["--thermometer-lag-s", "-1"],
+            ["--step-ramp-s", "NaN"],
+            ["--sonar-stagger-ms", "inf"],
+            ["--thermometer-bias-c", "warm"],
+        ] {
+            assert!(bridge(&bad).is_err(), "{bad:?}");
+        }
     }
 }

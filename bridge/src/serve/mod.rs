@@ -351,6 +351,10 @@ fn start_simulator(
         seed: args.seed,
         dwell: args.dwell,
         speed_mm_s: args.speed_mm_s,
+        thermometer_bias_c: args.thermometer_bias_c,
+        thermometer_lag_s: args.thermometer_lag_s,
+        sonar_stagger_ms: args.sonar_stagger_ms,
+        step_ramp_s: args.step_ramp_s,
         sonar_scenario: args.scenario.unwrap_or(Scenario::Static),
         tof_scenario: args.scenario.unwrap_or(Scenario::Triangle),
         ..SimConfig::default()
