@@ -2,7 +2,7 @@ use super::*;
 use crate::pipeline::Pipeline;
 use crate::protocol::Message;
 use crate::serial::parse_line;
-use crate::ultrasonic::sonar::ErrorBudget;
+use crate::ultrasonic::sonar::{ErrorBudget, Mode};
 use crate::ultrasonic::sound::speed_of_sound_m_s;
 use crate::ultrasonic::tof::TofGeometry;
 
@@ -14,19 +14,28 @@ fn simulator(config: SimConfig) -> Simulator {
     )
 }
 
-fn pipeline() -> Pipeline {
+fn pipeline_for(sonar: SonarGeometry) -> Pipeline {
     Pipeline::new(
-        SonarGeometry::default(),
+        sonar,
         ErrorBudget::default(),
         TofGeometry::default().layout().unwrap(),
         true,
     )
 }
 
+fn pipeline() -> Pipeline {
+    pipeline_for(SonarGeometry::default())
+}
+
 /// Runs `n` lines through the parser and pipeline, as the bridge does.
 fn run(config: SimConfig, n: usize) -> Vec<(Truth, Message)> {
-    let mut sim = simulator(config);
-    let mut pipeline = pipeline();
+    run_with(config, SonarGeometry::default(), n)
+}
+
+/// `run` with the pair's geometry `sonar` on both sides.
+fn run_with(config: SimConfig, sonar: SonarGeometry, n: usize) -> Vec<(Truth, Message)> {
+    let mut sim = Simulator::new(config, sonar, TofGeometry::default().layout().unwrap());
+    let mut pipeline = pipeline_for(sonar);
     (0..n)
         .map(|_| {
             let line = sim.next_line();
@@ -348,14 +357,18 @@ fn near_field_bias_keeps_fig_4s_bounds() {
 
 /// Sonar samples (truth y, measured x) of the pair's triangle motion at 0.2 m/s, with the object
 /// moving away (+1) or closer (-1).
-fn triangle_x_errors(stagger_ms: f64) -> Vec<(f64, f64, f64)> {
+fn triangle_x_errors(stagger_ms: f64, mode: Mode) -> Vec<(f64, f64, f64)> {
     let config = SimConfig {
         sonar_scenario: Scenario::Triangle,
         sonar_stagger_ms: stagger_ms,
         sonar_dropout: 0.0,
         ..SimConfig::default()
     };
-    let samples: Vec<(f64, Option<f64>)> = run(config, 40_000)
+    let sonar = SonarGeometry {
+        mode,
+        ..SonarGeometry::default()
+    };
+    let samples: Vec<(f64, Option<f64>)> = run_with(config, sonar, 40_000)
         .into_iter()
         .filter_map(|(truth, m)| match (truth, m) {
             (Truth::Sonar(t), Message::Hcsr04(s)) => Some((t.y_m, s.valid.then_some(s.x_m).flatten())),
@@ -375,32 +388,50 @@ fn triangle_x_errors(stagger_ms: f64) -> Vec<(f64, f64, f64)> {
 
 #[test]
 fn the_pairs_30_ms_stagger_makes_a_moving_object_read_sideways() {
-    // Sensor 2 pings 30 ms after sensor 1: an object on the axis at y moving at s gives d2 of y + δ,
-    // δ = s·30 ms, and x = (d1² - d2²)/(2L) = -(2yδ + δ²)/(2L): -15 mm at 0.5 m and 0.2 m/s.
+    // Sensor 2's echo comes from the second ping, 30 ms after sensor 1's: an object on the axis at y
+    // moving at s is at y + δ then, δ = s·30 ms. With r(y) = sqrt(y² + L²/4), monostatic d1 = r(y),
+    // d2 = r(y + δ), so x = (d1² - d2²)/(2L) = -(2yδ + δ²)/(2L): -15.1 mm at 0.5 m and 0.2 m/s moving
+    // away, +14.9 mm coming closer. Bistatic (sensor 1 pings twice, sensor 2 times the second burst's
+    // path 2·r(y + δ)): d2 = 2·r(y + δ) - r(y), about twice the monostatic x.
     let baseline = SonarGeometry::default().baseline_m;
-    let expected_x = |y: f64, direction: f64| {
+    let r = |y: f64| y.hypot(baseline / 2.0);
+    let expected_x = |y: f64, direction: f64, mode: Mode| {
         let delta = direction * 0.2 * 0.030;
-        -(2.0 * y * delta + delta * delta) / (2.0 * baseline)
+        let d1 = r(y);
+        let d2 = match mode {
+            Mode::Monostatic => r(y + delta),
+            Mode::Bistatic => 2.0 * r(y + delta) - d1,
+        };
+        (d1 * d1 - d2 * d2) / (2.0 * baseline)
     };
-    // -15.1 mm moving away, +14.9 mm coming closer.
-    assert!((expected_x(0.5, 1.0) * 1000.0 + 15.09).abs() < 0.01);
-    assert!((expected_x(0.5, -1.0) * 1000.0 - 14.91).abs() < 0.01);
-    for stagger_ms in [30.0, 0.0] {
-        let samples = triangle_x_errors(stagger_ms);
+    assert!((expected_x(0.5, 1.0, Mode::Monostatic) * 1000.0 + 15.09).abs() < 0.01);
+    assert!((expected_x(0.5, -1.0, Mode::Monostatic) * 1000.0 - 14.91).abs() < 0.01);
+    assert!((expected_x(0.5, 1.0, Mode::Bistatic) * 1000.0 + 30.36).abs() < 0.01);
+    for (stagger_ms, mode) in [
+        (30.0, Mode::Monostatic),
+        (0.0, Mode::Monostatic),
+        (30.0, Mode::Bistatic),
+    ] {
+        let samples = triangle_x_errors(stagger_ms, mode);
         for direction in [1.0, -1.0] {
             let side: Vec<&(f64, f64, f64)> = samples.iter().filter(|s| s.1 == direction).collect();
             assert!(side.len() > 1500, "{}", side.len());
             let n = side.len() as f64;
             let mean_x = side.iter().map(|s| s.2).sum::<f64>() / n;
             let expected = if stagger_ms > 0.0 {
-                side.iter().map(|s| expected_x(s.0, direction)).sum::<f64>() / n
+                side.iter().map(|s| expected_x(s.0, direction, mode)).sum::<f64>() / n
             } else {
                 0.0
             };
-            // σx ≈ 3 mm·sqrt(2)·D/L per sample: about 0.4 mm on the mean of 1500.
+            // σx ≈ sqrt(2)·3 mm·D/L per sample monostatic, 0.36 mm on a mean of 1500; bistatic
+            // (d1 - d2 = 2·d1 - P) twice that.
+            let tolerance = match mode {
+                Mode::Monostatic => 0.0015,
+                Mode::Bistatic => 0.003,
+            };
             assert!(
-                (mean_x - expected).abs() < 0.0015,
-                "stagger {stagger_ms} ms, direction {direction}: mean x {mean_x} vs {expected}"
+                (mean_x - expected).abs() < tolerance,
+                "{mode:?}, stagger {stagger_ms} ms, direction {direction}: mean x {mean_x} vs {expected}"
             );
         }
     }
