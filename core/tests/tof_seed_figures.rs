@@ -80,7 +80,8 @@ fn linearity_is_the_near_field_bias_within_the_noise_and_keeps_fig_4s_bounds() {
 
 #[test]
 fn the_widest_angle_is_the_field_of_view_or_the_range_whichever_is_narrower() {
-    let report = tof_fov::simulate(&mut run(Kind::TofFov, 1)).expect("runs");
+    let fov = tof_fov::simulate(&mut run(Kind::TofFov, 1)).expect("runs");
+    let report = fov.report();
     let rows = rows(&report, "distance_mm,max_angle_deg");
     assert_eq!(
         rows.iter().map(|r| r[0]).collect::<Vec<_>>(),
@@ -105,6 +106,36 @@ fn the_widest_angle_is_the_field_of_view_or_the_range_whichever_is_narrower() {
         [
             71.0, 71.0, 71.0, 66.5, 62.0, 57.0, 52.5, 48.5, 44.0, 44.0, 44.0, 38.0, 31.0, 21.5, 9.5
         ]
+    );
+    // A valid pose needs all nine channels: with pair 11 coaxial, the channel furthest aside is E2 -> the
+    // receiver facing E3, 48 mm (the board's side) further out along x than the centre. So the centre's
+    // widest angle is atan((l - 48 mm)/z), l = min(z·tan θ_max(z), sqrt(range² - z²)); a one-period jump
+    // on the edge sample may take a step or two off it.
+    let side_mm = TofGeometry::default().emitter_side_mm;
+    let pose_rows = fov.pose_rows();
+    for (axial, angle) in &pose_rows {
+        let lateral =
+            (axial * max_angle_deg(*axial).to_radians().tan()).min((RANGE_MM.powi(2) - axial.powi(2)).sqrt());
+        let widest = ((lateral - side_mm) / axial).atan().to_degrees();
+        assert!(
+            *angle <= widest + 1e-6 && *angle > widest - 3.0 * FOV_ANGLE_STEP_DEG - 1e-6,
+            "pose at {axial} mm: {angle}° vs {widest}°"
+        );
+    }
+    let pose_widest: Vec<f64> = pose_rows.iter().map(|r| r.1).collect();
+    assert_eq!(
+        pose_widest,
+        [
+            26.5, 62.5, 67.5, 63.0, 58.5, 54.0, 49.0, 44.5, 40.0, 40.5, 41.0, 34.5, 27.5, 18.0, 5.5
+        ]
+    );
+    // The figures docs/ultrasonic.md quotes.
+    assert!(
+        report
+            .summary
+            .contains("a valid pose's 67.5° at 100 mm, 40.0° at 410 mm"),
+        "{}",
+        report.summary
     );
 }
 

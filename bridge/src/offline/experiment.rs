@@ -79,7 +79,7 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         Experiment::TofStaticNoise => tof_noise::simulate(&mut simulate(Kind::TofStaticNoise))?.report(),
         Experiment::TofSawtooth => tof_sawtooth::simulate(&mut simulate(Kind::TofSawtooth))?,
         Experiment::TofLinearity => tof_linearity::simulate(&mut simulate(Kind::TofLinearity))?,
-        Experiment::TofFov => tof_fov::simulate(&mut simulate(Kind::TofFov))?,
+        Experiment::TofFov => tof_fov::simulate(&mut simulate(Kind::TofFov))?.report(),
         Experiment::TofHistogram => tof_histogram::simulate(&mut simulate(Kind::TofHistogram))?,
     };
     write_report(&report, &path)

@@ -177,12 +177,18 @@ fn linearity_rows_are_medians_of_what_was_received() {
 #[test]
 fn fov_rows_are_the_widest_received_angle_per_distance() {
     let mut fov = TofFov::default();
-    for (angle, received) in [(0.0, true), (10.0, true), (20.0, false), (15.0, true)] {
-        fov.push(100.0, angle, received);
+    for (angle, received, valid) in [
+        (0.0, true, true),
+        (10.0, true, false),
+        (20.0, false, false),
+        (15.0, true, false),
+    ] {
+        fov.push(100.0, angle, received, valid);
     }
-    fov.push(800.0, 0.0, false);
-    fov.push(50.0, 0.0, true);
+    fov.push(800.0, 0.0, false, false);
+    fov.push(50.0, 0.0, true, false);
     assert_eq!(fov.rows(), vec![(100.0, 15.0), (50.0, 0.0)]);
+    assert_eq!(fov.pose_rows(), vec![(100.0, 0.0)]);
     let csv = fov.report().table.to_csv();
     assert_eq!(csv, "distance_mm,max_angle_deg\n100,15\n50,0\n");
 }
