@@ -50,4 +50,42 @@ mod tests {
         use clap::CommandFactory;
         Cli::command().debug_assert();
     }
+
+    fn bridge(extra: &[&str]) -> Result<crate::serve::args::BridgeArgs, clap::Error> {
+        let args = ["cobotsense", "bridge", "--simulate"].iter().chain(extra);
+        match Cli::try_parse_from(args)?.command {
+            Command::Bridge(bridge) => Ok(*bridge),
+            other => panic!("not the bridge: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn simulator_physics_flags_default_to_the_simulators_defaults_and_refuse_bad_values() {
+        let defaults = cobotsense_core::sim::SimConfig::default();
+        let args = bridge(&[]).expect("parses");
+        assert_eq!(
+            [
+                args.thermometer_bias_c,
+                args.thermometer_lag_s,
+                args.sonar_stagger_ms,
+                args.step_ramp_s
+            ],
+            [
+                defaults.thermometer_bias_c,
+                defaults.thermometer_lag_s,
+                defaults.sonar_stagger_ms,
+                defaults.step_ramp_s
+            ]
+        );
+        let args = bridge(&["--thermometer-bias-c", "-5", "--thermometer-lag-s", "60"]).expect("parses");
+        assert_eq!((args.thermometer_bias_c, args.thermometer_lag_s), (-5.0, 60.0));
+        for bad in [
+            ["--thermometer-lag-s", "-1"],
+            ["--step-ramp-s", "NaN"],
+            ["--sonar-stagger-ms", "inf"],
+            ["--thermometer-bias-c", "warm"],
+        ] {
+            assert!(bridge(&bad).is_err(), "{bad:?}");
+        }
+    }
 }

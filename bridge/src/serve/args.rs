@@ -86,6 +86,18 @@ pub struct BridgeArgs {
     /// Speed of the TOF `triangle` scenario, mm/s.
     #[arg(long, default_value_t = 150.0)]
     pub speed_mm_s: f64,
+    /// Simulated thermometers read the air this much high, °C (a calibration error).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_finite, allow_negative_numbers = true)]
+    pub thermometer_bias_c: f64,
+    /// Simulated thermometers lag the air with this first-order time constant, s (0: none).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_non_negative)]
+    pub thermometer_lag_s: f64,
+    /// The simulated pair pings sensor 2 this long after sensor 1, ms (the firmware: 30).
+    #[arg(long, default_value_t = 30.0, value_parser = parse_non_negative)]
+    pub sonar_stagger_ms: f64,
+    /// The `step` scenario's move takes this long, s (0: a jump).
+    #[arg(long, default_value_t = 0.5, value_parser = parse_non_negative)]
+    pub step_ramp_s: f64,
     #[command(flatten)]
     pub sensors: SensorArgs,
     /// Publish every sample on Zenoh as `cobotsense/<cell>/<stream>` (for `cobotsense hub`).
@@ -100,4 +112,19 @@ pub struct BridgeArgs {
 
 fn parse_scenario(text: &str) -> Result<Scenario, String> {
     text.parse()
+}
+
+fn parse_finite(text: &str) -> Result<f64, String> {
+    text.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("{text:?} is not a finite number"))
+}
+
+fn parse_non_negative(text: &str) -> Result<f64, String> {
+    let value = parse_finite(text)?;
+    if value < 0.0 {
+        return Err(format!("{text:?} must not be negative"));
+    }
+    Ok(value)
 }
