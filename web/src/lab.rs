@@ -12,16 +12,13 @@ use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
 use cobotsense_core::sim::tof_sweeps::{
     AXIAL_SWEEP_SAMPLES, FOV_DISTANCES_MM, LATERAL_SWEEP_SAMPLES, LINEARITY_DISTANCES_MM,
 };
+use cobotsense_core::sim::{SONAR_STEP_FROM_M, SONAR_STEP_TO_M, TOF_STATIC_Z_MM};
 use cobotsense_core::ultrasonic::tof::{Layout, TofGeometry};
 
 /// The step experiment records this long after the step.
 const AFTER_STEP_S: f64 = 5.0;
 /// ... and gives up on a step this long after it started.
 const STEP_TIMEOUT_S: f64 = 30.0;
-/// The simulator's levels (core::sim::scenario): where each scenario starts.
-const SIM_STEP_BEFORE_M: f64 = 0.5;
-const SIM_STEP_AFTER_M: f64 = 1.0;
-const SIM_STATIC_Z_MM: f64 = 400.0;
 
 #[derive(Debug, Clone)]
 enum Accumulator {
@@ -113,7 +110,7 @@ impl Lab {
             kind,
             simulated,
             phase: Phase::Idle,
-            accumulator: Self::accumulator(kind, SIM_STEP_AFTER_M),
+            accumulator: Self::accumulator(kind, SONAR_STEP_TO_M),
             first_t_ns: None,
             elapsed_s: 0.0,
             guided: None,
@@ -277,7 +274,7 @@ impl Lab {
                     let from_elsewhere = self.previous_truth_m.is_some_and(|p| (p - t).abs() > 1e-9);
                     at_start && from_elsewhere
                 }),
-                Kind::SonarStep => truth.is_some_and(|t| (t - SIM_STEP_BEFORE_M).abs() < 1e-9),
+                Kind::SonarStep => truth.is_some_and(|t| (t - SONAR_STEP_FROM_M).abs() < 1e-9),
                 _ => false,
             };
         self.previous_truth_m = truth;
@@ -328,7 +325,7 @@ impl Lab {
         let at = |t: &[f64; 3], xyz: [f64; 3]| t.iter().zip(xyz).all(|(a, b)| (a - b).abs() < 1e-6);
         let started = self.phase == Phase::WaitingForScenario
             && match self.kind {
-                Kind::TofStaticNoise => truth.is_some_and(|t| (t.xyz_mm[2] - SIM_STATIC_Z_MM).abs() < 1e-9),
+                Kind::TofStaticNoise => truth.is_some_and(|t| (t.xyz_mm[2] - TOF_STATIC_Z_MM).abs() < 1e-9),
                 Kind::TofSawtooth => truth.is_some(),
                 // The sweeps' first sample: their first distance, on the axis.
                 Kind::TofLinearity => {
@@ -337,7 +334,7 @@ impl Lab {
                 Kind::TofFov => truth.is_some_and(|t| at(&t.xyz_mm, [0.0, 0.0, FOV_DISTANCES_MM[0]])),
                 // Held still or by hand on hardware: every sample counts.
                 Kind::TofHistogram => {
-                    !self.simulated || truth.is_some_and(|t| (t.xyz_mm[2] - SIM_STATIC_Z_MM).abs() < 1e-9)
+                    !self.simulated || truth.is_some_and(|t| (t.xyz_mm[2] - TOF_STATIC_Z_MM).abs() < 1e-9)
                 }
                 _ => false,
             };

@@ -112,6 +112,7 @@ pub struct BridgeArgs {
 
 fn parse_scenario(text: &str) -> Result<Scenario, String> {
     text.parse()
+        .map_err(|error: cobotsense_core::names::UnknownName| error.to_string())
 }
 
 fn parse_finite(text: &str) -> Result<f64, String> {

@@ -16,7 +16,10 @@ mod tof;
 pub mod tof_reception;
 pub mod tof_sweeps;
 
-pub use scenario::Scenario;
+pub use scenario::{
+    SONAR_STATIC_M, SONAR_STEP_FROM_M, SONAR_STEP_TO_M, STEP_AT_S, Scenario, TOF_STATIC_Z_MM,
+    TOF_STEP_TO_Z_MM,
+};
 pub use thermometer::Thermometer;
 
 use serde::{Deserialize, Serialize};

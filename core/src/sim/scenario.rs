@@ -3,68 +3,43 @@
 
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-#[serde(rename_all = "kebab-case")]
-pub enum Scenario {
-    /// Held still (sonar 0.5 m ahead; TOF receiver 400 mm ahead, facing).
-    Static,
-    /// 0.5 m, then moved by hand to 1.0 m from 5 s on, in `step_ramp_s` (seed 000 exp. 2); TOF 400 -> 450 mm.
-    Step,
-    /// 0.10 m to 1.00 m in 0.10 m steps, `dwell` samples each, then again (seed 000 exp. 1).
-    Sweep,
-    /// Back and forth: sonar 0.3..1.0 m at 0.2 m/s; TOF ±100 mm along z at `speed_mm_s`.
-    Triangle,
-    /// A bounded random walk.
-    RandomWalk,
-    /// TOF only (the pair's object as in `static`): the receiver turned to put three pairs on the axis,
-    /// moved along it through seed 003 Fig. 4's distances (`tof_sweeps`), then again.
-    AxialSweep,
-    /// TOF only: at each of seed 003 Fig. 5's distances, the receiver moved sideways without
-    /// re-orientation, 0° to 80° off the axis (`tof_sweeps`), then again.
-    LateralSweep,
-    /// TOF only: the receiver held still, facing, at seed 003 Fig. 8's pose (140, 80, 410) mm.
-    OffsetStatic,
-}
+/// Where `static` (and the TOF-only scenarios) hold the sonar's object: this far straight ahead, m.
+pub const SONAR_STATIC_M: f64 = 0.5;
+/// `step` (seed 000 exp. 2): the sonar's object starts here, m ...
+pub const SONAR_STEP_FROM_M: f64 = SONAR_STATIC_M;
+/// ... and is moved here, m ...
+pub const SONAR_STEP_TO_M: f64 = 1.0;
+/// ... starting this long after the scenario starts, s (the move then takes `step_ramp_s`).
+pub const STEP_AT_S: f64 = 5.0;
+/// Where `static` holds the TOF receiver: this far along the axis, facing, mm.
+pub const TOF_STATIC_Z_MM: f64 = 400.0;
+/// `step` moves the TOF receiver from [`TOF_STATIC_Z_MM`] to here, mm.
+pub const TOF_STEP_TO_Z_MM: f64 = 450.0;
 
-impl Scenario {
-    pub const ALL: [Scenario; 8] = [
-        Scenario::Static,
-        Scenario::Step,
-        Scenario::Sweep,
-        Scenario::Triangle,
-        Scenario::RandomWalk,
-        Scenario::AxialSweep,
-        Scenario::LateralSweep,
-        Scenario::OffsetStatic,
-    ];
-
-    /// The name used on the command line and in control messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            Scenario::Static => "static",
-            Scenario::Step => "step",
-            Scenario::Sweep => "sweep",
-            Scenario::Triangle => "triangle",
-            Scenario::RandomWalk => "random-walk",
-            Scenario::AxialSweep => "axial-sweep",
-            Scenario::LateralSweep => "lateral-sweep",
-            Scenario::OffsetStatic => "offset-static",
-        }
-    }
-}
-
-impl std::str::FromStr for Scenario {
-    type Err = String;
-
-    fn from_str(text: &str) -> Result<Self, String> {
-        Scenario::ALL
-            .into_iter()
-            .find(|s| s.name() == text)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Scenario::ALL.iter().map(|s| s.name()).collect();
-                format!("unknown scenario {text:?} (one of {})", names.join(", "))
-            })
+crate::named_enum! {
+    /// How the simulated object and receiver move (`--scenario`, the page's `control` message).
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+    #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+    pub enum Scenario("scenario") {
+        /// Held still (sonar 0.5 m ahead; TOF receiver 400 mm ahead, facing).
+        Static = "static",
+        /// 0.5 m, then moved by hand to 1.0 m from 5 s on, in `step_ramp_s` (seed 000 exp. 2); TOF
+        /// 400 -> 450 mm.
+        Step = "step",
+        /// 0.10 m to 1.00 m in 0.10 m steps, `dwell` samples each, then again (seed 000 exp. 1).
+        Sweep = "sweep",
+        /// Back and forth: sonar 0.3..1.0 m at 0.2 m/s; TOF ±100 mm along z at `speed_mm_s`.
+        Triangle = "triangle",
+        /// A bounded random walk.
+        RandomWalk = "random-walk",
+        /// TOF only (the pair's object as in `static`): the receiver turned to put three pairs on the
+        /// axis, moved along it through seed 003 Fig. 4's distances (`tof_sweeps`), then again.
+        AxialSweep = "axial-sweep",
+        /// TOF only: at each of seed 003 Fig. 5's distances, the receiver moved sideways without
+        /// re-orientation, 0° to 80° off the axis (`tof_sweeps`), then again.
+        LateralSweep = "lateral-sweep",
+        /// TOF only: the receiver held still, facing, at seed 003 Fig. 8's pose (140, 80, 410) mm.
+        OffsetStatic = "offset-static",
     }
 }
 

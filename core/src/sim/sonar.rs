@@ -8,7 +8,9 @@
 //! where it is then, and a moving object gives the two readings of two positions. The truth is where
 //! the object is at the cycle's first ping. The random walk moves once per cycle, between cycles.
 
-use super::scenario::{Scenario, step_level, sweep_step, triangle};
+use super::scenario::{
+    SONAR_STATIC_M, SONAR_STEP_FROM_M, SONAR_STEP_TO_M, STEP_AT_S, Scenario, step_level, sweep_step, triangle,
+};
 use super::{Air, SimConfig, SimLine, Truth};
 use crate::rng::Rng;
 use crate::truth::SonarTruth;
@@ -39,7 +41,7 @@ impl SonarBoard {
             seq: 0,
             scenario_samples: 0,
             scenario_start_ns: 0,
-            walk: (0.0, 0.5),
+            walk: (0.0, SONAR_STATIC_M),
         }
     }
 
@@ -50,7 +52,7 @@ impl SonarBoard {
     pub fn restart_scenario(&mut self) {
         self.scenario_samples = 0;
         self.scenario_start_ns = self.next_at_ns;
-        self.walk = (0.0, 0.5);
+        self.walk = (0.0, SONAR_STATIC_M);
     }
 
     /// Where the object is at this cycle's first ping and `stagger_s` later.
@@ -58,7 +60,16 @@ impl SonarBoard {
         let t_s = (self.next_at_ns - self.scenario_start_ns) as f64 * 1e-9;
         let pings_s = [t_s, t_s + stagger_s];
         match config.sonar_scenario {
-            Scenario::Step => pings_s.map(|t| (0.0, step_level(t, 0.5, 1.0, 5.0, config.step_ramp_s))),
+            Scenario::Step => pings_s.map(|t| {
+                let y_m = step_level(
+                    t,
+                    SONAR_STEP_FROM_M,
+                    SONAR_STEP_TO_M,
+                    STEP_AT_S,
+                    config.step_ramp_s,
+                );
+                (0.0, y_m)
+            }),
             Scenario::Sweep => [(0.0, sweep_step(self.scenario_samples, config.dwell)); 2],
             Scenario::Triangle => pings_s.map(|t| (0.0, triangle(t, 0.3, 1.0, 0.2))),
             Scenario::RandomWalk => {
@@ -71,7 +82,7 @@ impl SonarBoard {
             }
             // The TOF board's scenarios leave the object where `static` has it.
             Scenario::Static | Scenario::AxialSweep | Scenario::LateralSweep | Scenario::OffsetStatic => {
-                [(0.0, 0.5); 2]
+                [(0.0, SONAR_STATIC_M); 2]
             }
         }
     }

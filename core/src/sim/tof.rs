@@ -3,7 +3,9 @@
 
 use nalgebra::Isometry3;
 
-use super::scenario::{Scenario, step_level, sweep_step, triangle};
+use super::scenario::{
+    STEP_AT_S, Scenario, TOF_STATIC_Z_MM, TOF_STEP_TO_Z_MM, step_level, sweep_step, triangle,
+};
 use super::tof_reception::{heard_channels, near_field_bias_mm};
 use super::tof_sweeps::{COAXIAL_RPY_DEG, FIG8_XYZ_MM, axial_sweep_mm, lateral_sweep};
 use super::{Air, SimConfig, SimLine, Truth};
@@ -39,7 +41,7 @@ impl TofBoard {
             seq: 0,
             scenario_samples: 0,
             scenario_start_ns: 0,
-            walk: ([0.0, 0.0, 400.0], FACING_RPY_DEG),
+            walk: ([0.0, 0.0, TOF_STATIC_Z_MM], FACING_RPY_DEG),
         }
     }
 
@@ -50,7 +52,7 @@ impl TofBoard {
     pub fn restart_scenario(&mut self) {
         self.scenario_samples = 0;
         self.scenario_start_ns = self.next_at_ns;
-        self.walk = ([0.0, 0.0, 400.0], FACING_RPY_DEG);
+        self.walk = ([0.0, 0.0, TOF_STATIC_Z_MM], FACING_RPY_DEG);
     }
 
     /// The receiver's true pose now (xyz mm, rpy degrees).
@@ -58,8 +60,14 @@ impl TofBoard {
         let t_s = (self.next_at_ns - self.scenario_start_ns) as f64 * 1e-9;
         let at_z = |z: f64| ([0.0, 0.0, z], FACING_RPY_DEG);
         match config.tof_scenario {
-            Scenario::Static => at_z(400.0),
-            Scenario::Step => at_z(step_level(t_s, 400.0, 450.0, 5.0, config.step_ramp_s)),
+            Scenario::Static => at_z(TOF_STATIC_Z_MM),
+            Scenario::Step => at_z(step_level(
+                t_s,
+                TOF_STATIC_Z_MM,
+                TOF_STEP_TO_Z_MM,
+                STEP_AT_S,
+                config.step_ramp_s,
+            )),
             Scenario::Sweep => at_z(100.0 + 500.0 * sweep_step(self.scenario_samples, config.dwell)),
             Scenario::Triangle => at_z(triangle(t_s, 300.0, 500.0, config.speed_mm_s)),
             Scenario::RandomWalk => {
