@@ -1,5 +1,5 @@
 //! The command line: one subcommand per job, each with complete `--help`. Only the aggregate lives
-//! here: each command's arguments live beside its `run` (`serve::args`, `offline::*`, `hub`), the
+//! here: each command's arguments live beside its `run` (`bridge_command::args`, `offline::*`, `hub`), the
 //! sensor flags they share in `config`; nothing imports this module but `main`.
 
 use clap::{Parser, Subcommand};
@@ -18,7 +18,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Serve the web app and stream sensor samples to browsers over WebSocket (`/ws`).
-    Bridge(Box<crate::serve::args::BridgeArgs>),
+    Bridge(Box<crate::bridge_command::args::BridgeArgs>),
     /// HC-SR04 pair samples from a serial log -> CSV (positions, D, ΔD).
     Sonar(crate::offline::sonar::SonarArgs),
     /// TOF board samples from a serial log -> CSV (poses).
@@ -51,7 +51,7 @@ mod tests {
         Cli::command().debug_assert();
     }
 
-    fn bridge(extra: &[&str]) -> Result<crate::serve::args::BridgeArgs, clap::Error> {
+    fn bridge(extra: &[&str]) -> Result<crate::bridge_command::args::BridgeArgs, clap::Error> {
         let args = ["cobotsense", "bridge", "--simulate"].iter().chain(extra);
         match Cli::try_parse_from(args)?.command {
             Command::Bridge(bridge) => Ok(*bridge),

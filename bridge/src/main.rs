@@ -1,6 +1,7 @@
 //! `cobotsense`: the sensor bridge, the many-cell hub and the offline tools, one binary.
 
 mod assets;
+mod bridge_command;
 mod bus;
 mod channels;
 mod cli;
@@ -28,7 +29,7 @@ fn main() -> Result<()> {
         .with_writer(std::io::stderr)
         .init();
     match cli.command {
-        cli::Command::Bridge(args) => serve::run(*args),
+        cli::Command::Bridge(args) => bridge_command::run(*args),
         cli::Command::Sonar(args) => offline::sonar::run(&args),
         cli::Command::Pose(args) => offline::pose::run(&args),
         cli::Command::Experiment(args) => offline::experiment::run(&args),
