@@ -85,14 +85,24 @@ test("a synthetic depth image draws its silhouette in the middle of the view", a
       { name: "plane.json", mimeType: "application/json", buffer: Buffer.from(intrinsics) },
     ]);
     await page.waitForFunction(() => window.cobotsense.state().cloud.points === 32 * 24, null, { timeout: 20_000 });
-    await new Promise((r) => setTimeout(r, 500));
-    const shot = await page.locator("canvas.cloud").screenshot({ path: "artifacts/cloud_silhouette.png" });
     // The drawn (non-background) pixels' bounding box; one pixel of border is the canvas's CSS outline.
-    const stats = await pixelStats(page, shot, { background: [15, 18, 23], inset: 2 });
-    const found = { w: stats.w, h: stats.h, ...stats.drawn };
+    // The panel may still be settling its size (a canvas resized but not yet redrawn shows the page's
+    // background in the new rows): read it again until two frames 300 ms apart agree, at most 10 s.
+    const centred = ({ w, h, x0, y0, x1, y1 }) =>
+      Math.abs((x0 + x1) / 2 - w / 2) < 0.03 * w && Math.abs((y0 + y1) / 2 - h / 2) < 0.03 * h;
+    let found = null;
+    for (let attempt = 0; attempt < 30; attempt += 1) {
+      await new Promise((r) => setTimeout(r, 300));
+      const shot = await page.locator("canvas.cloud").screenshot({ path: "artifacts/cloud_silhouette.png" });
+      const stats = await pixelStats(page, shot, { background: [15, 18, 23], inset: 2 });
+      const now = { w: stats.w, h: stats.h, ...stats.drawn };
+      const settled = found !== null && JSON.stringify(found) === JSON.stringify(now);
+      found = now;
+      if (settled && centred(found)) break;
+    }
     const { w, h, x0, y0, x1, y1 } = found;
     // Centred (the view frames the cloud), 32 x 24 points keep their 4:3 shape, nothing near the edges.
-    assert.ok(Math.abs((x0 + x1) / 2 - w / 2) < 0.03 * w && Math.abs((y0 + y1) / 2 - h / 2) < 0.03 * h, JSON.stringify(found));
+    assert.ok(centred(found), JSON.stringify(found));
     const aspect = (x1 - x0) / (y1 - y0);
     assert.ok(Math.abs(aspect - 4 / 3) < 0.1, `aspect ${aspect}: ${JSON.stringify(found)}`);
     assert.ok(x0 > 0.1 * w && x1 < 0.9 * w && y0 > 0.1 * h && y1 < 0.9 * h, JSON.stringify(found));
