@@ -61,8 +61,34 @@ fi
 say "comparing with tests/data"
 status=0
 cd "$DATA"
+# JSON files: the same structure and strings, numbers within float32 rounding (onnxruntime's sums are not
+# bit-stable across CPUs: scores 1-2 ulp, box corners after the exp of the decoder up to ~20 ulp, 2e-6
+# relative, 5e-5 px); anything else must be byte-identical.
+close_json() {
+  "$VENV/bin/python" - "$1" "$2" <<'PY'
+import json, math, sys
+def close(a, b):
+    if isinstance(a, bool) or isinstance(b, bool) or isinstance(a, str) or a is None:
+        return a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return math.isclose(a, b, rel_tol=1e-5, abs_tol=1e-6)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(close(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(close(a[k], b[k]) for k in a)
+    return a == b
+with open(sys.argv[1]) as x, open(sys.argv[2]) as y:
+    sys.exit(0 if close(json.load(x), json.load(y)) else 1)
+PY
+}
 for f in camshift/vtest_f030_camshift_cv4.csv refs/models/*.json refs/open3d_ref.json; do
   [ -f "$OUT/$f" ] || continue
-  if cmp -s "$OUT/$f" "$DATA/$f"; then echo "same      $f"; else echo "DIFFERENT $f"; status=1; fi
+  if cmp -s "$OUT/$f" "$DATA/$f"; then
+    echo "same      $f"
+  elif [ "${f##*.}" = json ] && close_json "$OUT/$f" "$DATA/$f"; then
+    echo "close     $f (numbers within float32 rounding, 1e-5 relative)"
+  else
+    echo "DIFFERENT $f"; status=1
+  fi
 done
 exit "$status"
