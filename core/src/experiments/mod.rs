@@ -30,6 +30,27 @@ pub use tof_sawtooth::TofSawtooth;
 
 use crate::chart::Chart;
 
+/// Two true levels (distances) closer than this are the same step.
+const SAME_LEVEL: f64 = 1e-9;
+
+/// The step samples at `level` go to: the last of `steps` while it is at that level, else a new one made
+/// by `start` (samples arrive grouped by true level; a change of level starts the next step).
+fn step_at<T>(
+    steps: &mut Vec<T>,
+    level: f64,
+    level_of: impl Fn(&T) -> f64,
+    start: impl FnOnce() -> T,
+) -> &mut T {
+    if steps
+        .last()
+        .is_none_or(|step| (level_of(step) - level).abs() > SAME_LEVEL)
+    {
+        steps.push(start());
+    }
+    let last = steps.len() - 1;
+    &mut steps[last]
+}
+
 /// What an experiment produces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {

@@ -31,16 +31,16 @@ pub struct SonarAccuracy {
 impl SonarAccuracy {
     /// Adds a sample taken with the object at `true_m`; a new true distance starts a new step.
     pub fn push(&mut self, true_m: f64, sample: &Hcsr04Sample) {
-        if self.steps.last().is_none_or(|s| (s.true_m - true_m).abs() > 1e-9) {
-            self.steps.push(AccuracyStep {
+        let step = super::step_at(
+            &mut self.steps,
+            true_m,
+            |s| s.true_m,
+            || AccuracyStep {
                 true_m,
                 pings: 0,
                 valid: Vec::new(),
-            });
-        }
-        let Some(step) = self.steps.last_mut() else {
-            return;
-        };
+            },
+        );
         step.pings += 1;
         let theta = 15f64.to_radians();
         if let (true, Some(d), Some(e), Some(d1), Some(d2)) = (

@@ -43,21 +43,18 @@ impl TofFov {
     /// Adds a sample with the receiver `angle_deg` off the axis at `distance_mm` (axial): pair 11
     /// `received` or not, the pose `valid` or not; a new distance starts a new row.
     pub fn push(&mut self, distance_mm: f64, angle_deg: f64, received: bool, valid: bool) {
-        if self
-            .widest
-            .last()
-            .is_none_or(|w| (w.distance_mm - distance_mm).abs() > 1e-9)
-        {
-            self.widest.push(Widest {
+        let last = super::step_at(
+            &mut self.widest,
+            distance_mm,
+            |w| w.distance_mm,
+            || Widest {
                 distance_mm,
                 pair_deg: None,
                 pose_deg: None,
-            });
-        }
-        if let Some(last) = self.widest.last_mut() {
-            last.pair_deg = widen(last.pair_deg, angle_deg, received);
-            last.pose_deg = widen(last.pose_deg, angle_deg, valid);
-        }
+            },
+        );
+        last.pair_deg = widen(last.pair_deg, angle_deg, received);
+        last.pose_deg = widen(last.pose_deg, angle_deg, valid);
     }
 
     /// Adds `sample`, taken with the receiver at `truth`: its axial distance, its angle off the axis

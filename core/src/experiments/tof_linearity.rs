@@ -37,19 +37,16 @@ pub struct TofLinearity {
 impl TofLinearity {
     /// Adds a record with the pair at `true_mm` (`None`: no edge); a new true distance starts a step.
     pub fn push(&mut self, true_mm: f64, measured_mm: Option<f64>) {
-        if self
-            .steps
-            .last()
-            .is_none_or(|s| (s.true_mm - true_mm).abs() > 1e-9)
-        {
-            self.steps.push(Step {
+        let step = super::step_at(
+            &mut self.steps,
+            true_mm,
+            |s| s.true_mm,
+            || Step {
                 true_mm,
                 measured_mm: Vec::new(),
-            });
-        }
-        if let (Some(step), Some(measured)) = (self.steps.last_mut(), measured_mm) {
-            step.measured_mm.push(measured);
-        }
+            },
+        );
+        step.measured_mm.extend(measured_mm);
     }
 
     /// Adds pair 11 of `sample`, taken with the receiver at `truth`.
