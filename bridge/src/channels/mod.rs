@@ -16,6 +16,7 @@ mod messages;
 mod schemas;
 
 use std::borrow::Cow;
+use std::sync::LazyLock;
 
 use cobotsense_core::protocol::{Hcsr04Sample, Message, Status, TofSample};
 use messages::{FrameTransform, Pose, PoseInFrame, Quaternion, SerialLine, Timestamp, Vector3};
@@ -62,8 +63,18 @@ impl Topic {
     }
 
     /// Its JSON Schema (schema encoding `jsonschema`, message encoding `json`), generated from the
-    /// type its messages are.
-    pub fn schema(self) -> String {
+    /// type its messages are, once per run (every Foxglove client and recording gets the same text).
+    pub fn schema(self) -> &'static str {
+        static SCHEMAS: LazyLock<[String; Topic::ALL.len()]> =
+            LazyLock::new(|| Topic::ALL.map(Topic::generate_schema));
+        let index = Topic::ALL
+            .iter()
+            .position(|topic| *topic == self)
+            .unwrap_or_default();
+        &SCHEMAS[index]
+    }
+
+    fn generate_schema(self) -> String {
         let name = self.schema_name();
         match self {
             Topic::Hcsr04 => schema_of::<Hcsr04Sample>(name, Some("hcsr04")),
@@ -218,7 +229,7 @@ mod tests {
     fn topic_ids_round_trip_and_every_schema_parses() {
         for topic in Topic::ALL {
             assert_eq!(Topic::from_id(u64::from(topic.id())), Some(topic));
-            let schema: serde_json::Value = serde_json::from_str(&topic.schema()).unwrap();
+            let schema: serde_json::Value = serde_json::from_str(topic.schema()).unwrap();
             assert_eq!(schema["title"], topic.schema_name(), "{}", topic.name());
         }
         assert_eq!(Topic::from_id(0), None);

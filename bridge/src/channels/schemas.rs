@@ -38,7 +38,7 @@ mod tests {
     #[test]
     fn every_channel_schema_is_pinned() {
         for topic in Topic::ALL {
-            let schema: Value = serde_json::from_str(&topic.schema()).expect("JSON");
+            let schema: Value = serde_json::from_str(topic.schema()).expect("JSON");
             let name = topic.name().trim_start_matches('/').replace('/', "_");
             insta::assert_json_snapshot!(name, schema);
         }
@@ -76,12 +76,13 @@ mod tests {
             serde_json::from_str(&schema_of::<Message>("cobotsense.Message", None)).expect("JSON");
         insta::assert_json_snapshot!("ws_message", schema);
         let validator = jsonschema::validator_for(&schema).expect("a valid schema");
+        let messages = one_of_each_kind();
         let mut kinds = std::collections::BTreeSet::new();
-        for json in one_of_each_kind() {
-            let value: Value = serde_json::from_str(&json).expect("JSON");
+        for json in &messages {
+            let value: Value = serde_json::from_str(json).expect("JSON");
             let errors: Vec<String> = validator.iter_errors(&value).map(|e| e.to_string()).collect();
             assert!(errors.is_empty(), "{json}: {errors:?}");
-            let message = Message::from_json(&json).expect("decodes");
+            let message = Message::from_json(json).expect("decodes");
             let again: Value = serde_json::from_str(&message.to_json()).expect("JSON");
             assert!(same_json(&value, &again), "round trip:\n{json}\n{again}");
             kinds.insert(value["type"].as_str().unwrap_or_default().to_owned());
@@ -89,10 +90,9 @@ mod tests {
         assert_eq!(kinds.len(), 7, "{kinds:?}");
         // ... and each sample or status also matches its own channel's schema.
         for topic in [Topic::Hcsr04, Topic::Tof, Topic::Status] {
-            let schema: Value = serde_json::from_str(&topic.schema()).expect("JSON");
-            let validator = jsonschema::validator_for(&schema).expect("a valid schema");
+            let validator = validator_for_topic(topic);
             let tag = topic.name().trim_start_matches('/');
-            for json in one_of_each_kind()
+            for json in messages
                 .iter()
                 .filter(|j| j.contains(&format!(r#""type":"{tag}""#)))
             {
@@ -102,8 +102,7 @@ mod tests {
         }
         // A message that breaks its schema is caught: a string where a number goes.
         let broken: Value =
-            serde_json::from_str(&one_of_each_kind()[1].replace(r#""t1_us":2971.3"#, r#""t1_us":"x""#))
-                .expect("JSON");
+            serde_json::from_str(&messages[1].replace(r#""t1_us":2971.3"#, r#""t1_us":"x""#)).expect("JSON");
         assert!(!validator_for_topic(Topic::Hcsr04).is_valid(&broken));
     }
 
@@ -125,7 +124,7 @@ mod tests {
     }
 
     fn validator_for_topic(topic: Topic) -> jsonschema::Validator {
-        let schema: Value = serde_json::from_str(&topic.schema()).expect("JSON");
+        let schema: Value = serde_json::from_str(topic.schema()).expect("JSON");
         jsonschema::validator_for(&schema).expect("a valid schema")
     }
 
