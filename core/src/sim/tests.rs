@@ -326,34 +326,22 @@ fn near_field_bias_keeps_fig_4s_bounds() {
     assert!((near_field_bias_mm(0.0) - 1.0).abs() < 1e-12);
     // The figures docs/ultrasonic.md quotes: b and b/d at 2, 10, 20 and 30 mm.
     let rounded = |v: f64, digits: i32| (v * 10f64.powi(digits)).round() / 10f64.powi(digits);
-    assert_eq!(
-        (
-            rounded(near_field_bias_mm(2.0), 2),
-            rounded(nonlinearity_pct(2.0), 0)
-        ),
-        (0.72, 36.0)
-    );
-    assert_eq!(
-        (
-            rounded(near_field_bias_mm(10.0), 2),
-            rounded(nonlinearity_pct(10.0), 1)
-        ),
-        (0.19, 1.9)
-    );
-    assert_eq!(
-        (
-            rounded(near_field_bias_mm(20.0), 3),
-            rounded(nonlinearity_pct(20.0), 2)
-        ),
-        (0.036, 0.18)
-    );
-    assert_eq!(
-        (
-            rounded(near_field_bias_mm(30.0), 4),
-            rounded(nonlinearity_pct(30.0), 2)
-        ),
-        (0.0067, 0.02)
-    );
+    // (distance mm, bias digits, bias mm, non-linearity digits, non-linearity %)
+    for (d, bias_digits, bias_mm, pct_digits, pct) in [
+        (2.0, 2, 0.72, 0, 36.0),
+        (10.0, 2, 0.19, 1, 1.9),
+        (20.0, 3, 0.036, 2, 0.18),
+        (30.0, 4, 0.0067, 2, 0.02),
+    ] {
+        assert_eq!(
+            (
+                rounded(near_field_bias_mm(d), bias_digits),
+                rounded(nonlinearity_pct(d), pct_digits)
+            ),
+            (bias_mm, pct),
+            "{d} mm"
+        );
+    }
     assert!(nonlinearity_pct(10.0) > 1.0);
     for d in [20.0, 25.0, 100.0, 300.0] {
         assert!(nonlinearity_pct(d) < 1.0, "{d}");

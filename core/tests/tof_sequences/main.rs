@@ -278,18 +278,16 @@ fn still_with_a_jump_at_row_20(channels: u16, upward: u16) -> Vec<Segment> {
     }]
 }
 
+/// [`still_with_a_jump_at_row_20`] with the seed's noise, solved three ways.
+fn judged_still_with_a_jump_at_row_20(channels: u16, upward: u16) -> Vec<Judged> {
+    let segments = still_with_a_jump_at_row_20(channels, upward);
+    solve_all(&layout(), &rows(&layout(), &segments, SEED_NOISE_MM, 3))
+}
+
 #[test]
 fn on_a_still_board_the_history_tells_a_shift_shared_by_most_channels() {
     // Six channels up a period and one down, on a still board: the history corrects all seven.
-    let judged = solve_all(
-        &layout(),
-        &rows(
-            &layout(),
-            &still_with_a_jump_at_row_20(0b0_0111_1111, 0b0_0011_1111),
-            SEED_NOISE_MM,
-            3,
-        ),
-    );
+    let judged = judged_still_with_a_jump_at_row_20(0b0_0111_1111, 0b0_0011_1111);
     let row = &judged[20];
     assert_eq!(row.default.corrected_periods, row.row.jumped);
     assert!(
@@ -300,15 +298,7 @@ fn on_a_still_board_the_history_tells_a_shift_shared_by_most_channels() {
     assert!(!row.no_unwrap.valid() || valid_and_wrong(&row.no_unwrap, row));
     // All nine up a period: the sample fits another pose (a period further) within noise, so it is
     // never shifted; the still board's history flags it instead of passing the wrong pose.
-    let judged = solve_all(
-        &layout(),
-        &rows(
-            &layout(),
-            &still_with_a_jump_at_row_20(0x1ff, 0x1ff),
-            SEED_NOISE_MM,
-            3,
-        ),
-    );
+    let judged = judged_still_with_a_jump_at_row_20(0x1ff, 0x1ff);
     let row = &judged[20];
     assert!(
         valid_and_wrong(&row.no_unwrap, row),
