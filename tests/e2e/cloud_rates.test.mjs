@@ -1,6 +1,7 @@
 // Seed 004 Table 1 in the page: the experiments panel drives the 3D view with the newest demo-video frame
-// at 15-50 FPS and reports, per rate, the refreshes achieved, build and render ms and the refresh delay;
-// the numbers hold together (never faster than the input, delay at least the processing) and export.
+// at 15-50 FPS and reports, per rate, the refreshes achieved, build and render ms, the refresh delay and
+// the classifier's time in the worker (the seed's processing time included it); the numbers hold together
+// (never faster than the input, delay at least the processing) and export.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { startBridge, openPage, waitFor } from "./harness.mjs";
@@ -11,8 +12,9 @@ test("Table 1: the 3D view at 15-50 FPS, achieved rate, processing and delay per
   try {
     await waitFor(page, () => {
       const s = window.cobotsense?.state();
-      return s && s.frame > 3 && s.cloud.backend !== null;
-    }, undefined, 60_000);
+      // The classifier answers (its labels are shown) before the run, so every rate has its time.
+      return s && s.frame > 3 && s.cloud.backend !== null && s.labels.length === 3;
+    }, undefined, 90_000);
     // How often this browser runs animation frames at all (a software GPU caps the refresh rate).
     const animationHz = await page.evaluate(() => new Promise((resolve) => {
       let n = 0;
@@ -28,10 +30,11 @@ test("Table 1: the 3D view at 15-50 FPS, achieved rate, processing and delay per
     const experiment = (await page.evaluate(() => window.cobotsense.state())).experiment;
     assert.equal(experiment.phase, "done", experiment.summary);
     const [header, ...rows] = experiment.csv.trim().split("\n").map((line) => line.split(","));
-    assert.deepEqual(header, ["target_fps", "cloud_fps", "build_ms", "render_ms", "processing_ms", "refresh_delay_ms", "points"]);
+    assert.deepEqual(header, ["target_fps", "cloud_fps", "build_ms", "render_ms", "processing_ms", "refresh_delay_ms",
+      "points", "classify_ms", "processing_with_classify_ms"]);
     assert.deepEqual(rows.map((r) => Number(r[0])), [15, 20, 25, 30, 35, 40, 50]);
     for (const row of rows) {
-      const [target, fps, build, render, processing, delay, points] = row.map(Number);
+      const [target, fps, build, render, processing, delay, points, classify, withClassify] = row.map(Number);
       const line = row.join(",");
       // Never more refreshes than frames arrived (3 s per rate: one frame of slack at the edges).
       assert.ok(fps > 0 && fps <= target + 0.34, line);
@@ -40,9 +43,12 @@ test("Table 1: the 3D view at 15-50 FPS, achieved rate, processing and delay per
       assert.ok(delay >= processing - 0.1, line);
       // The seed's 640x480 frame at every 4th pixel.
       assert.equal(points, 160 * 120, line);
+      // The classifier ran in the worker during every 3 s rate (a run takes tens of ms).
+      assert.ok(row[7] !== "" && classify > 0, line);
+      assert.ok(Math.abs(withClassify - (processing + classify)) < 0.002, line);
     }
     console.log(experiment.csv);
-    assert.match(experiment.summary, /^cloud-rates: 7 rates, processing at most \d+\.\d+ ms per frame/);
+    assert.match(experiment.summary, /^cloud-rates: 7 rates, processing at most \d+\.\d+ ms per frame, \d+\.\d ms with the classifier/);
     await page.locator("#experiments .chart svg").waitFor();
     assert.equal(await page.locator("#experiments .chart svg polyline").count() >= 2, true);
     await page.screenshot({ path: "artifacts/cloud-rates.png", fullPage: true });

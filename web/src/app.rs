@@ -33,6 +33,7 @@ pub fn App() -> impl IntoView {
     let link = StoredValue::new_local(BridgeLink::connect(live));
     let safety = RwSignal::new(SafetyState::default());
     feed_safety(live, vision, safety);
+    crate::experiment_feed::feed_experiments(live.lab, vision);
     if let Err(error) = test_hook::install(live, video, vision, cloud_stats, safety) {
         leptos::logging::error!("cannot install window.cobotsense: {error:?}");
     }
@@ -67,7 +68,7 @@ pub fn App() -> impl IntoView {
             <Panel id="cloud" title="Point cloud">
                 <CloudPanel feed=cloud_feed stats=cloud_stats tof=live.tof lab=live.lab />
             </Panel>
-            <Panel id="experiments" title="Experiments (seeds 000, 003)">
+            <Panel id="experiments" title="Experiments (seeds 000, 002, 003, 004)">
                 <ExperimentsPanel live=live link=link />
             </Panel>
         </main>

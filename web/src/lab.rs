@@ -1,12 +1,14 @@
-//! The page's experiments (seeds 000, 003 and 004) as one-click runs: which experiment, whether it runs
-//! unattended on the simulator or guided on real hardware, feeding each sample (or, for seed 004's
-//! Table 1, each frame the 3D view draws) to `core`'s accumulators, and the report at the end. Plain
-//! state, tested natively; the panels draw it.
+//! The page's experiments (seeds 000, 002, 003 and 004) as one-click runs: which experiment, whether it
+//! runs unattended on the simulator or guided on real hardware, feeding each sample (or, for seed 004's
+//! Table 1, each frame the 3D view draws; for seed 002's Table 1, each camera frame the tracker steps)
+//! to `core`'s accumulators, and the report at the end. Plain state, tested natively; the panels draw
+//! it.
 
 pub use cobotsense_core::experiments::Kind;
 use cobotsense_core::experiments::{
     CloudRateRun, DISTANCES_M, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep,
-    TofFov, TofHistogram, TofLinearity, TofSawtooth, TofStaticNoise, tof_histogram,
+    TofFov, TofHistogram, TofLinearity, TofSawtooth, TofStaticNoise, TrackedFrame, TrackingRuns,
+    tof_histogram,
 };
 use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
 use cobotsense_core::sim::tof_sweeps::{
@@ -30,6 +32,7 @@ enum Accumulator {
     Fov(TofFov),
     Histogram(TofHistogram),
     Rates(CloudRateRun),
+    Tracking(TrackingRuns),
 }
 
 /// Where a run is.
@@ -134,6 +137,7 @@ impl Lab {
             Kind::TofFov => Accumulator::Fov(TofFov::default()),
             Kind::TofHistogram => Accumulator::Histogram(TofHistogram::default()),
             Kind::CloudRates => Accumulator::Rates(CloudRateRun::default()),
+            Kind::TrackingTable => Accumulator::Tracking(TrackingRuns::default()),
         }
     }
 
@@ -152,7 +156,7 @@ impl Lab {
             lab.accumulator = Self::accumulator(kind, step_to_m);
         }
         lab.phase = match (kind.hardware_instructions(), simulated) {
-            // Table 1 needs frames, not the simulator: it runs as soon as the 3D view polls.
+            // The Table 1 runs need frames, not the simulator: they run from the next frame.
             _ if kind.scenario().is_none() => Phase::Running,
             (_, true) => Phase::WaitingForScenario,
             (None, false) => Phase::Failed(format!(
@@ -217,6 +221,7 @@ impl Lab {
             Accumulator::Fov(_) => self.tof_samples as f64 / LATERAL_SWEEP_SAMPLES as f64,
             Accumulator::Histogram(histogram) => histogram.len() as f64 / tof_histogram::RECORDS as f64,
             Accumulator::Rates(run) => run.progress(self.view_now_ms),
+            Accumulator::Tracking(runs) => runs.progress(),
         }
     }
 
@@ -254,6 +259,39 @@ impl Lab {
         if let Accumulator::Rates(run) = &mut self.accumulator {
             run.drawn(arrival_ms, drawn_ms, build_ms, render_ms, points);
             self.samples += 1;
+        }
+    }
+
+    /// Seed 004 Table 1: the classifier (in the worker) finished a run of `ms`.
+    pub fn classified(&mut self, ms: f64) {
+        if let (Accumulator::Rates(run), Phase::Running) = (&mut self.accumulator, &self.phase) {
+            run.classified(ms);
+        }
+    }
+
+    /// Seed 002 Table 1 is running: it wants each camera frame's track.
+    pub fn takes_track_frames(&self) -> bool {
+        self.phase == Phase::Running && matches!(self.accumulator, Accumulator::Tracking(_))
+    }
+
+    /// Seed 002 Table 1: the camera loop processed a frame at `now_ms` (page clock) with this track
+    /// (`None`: no track in that frame). Ends the run after its last part.
+    pub fn on_track_frame(&mut self, now_ms: f64, frame: Option<TrackedFrame>) {
+        let Accumulator::Tracking(runs) = &mut self.accumulator else {
+            return;
+        };
+        if self.phase != Phase::Running {
+            return;
+        }
+        self.samples += usize::from(frame.is_some());
+        if runs.push(now_ms, frame) {
+            if runs.table().runs() == 0 {
+                self.phase = Phase::Failed(
+                    "no person was tracked: start the webcam or the demo video with someone in view".into(),
+                );
+            } else {
+                self.complete();
+            }
         }
     }
 
@@ -405,6 +443,7 @@ impl Lab {
             Accumulator::Fov(fov) => fov.report(),
             Accumulator::Histogram(histogram) => histogram.report(),
             Accumulator::Rates(run) => run.rates().report(),
+            Accumulator::Tracking(runs) => runs.table().report(),
         });
         self.phase = Phase::Done;
     }
@@ -555,6 +594,46 @@ mod tests {
         let lab = Lab::start(Kind::TofSawtooth, false, 1.0);
         assert!(matches!(lab.phase, Phase::Failed(ref why) if why.contains("--simulate")));
         assert_eq!(Kind::from_name("sonar-step"), Some(Kind::SonarStep));
+    }
+
+    #[test]
+    fn seed_002_table_1_measures_the_live_track_in_runs() {
+        use cobotsense_core::experiments::tracking_table::{TRACKING_RUN_S, TRACKING_RUNS};
+        use cobotsense_core::vision::Rect;
+        let mut lab = Lab::start(Kind::TrackingTable, false, 1.0);
+        assert!(lab.takes_track_frames());
+        let mut now = 500.0;
+        while lab.takes_track_frames() {
+            let tracked = TrackedFrame {
+                ms: 1.5,
+                window: Rect::new(10, 10, 40, 90),
+                on_reference: now < 3000.0,
+            };
+            lab.on_track_frame(now, Some(tracked));
+            now += 1e3 / 30.0;
+        }
+        assert_eq!(lab.phase, Phase::Done);
+        assert_eq!(lab.progress(), 1.0);
+        let csv = lab.report.as_ref().unwrap().table.to_csv();
+        assert_eq!(csv.lines().count(), 1 + TRACKING_RUNS, "{csv}");
+        let first: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+        assert_eq!(first[2..6], ["1.500", "666.7", "40", "90"], "{csv}");
+        // Frames before 3 s were on the person: 2.5 s of the first run's 6.
+        let accuracy: f64 = first[6].parse().unwrap();
+        assert!((accuracy - 2.5 / TRACKING_RUN_S * 100.0).abs() < 1.0, "{csv}");
+
+        // With nobody in view it fails with the reason.
+        let mut lab = Lab::start(Kind::TrackingTable, true, 1.0);
+        let mut now = 0.0;
+        while lab.takes_track_frames() {
+            lab.on_track_frame(now, None);
+            now += 100.0;
+        }
+        assert!(
+            matches!(lab.phase, Phase::Failed(ref why) if why.contains("no person")),
+            "{:?}",
+            lab.phase
+        );
     }
 
     #[test]

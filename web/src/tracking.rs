@@ -80,29 +80,6 @@ pub enum Start {
     Hand,
 }
 
-/// The part of a person box whose hues seed the histogram: the torso (middle half of the width, from
-/// 20% to 70% of the height), so the background beside the legs and around the head stays out.
-pub fn torso(detection: &Detection) -> Rect {
-    let [x1, y1, x2, y2] = detection.box_xyxy_px;
-    let (w, h) = (x2 - x1, y2 - y1);
-    Rect::new(
-        (x1 + 0.25 * w).round() as i32,
-        (y1 + 0.2 * h).round() as i32,
-        (0.5 * w).round().max(1.0) as i32,
-        (0.5 * h).round().max(1.0) as i32,
-    )
-}
-
-fn box_rect(detection: &Detection) -> Rect {
-    let [x1, y1, x2, y2] = detection.box_xyxy_px;
-    Rect::new(
-        x1 as i32,
-        y1 as i32,
-        (x2 - x1).max(1.0) as i32,
-        (y2 - y1).max(1.0) as i32,
-    )
-}
-
 /// The running track and what started it.
 #[derive(Debug)]
 struct ActiveTrack {
@@ -171,7 +148,7 @@ impl Supervisor {
         }
         let healthy = self.last.is_some_and(|s| !in_doubt(&s));
         if let Some(window) = current.filter(|_| healthy)
-            && people.iter().any(|p| box_rect(p).intersect(window).area_px() > 0)
+            && people.iter().any(|p| p.rect().intersect(window).area_px() > 0)
         {
             return Ok(());
         }
@@ -179,14 +156,14 @@ impl Supervisor {
         let best = people
             .iter()
             .max_by(|a, b| {
-                let overlap = |d: &Detection| current.map_or(0.0, |w| box_rect(d).iou(w));
+                let overlap = |d: &Detection| current.map_or(0.0, |w| d.rect().iou(w));
                 overlap(a)
                     .total_cmp(&overlap(b))
                     .then(a.score.total_cmp(&b.score))
             })
             .filter(|d| d.score > settings.threshold);
         match best {
-            Some(person) => self.start(frame, torso(person), Start::Detector, settings),
+            Some(person) => self.start(frame, person.torso(), Start::Detector, settings),
             None if lost => {
                 self.stop();
                 Ok(())

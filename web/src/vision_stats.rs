@@ -23,6 +23,8 @@ pub struct Stats {
     pub overlay_latency_ms: Option<f64>,
     /// Frame captured -> the detector's boxes for it back on the page, ms (last).
     pub detect_latency_ms: Option<f64>,
+    /// The tracker's time on the last frame (back-projection + CAMShift), ms; `None`: no track.
+    pub last_track_ms: Option<f64>,
     /// How frames reach the page's thread ("video frame (I420)" or "canvas (RGBA)").
     pub capture_path: Option<&'static str>,
 }

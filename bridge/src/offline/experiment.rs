@@ -1,10 +1,11 @@
 //! `cobotsense experiment NAME --out DIR`: the seeds' experiments, run on the simulator through the same
-//! parser and pipeline as live data, each writing a CSV, an SVG plot and a one-line summary.
+//! parser and pipeline as live data (`lighting` on photos, `tracking-table` on a clip), each writing a
+//! CSV, an SVG plot and a one-line summary.
 
 use std::path::{Path, PathBuf};
 
 use crate::config::{SensorArgs, SensorConfig};
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use cobotsense_core::chart::Chart;
 use cobotsense_core::experiments::{
@@ -12,6 +13,8 @@ use cobotsense_core::experiments::{
     tof_sawtooth,
 };
 use cobotsense_core::sim::Simulator;
+
+use super::tracking_table::TrackingTableInput;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum Experiment {
@@ -33,6 +36,9 @@ pub enum Experiment {
     /// Seed 004 Table 2: photos (--images) re-exposed from 100 to 1500 lux; top-1 agreement, person
     /// recall and time per level (the models from $COBOTSENSE_MODELS or public/models).
     Lighting,
+    /// Seed 002 Table 1: CAMShift person tracking on a clip (--y4m), one run per person the detector
+    /// finds at the start: ms per frame, FPS, window size and accuracy (% of frames on a reference person).
+    TrackingTable,
 }
 
 #[derive(Debug, Args)]
@@ -47,6 +53,21 @@ pub struct ExperimentArgs {
     /// Folder of PNG/JPEG photos (`lighting` only).
     #[arg(long, value_name = "DIR")]
     pub images: Option<PathBuf>,
+    /// Models folder (`lighting`, `tracking-table`) [default: $COBOTSENSE_MODELS, public/models,
+    /// dist/models, <folder of the binary>/models].
+    #[arg(long, value_name = "DIR")]
+    pub models: Option<PathBuf>,
+    /// YUV4MPEG2 clip, 8-bit 4:2:0 (`tracking-table` only).
+    #[arg(long, value_name = "FILE")]
+    pub y4m: Option<PathBuf>,
+    /// Reference boxes for the accuracy (`tracking-table`): a CSV with columns frame,box_x,box_y,box_w,
+    /// box_h (frames from 0; other columns ignored, so a `cobotsense track` CSV serves) [default: the
+    /// person detector's people in each frame].
+    #[arg(long, value_name = "CSV")]
+    pub reference: Option<PathBuf>,
+    /// At most this many runs (`tracking-table`): one per person found at the start, most confident first.
+    #[arg(long, default_value_t = 5)]
+    pub runs: usize,
     #[command(flatten)]
     pub sensors: SensorArgs,
 }
@@ -64,13 +85,26 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         let simulator = Simulator::new(kind.sim_config(args.seed), sensors.sonar, sensors.tof.clone());
         SimulatedRun::new(simulator, sensors.pipeline(), sensors.tof.clone())
     };
+    if let Some(models) = args.models.as_deref().filter(|m| !m.is_dir()) {
+        bail!("--models {}: not a folder", models.display());
+    }
     let report = match args.name {
+        Experiment::TrackingTable => super::tracking_table::run(&TrackingTableInput {
+            y4m: args
+                .y4m
+                .as_deref()
+                .context("the tracking-table experiment needs --y4m FILE")?,
+            reference: args.reference.as_deref(),
+            models: args.models.as_deref(),
+            runs: args.runs,
+        })?,
         Experiment::Lighting => {
             let images = args
                 .images
                 .as_deref()
                 .context("the lighting experiment needs --images DIR")?;
-            let (chart, summary) = super::lighting::run(images, &args.out, args.seed)?;
+            let (chart, summary) =
+                super::lighting::run(images, args.models.as_deref(), &args.out, args.seed)?;
             return finish(&chart, &summary, &path);
         }
         Experiment::SonarAccuracy => sonar_accuracy::simulate(&mut simulate(Kind::SonarAccuracy))?.report(),

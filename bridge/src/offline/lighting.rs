@@ -56,11 +56,11 @@ struct Level {
     ms: Vec<f64>,
 }
 
-pub fn run(images_dir: &Path, out_dir: &Path, seed: u64) -> Result<(Chart, String)> {
-    let files = ModelFiles::load(None, Task::Classify)?;
+pub fn run(images_dir: &Path, models: Option<&Path>, out_dir: &Path, seed: u64) -> Result<(Chart, String)> {
+    let files = ModelFiles::load(models, Task::Classify)?;
     let mut classifier = ImageClassifier::new(&files.card, &files.onnx, files.labels.clone())
         .with_context(|| files.context())?;
-    let files = ModelFiles::load(None, Task::Detect)?;
+    let files = ModelFiles::load(models, Task::Detect)?;
     let mut people = ClassDetector::person(&files.card, &files.onnx, files.labels.clone())
         .with_context(|| files.context())?;
     let paths = images(images_dir)?;

@@ -12,3 +12,4 @@ pub mod model_files;
 pub mod pose;
 pub mod sonar;
 pub mod track;
+pub mod tracking_table;

@@ -2,7 +2,7 @@
 //! reference track (`tests/data/camshift/vtest_f030_camshift_cv4.csv`), numbers printed as it
 //! prints them (`%.6f`), so the two files can be compared line by line.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -51,10 +51,18 @@ pub struct TrackArgs {
 
 pub const HEADER: &str = "frame,cx,cy,w,h,angle,box_x,box_y,box_w,box_h,prob_sum_in_box";
 
+/// Reads the Y4M clip at `path` and hands it to `work`.
+pub fn with_clip<T>(path: &Path, work: impl FnOnce(&Y4m<'_>) -> Result<T>) -> Result<T> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let clip = Y4m::parse(&bytes).with_context(|| format!("{} is not a clip we can read", path.display()))?;
+    work(&clip)
+}
+
 pub fn run(args: &TrackArgs) -> Result<()> {
-    let bytes = std::fs::read(&args.y4m).with_context(|| format!("cannot read {}", args.y4m.display()))?;
-    let clip =
-        Y4m::parse(&bytes).with_context(|| format!("{} is not a clip we can read", args.y4m.display()))?;
+    with_clip(&args.y4m, |clip| track(args, clip))
+}
+
+fn track(args: &TrackArgs, clip: &Y4m<'_>) -> Result<()> {
     let frames = clip.frames();
     let Some(first) = frames.get(args.start) else {
         bail!(

@@ -27,6 +27,21 @@ pub struct CloudRateRow {
     pub render_ms: f64,
     pub refresh_delay_ms: f64,
     pub points: usize,
+    /// The classifier's mean time per run during this rate (in the page's inference worker, beside the
+    /// view; the seed's single Python loop ran it in its processing time), ms; `None`: it did not run.
+    pub classify_ms: Option<f64>,
+}
+
+impl CloudRateRow {
+    /// Build + render: the 3D view's own time per frame.
+    pub fn processing_ms(&self) -> f64 {
+        self.build_ms + self.render_ms
+    }
+
+    /// The seed's processing time: the view's plus the classifier's, as one loop would spend them.
+    pub fn processing_with_classify_ms(&self) -> Option<f64> {
+        self.classify_ms.map(|c| self.processing_ms() + c)
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -52,6 +67,8 @@ impl CloudRates {
             "processing_ms",
             "refresh_delay_ms",
             "points",
+            "classify_ms",
+            "processing_with_classify_ms",
         ]);
         for r in &self.rows {
             table.push(vec![
@@ -59,9 +76,12 @@ impl CloudRates {
                 format!("{:.2}", r.fps),
                 format!("{:.3}", r.build_ms),
                 format!("{:.3}", r.render_ms),
-                format!("{:.3}", r.build_ms + r.render_ms),
+                format!("{:.3}", r.processing_ms()),
                 format!("{:.1}", r.refresh_delay_ms),
                 r.points.to_string(),
+                r.classify_ms.map_or(String::new(), |c| format!("{c:.3}")),
+                r.processing_with_classify_ms()
+                    .map_or(String::new(), |p| format!("{p:.3}")),
             ]);
         }
         let chart = Chart {
@@ -75,7 +95,16 @@ impl CloudRates {
                     points: self
                         .rows
                         .iter()
-                        .map(|r| (r.target_fps, r.build_ms + r.render_ms, 0.0))
+                        .map(|r| (r.target_fps, r.processing_ms(), 0.0))
+                        .collect(),
+                },
+                Series {
+                    name: "processing with the classifier (this project)".into(),
+                    style: Style::Line,
+                    points: self
+                        .rows
+                        .iter()
+                        .filter_map(|r| Some((r.target_fps, r.processing_with_classify_ms()?, 0.0)))
                         .collect(),
                 },
                 Series {
@@ -102,8 +131,16 @@ impl CloudRates {
         let worst = self
             .rows
             .iter()
-            .map(|r| r.build_ms + r.render_ms)
+            .map(CloudRateRow::processing_ms)
             .fold(0.0, f64::max);
+        let with_classifier = self
+            .rows
+            .iter()
+            .filter_map(CloudRateRow::processing_with_classify_ms)
+            .fold(None, |worst: Option<f64>, p| Some(worst.map_or(p, |w| w.max(p))))
+            .map_or("the classifier did not run".into(), |p| {
+                format!("{p:.1} ms with the classifier")
+            });
         let range = |value: fn(&CloudRateRow) -> f64| {
             let values = self.rows.iter().map(value);
             let low = values.clone().fold(f64::INFINITY, f64::min);
@@ -118,8 +155,8 @@ impl CloudRates {
             table,
             chart,
             summary: format!(
-                "cloud-rates: {} rates, processing at most {worst:.2} ms per frame (seed 004: 53-176 ms at \
-                 15-50 FPS); the cloud refreshed at {slowest:.1}-{fastest:.1} FPS with a refresh delay of at \
+                "cloud-rates: {} rates, processing at most {worst:.2} ms per frame, {with_classifier} \
+                 (seed 004: 53-176 ms at 15-50 FPS, classifier included); the cloud refreshed at {slowest:.1}-{fastest:.1} FPS with a refresh delay of at \
                  most {longest_delay:.0} ms (seed: 72-203 ms)",
                 self.rows.len()
             ),
@@ -143,6 +180,8 @@ struct RateSums {
     render_ms: f64,
     delay_ms: f64,
     points: usize,
+    classify_runs: usize,
+    classify_ms: f64,
 }
 
 /// Drives a view through [`RATES_FPS`], [`PER_RATE_S`] each: a frame "arrives" every 1/FPS s (a camera
@@ -201,6 +240,14 @@ impl CloudRateRun {
         }
     }
 
+    /// The classifier finished a run of `ms` (in the worker) while this rate was driven.
+    pub fn classified(&mut self, ms: f64) {
+        if let Some(sums) = &mut self.sums {
+            sums.classify_runs += 1;
+            sums.classify_ms += ms;
+        }
+    }
+
     /// 0..1 for a progress bar.
     pub fn progress(&self, now_ms: f64) -> f64 {
         let within = self.sums.map_or(0.0, |s| {
@@ -230,6 +277,7 @@ impl CloudRateRun {
                 render_ms: per(sums.render_ms),
                 refresh_delay_ms: per(sums.delay_ms),
                 points: sums.points,
+                classify_ms: (sums.classify_runs > 0).then(|| sums.classify_ms / sums.classify_runs as f64),
             });
         }
         self.rate_index += 1;
@@ -249,6 +297,10 @@ mod tests {
             if let Some(arrival) = run.take_frame(now) {
                 now += busy_ms;
                 run.drawn(arrival, now, busy_ms * 0.25, busy_ms * 0.75, 100);
+                // The worker's classifier, every other frame.
+                if (now as u64 / 100).is_multiple_of(2) {
+                    run.classified(30.0);
+                }
             }
             now += poll_ms;
             assert!(now < 60e3, "the run must end");
@@ -271,6 +323,7 @@ mod tests {
                 "{row:?}"
             );
             assert_eq!(row.points, 100);
+            assert_eq!(row.classify_ms, Some(30.0), "{row:?}");
         }
     }
 

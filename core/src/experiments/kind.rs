@@ -21,10 +21,13 @@ pub enum Kind {
     /// Seed 004 Table 1: the 3D view driven at several input frame rates (the page only: it needs the
     /// renderer).
     CloudRates,
+    /// Seed 002 Table 1: CAMShift person tracking, time per frame, window and accuracy per run (camera
+    /// frames and the person detector: the page, or `cobotsense experiment tracking-table --y4m`).
+    TrackingTable,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 8] = [
+    pub const ALL: [Kind; 9] = [
         Kind::SonarAccuracy,
         Kind::SonarStep,
         Kind::TofStaticNoise,
@@ -33,6 +36,7 @@ impl Kind {
         Kind::TofFov,
         Kind::TofHistogram,
         Kind::CloudRates,
+        Kind::TrackingTable,
     ];
 
     /// The name used for files, by `cobotsense experiment` and by the page.
@@ -46,6 +50,7 @@ impl Kind {
             Kind::TofFov => "tof-fov",
             Kind::TofHistogram => "tof-histogram",
             Kind::CloudRates => "cloud-rates",
+            Kind::TrackingTable => "tracking-table",
         }
     }
 
@@ -60,6 +65,9 @@ impl Kind {
             Kind::TofHistogram => "Seed 003: histogram of one pair's distance, 4200 records (Fig. 3a)",
             Kind::CloudRates => {
                 "Seed 004 Table 1: point cloud FPS, processing time, refresh delay at 15-50 FPS"
+            }
+            Kind::TrackingTable => {
+                "Seed 002 Table 1: CAMShift person tracking, ms per frame, FPS, window and accuracy per run"
             }
         }
     }
@@ -78,7 +86,7 @@ impl Kind {
             Kind::TofLinearity => Some(Scenario::AxialSweep),
             Kind::TofFov => Some(Scenario::LateralSweep),
             Kind::TofHistogram => Some(Scenario::Static),
-            Kind::CloudRates => None,
+            Kind::CloudRates | Kind::TrackingTable => None,
         }
     }
 
@@ -113,6 +121,11 @@ impl Kind {
             Kind::CloudRates => Some(
                 "Needs camera frames (the webcam or the demo video) and the 3D view: the view is driven with \
                  the newest frame at 15, 20, 25, 30, 35, 40 and 50 FPS, 3 s each.",
+            ),
+            Kind::TrackingTable => Some(
+                "Needs camera frames (the webcam or the demo video) with a person in view: the live track, \
+                 started and restarted by the person detector, is measured in 5 runs of 6 s; accuracy is \
+                 against the detector's latest people.",
             ),
         }
     }

@@ -14,6 +14,7 @@ pub mod tof_histogram;
 pub mod tof_linearity;
 pub mod tof_noise;
 pub mod tof_sawtooth;
+pub mod tracking_table;
 
 pub use cloud_rates::{CloudRateRow, CloudRateRun, CloudRates, PER_RATE_S, RATES_FPS};
 pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S};
@@ -27,6 +28,7 @@ pub use tof_histogram::TofHistogram;
 pub use tof_linearity::TofLinearity;
 pub use tof_noise::{FIG8_POSE, HeldPose, ON_AXIS, TofStaticNoise};
 pub use tof_sawtooth::TofSawtooth;
+pub use tracking_table::{TrackedFrame, TrackingRuns, TrackingTable};
 
 use crate::chart::Chart;
 

@@ -155,13 +155,32 @@ fn cloud_rates_table_has_processing_and_delay_per_rate() {
         render_ms: 0.5,
         refresh_delay_ms: 67.2,
         points: 19200,
+        classify_ms: Some(40.25),
+    });
+    run.push(CloudRateRow {
+        target_fps: 20.0,
+        fps: 19.9,
+        build_ms: 1.5,
+        render_ms: 0.5,
+        refresh_delay_ms: 50.0,
+        points: 19200,
+        classify_ms: None,
     });
     let report = run.report();
     assert_eq!(
         report.table.to_csv(),
-        "target_fps,cloud_fps,build_ms,render_ms,processing_ms,refresh_delay_ms,points\n15,14.90,1.500,0.500,2.000,67.2,19200\n"
+        "target_fps,cloud_fps,build_ms,render_ms,processing_ms,refresh_delay_ms,points,classify_ms,\
+         processing_with_classify_ms\n\
+         15,14.90,1.500,0.500,2.000,67.2,19200,40.250,42.250\n\
+         20,19.90,1.500,0.500,2.000,50.0,19200,,\n"
     );
-    assert!(report.summary.contains("at most 2.00 ms"));
+    assert!(
+        report
+            .summary
+            .contains("at most 2.00 ms per frame, 42.2 ms with the classifier"),
+        "{}",
+        report.summary
+    );
 }
 
 #[test]
@@ -214,4 +233,16 @@ fn histogram_counts_every_record_once_in_0_2_mm_bins() {
         histogram.push(400.0);
     }
     assert_eq!(histogram.len(), tof_histogram::RECORDS);
+}
+
+#[test]
+fn the_tracking_tables_instructions_say_its_schedule() {
+    use super::tracking_table::{TRACKING_RUN_S, TRACKING_RUNS};
+    let text = Kind::TrackingTable.hardware_instructions().unwrap_or_default();
+    assert!(
+        text.contains(&format!("{TRACKING_RUNS} runs of {TRACKING_RUN_S} s")),
+        "{text}"
+    );
+    assert_eq!(Kind::from_name("tracking-table"), Some(Kind::TrackingTable));
+    assert_eq!(Kind::TrackingTable.scenario(), None);
 }

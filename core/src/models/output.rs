@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::ssd::Corners;
+use crate::vision::Rect;
 
 /// Default number of labels reported (seed 004: top-3).
 pub const DEFAULT_TOP: usize = 3;
@@ -29,6 +30,31 @@ pub struct Detection {
 }
 
 impl Detection {
+    /// The box as whole pixels (corners truncated, at least 1x1).
+    pub fn rect(&self) -> Rect {
+        let [x1, y1, x2, y2] = self.box_xyxy_px;
+        Rect::new(
+            x1 as i32,
+            y1 as i32,
+            (x2 - x1).max(1.0) as i32,
+            (y2 - y1).max(1.0) as i32,
+        )
+    }
+
+    /// The part of a person box whose hues seed a CAMShift histogram: the torso (the middle half of the
+    /// width, from 20 % to 70 % of the height), so the background beside the legs and around the head
+    /// stays out. The page and `cobotsense experiment tracking-table` start their tracks here.
+    pub fn torso(&self) -> Rect {
+        let [x1, y1, x2, y2] = self.box_xyxy_px;
+        let (w, h) = (x2 - x1, y2 - y1);
+        Rect::new(
+            (x1 + 0.25 * w).round() as i32,
+            (y1 + 0.2 * h).round() as i32,
+            (0.5 * w).round().max(1.0) as i32,
+            (0.5 * h).round().max(1.0) as i32,
+        )
+    }
+
     /// Intersection over union of the two boxes.
     pub fn iou(&self, other: &Detection) -> f32 {
         let corners = |[x1, y1, x2, y2]: [f32; 4]| Corners {

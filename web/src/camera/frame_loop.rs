@@ -11,9 +11,8 @@ use std::rc::Rc;
 
 use cobotsense_core::vision::{ColorFrame, PixelFormat, Rect};
 use cobotsense_core::worker_protocol::{FrameLayout, Role};
-use js_sys::{Function, Reflect};
+use js_sys::Reflect;
 use leptos::prelude::*;
-use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen_futures::JsFuture;
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlVideoElement};
@@ -21,6 +20,7 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlVideoElement};
 use super::capture::{self, Capture, Captured, Grab};
 use super::overlay::{self, Scene};
 use super::signals::Vision;
+use super::video_frames::{Rearm, VideoFrameLoop};
 use super::worker_link::{Inbox, WorkerLink};
 use crate::cloud_view::feed::CloudFeed;
 use crate::tracking::{Start, Supervisor, TrackSettings};
@@ -61,14 +61,15 @@ impl Drag {
     }
 }
 
-/// Starts the loop on `video`, drawing on `overlay`. `drag` is shared with the overlay's mouse handlers.
+/// Starts the loop on `video`, drawing on `overlay`; it runs until the returned loop is dropped. `drag` is
+/// shared with the overlay's mouse handlers.
 pub fn start(
     video: HtmlVideoElement,
     overlay: HtmlCanvasElement,
     vision: Vision,
     drag: Rc<RefCell<Drag>>,
     cloud: Rc<RefCell<CloudFeed>>,
-) -> Result<(), JsValue> {
+) -> Result<VideoFrameLoop, JsValue> {
     let inbox = Rc::new(RefCell::new(Inbox::default()));
     let worker = match WorkerLink::start(vision, inbox.clone()) {
         Ok(worker) => Some(worker),
@@ -94,48 +95,18 @@ pub fn start(
         bytes: Vec::new(),
         cloud,
     }));
-    schedule(state, drag);
-    Ok(())
+    Ok(schedule(state, drag))
 }
 
-/// Registers `callback` for the next video frame (or animation frame).
-fn request_frame(video: &HtmlVideoElement, callback: &Function) {
-    let rvfc = Reflect::get(video, &"requestVideoFrameCallback".into()).ok();
-    match rvfc.and_then(|f| f.dyn_into::<Function>().ok()) {
-        Some(rvfc) => {
-            rvfc.call1(video, callback).ok();
-        }
-        None => {
-            if let Some(window) = web_sys::window() {
-                window.request_animation_frame(callback).ok();
-            }
-        }
-    }
-}
-
-/// requestVideoFrameCallback's callback: (now, metadata).
-type FrameCallback = Closure<dyn FnMut(f64, JsValue)>;
-
-fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) {
-    let slot: Rc<RefCell<Option<FrameCallback>>> = Rc::new(RefCell::new(None));
-    let again = slot.clone();
+fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) -> VideoFrameLoop {
     let video = state.borrow().video.clone();
-    let video_for_first = video.clone();
-    *slot.borrow_mut() = Some(Closure::new(move |_now: f64, metadata: JsValue| {
+    VideoFrameLoop::start(video, move |metadata: JsValue, rearm: Rearm| {
         let field = |name: &str| {
             Reflect::get(&metadata, &name.into())
                 .ok()
                 .and_then(|v| v.as_f64())
         };
         let (media_time, presented) = (field("mediaTime"), field("presentationTime"));
-        let next = {
-            let (video, again) = (video.clone(), again.clone());
-            move || {
-                if let Some(callback) = again.borrow().as_ref() {
-                    request_frame(&video, callback.as_ref().unchecked_ref());
-                }
-            }
-        };
         let problem = |state: &LoopState, error: JsValue| {
             state
                 .vision
@@ -144,7 +115,7 @@ fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) {
         };
         let begun = state.borrow_mut().begin(media_time, presented);
         match begun {
-            Ok(None) => next(),
+            Ok(None) => rearm.next(),
             Ok(Some((Grab::Now(captured), begun))) => {
                 let mut state = state.borrow_mut();
                 let resumed = begun.started + begun.capture_ms;
@@ -152,7 +123,7 @@ fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) {
                     problem(&state, error);
                 }
                 drop(state);
-                next();
+                rearm.next();
             }
             Ok(Some((Grab::Later { copy, pixels, frame }, begun))) => {
                 let (state, drag) = (state.clone(), drag.clone());
@@ -175,20 +146,15 @@ fn schedule(state: Rc<RefCell<LoopState>>, drag: Rc<RefCell<Drag>>) {
                         Err(_) => state.capture.video_frame_failed(),
                     }
                     drop(state);
-                    next();
+                    rearm.next();
                 });
             }
             Err(error) => {
                 problem(&state.borrow(), error);
-                next();
+                rearm.next();
             }
         }
-    }));
-    if let Some(callback) = slot.borrow().as_ref() {
-        request_frame(&video_for_first, callback.as_ref().unchecked_ref());
-    }
-    // The closure holds itself through `slot` and lives as long as the page.
-    std::mem::forget(slot);
+    })
 }
 
 /// A frame whose capture has started: when, and how long this thread has spent on it so far.
@@ -371,6 +337,7 @@ impl LoopState {
                 stats.record("backproject", times.backproject_ms);
                 stats.record("camshift", times.camshift_ms);
             }
+            stats.last_track_ms = stepped.map(|(_, t)| t.backproject_ms + t.camshift_ms);
             stats.record("overlay", finished - tracked);
             // This thread's time on the frame: the capture call, then from its return here to now.
             stats.record("main_thread", begun.capture_ms + (finished - resumed));

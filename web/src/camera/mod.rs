@@ -6,6 +6,7 @@ pub mod capture;
 pub mod frame_loop;
 pub mod overlay;
 pub mod signals;
+mod video_frames;
 pub mod worker_link;
 
 use std::cell::RefCell;
@@ -61,6 +62,8 @@ pub fn CameraPanel(
     };
     let drag = Rc::new(RefCell::new(Drag::default()));
     let drag_for_loop = drag.clone();
+    // The frame loop lives as long as the panel: dropped with this value, it stops.
+    let frames = StoredValue::new_local(None::<video_frames::VideoFrameLoop>);
     Effect::new(move |started: Option<bool>| {
         if started == Some(true) {
             return true;
@@ -68,12 +71,11 @@ pub fn CameraPanel(
         match (video_ref.get(), overlay_ref.get()) {
             (Some(video), Some(overlay)) => {
                 video_source::start(video.clone(), source, choice.get_untracked());
-                if let Err(error) =
-                    frame_loop::start(video, overlay, vision, drag_for_loop.clone(), cloud.clone())
-                {
-                    vision
+                match frame_loop::start(video, overlay, vision, drag_for_loop.clone(), cloud.clone()) {
+                    Ok(running) => frames.set_value(Some(running)),
+                    Err(error) => vision
                         .problem
-                        .set(Some(format!("cannot process frames: {error:?}")));
+                        .set(Some(format!("cannot process frames: {error:?}"))),
                 }
                 true
             }

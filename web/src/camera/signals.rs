@@ -20,6 +20,8 @@ pub struct Vision {
     pub labels: RwSignal<Vec<Prediction>>,
     pub models: RwSignal<Vec<(Role, ModelState)>>,
     pub stats: RwSignal<Stats>,
+    /// The latest model run: its role and its time in the worker, ms (the experiments listen).
+    pub last_model_run: RwSignal<Option<(Role, f64)>>,
     pub running: RwSignal<bool>,
     pub show_backprojection: RwSignal<bool>,
     pub settings: RwSignal<TrackSettings>,
@@ -39,6 +41,7 @@ impl Vision {
             labels: RwSignal::new(Vec::new()),
             models: RwSignal::new(Role::ALL.map(|r| (r, ModelState::Compiling)).to_vec()),
             stats: RwSignal::new(Stats::default()),
+            last_model_run: RwSignal::new(None),
             running: RwSignal::new(true),
             show_backprojection: RwSignal::new(false),
             settings: RwSignal::new(TrackSettings::default()),

@@ -88,6 +88,7 @@ impl WorkerLink {
                             vision.stats.update(|s| {
                                 s.model_run((role.name(), role.model_timing()), t_s, ms, model_ms)
                             });
+                            vision.last_model_run.set(Some((role, ms)));
                             match (role, outcome) {
                                 (Role::Person, Outcome::Detections { detections }) => {
                                     let latency = now_ms() - sent_at_ms.get();

@@ -1,0 +1,380 @@
+//! Seed 002 Table 1: CAMShift person tracking per test run: processing time per frame, the frame rate
+//! that time allows, the tracking window's size and the tracking accuracy (% of frames whose track lies
+//! on a reference person), beside the seed's five tests. `cobotsense experiment tracking-table` runs it
+//! on a clip (one run per person the detector finds at the start, each over the whole clip); the page
+//! runs it on its live track ([`TrackingRuns`]: [`TRACKING_RUNS`] runs of [`TRACKING_RUN_S`] each).
+
+use super::{Report, Table};
+use crate::chart::{Chart, Series, Style};
+use crate::vision::Rect;
+
+/// One of seed 002 Table 1's test cases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedTest {
+    pub ms: f64,
+    /// The tracking area, width x height px.
+    pub window_px: (u32, u32),
+    pub fps: f64,
+    /// The seed's "assessment of tracking accuracy", %.
+    pub accuracy_pct: f64,
+}
+
+/// Seed 002 Table 1, tests 1-5.
+pub const SEED_TABLE_1: [SeedTest; 5] = [
+    SeedTest {
+        ms: 45.0,
+        window_px: (200, 150),
+        fps: 22.0,
+        accuracy_pct: 95.0,
+    },
+    SeedTest {
+        ms: 50.0,
+        window_px: (250, 200),
+        fps: 20.0,
+        accuracy_pct: 92.0,
+    },
+    SeedTest {
+        ms: 40.0,
+        window_px: (180, 130),
+        fps: 25.0,
+        accuracy_pct: 97.0,
+    },
+    SeedTest {
+        ms: 55.0,
+        window_px: (220, 180),
+        fps: 18.0,
+        accuracy_pct: 90.0,
+    },
+    SeedTest {
+        ms: 48.0,
+        window_px: (210, 160),
+        fps: 21.0,
+        accuracy_pct: 94.0,
+    },
+];
+
+/// The page's runs: this many, one after the other.
+pub const TRACKING_RUNS: usize = 5;
+/// ... each this long, s (of the page's clock).
+pub const TRACKING_RUN_S: f64 = 6.0;
+
+/// Whether a track is on a reference person in a frame: not flagged lost, and the centre of its window
+/// inside one of the frame's reference boxes. (CAMShift's window follows the target's hues, often the
+/// clothes: a sub-box of the person, so the centre, not the overlap ratio, says whether it is on them.)
+pub fn on_reference(window: Rect, lost: bool, references: &[Rect]) -> bool {
+    let centre_x = f64::from(window.x) + f64::from(window.width) / 2.0;
+    let centre_y = f64::from(window.y) + f64::from(window.height) / 2.0;
+    let inside = |r: &Rect| {
+        let (x0, y0) = (f64::from(r.x), f64::from(r.y));
+        !r.is_empty()
+            && (x0..x0 + f64::from(r.width)).contains(&centre_x)
+            && (y0..y0 + f64::from(r.height)).contains(&centre_y)
+    };
+    !lost && !window.is_empty() && references.iter().any(inside)
+}
+
+/// One frame of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackedFrame {
+    /// The tracker's time on the frame (colour conversion, back-projection, CAMShift), ms.
+    pub ms: f64,
+    /// The search window after the frame's step.
+    pub window: Rect,
+    /// See [`on_reference`].
+    pub on_reference: bool,
+}
+
+/// One run's running sums.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct RunSums {
+    frames: usize,
+    ms: f64,
+    width_px: f64,
+    height_px: f64,
+    on_reference: usize,
+}
+
+/// The table's accumulator: frames in, by run; the report out.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TrackingTable {
+    runs: Vec<RunSums>,
+}
+
+impl TrackingTable {
+    /// Adds `frame` to run `run` (from 0).
+    pub fn push(&mut self, run: usize, frame: TrackedFrame) {
+        if self.runs.len() <= run {
+            self.runs.resize(run + 1, RunSums::default());
+        }
+        let sums = &mut self.runs[run];
+        sums.frames += 1;
+        sums.ms += frame.ms;
+        sums.width_px += f64::from(frame.window.width);
+        sums.height_px += f64::from(frame.window.height);
+        sums.on_reference += usize::from(frame.on_reference);
+    }
+
+    /// Runs with at least one frame: the table's rows.
+    fn rows(&self) -> impl Iterator<Item = (usize, &RunSums)> + '_ {
+        self.runs.iter().enumerate().filter(|(_, r)| r.frames > 0)
+    }
+
+    /// How many runs have frames.
+    pub fn runs(&self) -> usize {
+        self.rows().count()
+    }
+
+    pub fn report(&self) -> Report {
+        let mut table = Table::new(&[
+            "run",
+            "frames",
+            "ms_per_frame",
+            "fps",
+            "window_w_px",
+            "window_h_px",
+            "accuracy_pct",
+        ]);
+        let mut measured = Vec::new();
+        for (index, sums) in self.rows() {
+            let n = sums.frames as f64;
+            let row = Row {
+                run: index + 1,
+                ms: sums.ms / n,
+                width_px: sums.width_px / n,
+                height_px: sums.height_px / n,
+                accuracy_pct: 100.0 * sums.on_reference as f64 / n,
+            };
+            table.push(vec![
+                row.run.to_string(),
+                sums.frames.to_string(),
+                format!("{:.3}", row.ms),
+                format!("{:.1}", row.fps()),
+                format!("{:.0}", row.width_px),
+                format!("{:.0}", row.height_px),
+                format!("{:.1}", row.accuracy_pct),
+            ]);
+            measured.push(row);
+        }
+        Report {
+            table,
+            chart: chart(&measured),
+            summary: summary(&measured, self.rows().map(|(_, r)| r.frames).sum()),
+        }
+    }
+}
+
+/// A row's figures.
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    run: usize,
+    ms: f64,
+    width_px: f64,
+    height_px: f64,
+    accuracy_pct: f64,
+}
+
+impl Row {
+    /// The frame rate the tracker's time allows (the seed's FPS is 1000 / its processing ms).
+    fn fps(&self) -> f64 {
+        if self.ms > 0.0 { 1e3 / self.ms } else { 0.0 }
+    }
+}
+
+fn chart(rows: &[Row]) -> Chart {
+    let ours = |value: fn(&Row) -> f64| rows.iter().map(|r| (r.run as f64, value(r), 0.0)).collect();
+    let seed = |value: fn(&SeedTest) -> f64| {
+        (1..)
+            .zip(&SEED_TABLE_1)
+            .map(|(run, test)| (f64::from(run), value(test), 0.0))
+            .collect()
+    };
+    Chart {
+        title: "Seed 002 Table 1: CAMShift tracking, processing time and accuracy per run".into(),
+        x_label: "run (seed: test case)".into(),
+        y_label: "ms per frame / accuracy %".into(),
+        series: vec![
+            Series {
+                name: "processing ms per frame (this project)".into(),
+                style: Style::Line,
+                points: ours(|r| r.ms),
+            },
+            Series {
+                name: "accuracy % (this project)".into(),
+                style: Style::Line,
+                points: ours(|r| r.accuracy_pct),
+            },
+            Series {
+                name: "processing ms (seed, Python)".into(),
+                style: Style::Points,
+                points: seed(|t| t.ms),
+            },
+            Series {
+                name: "accuracy % (seed)".into(),
+                style: Style::Points,
+                points: seed(|t| t.accuracy_pct),
+            },
+        ],
+    }
+}
+
+/// `low-high` of `value` over the rows, with `decimals`.
+fn span(rows: &[Row], value: impl Fn(&Row) -> f64, decimals: usize) -> String {
+    let low = rows.iter().map(&value).fold(f64::INFINITY, f64::min);
+    let high = rows.iter().map(&value).fold(f64::NEG_INFINITY, f64::max);
+    format!("{low:.decimals$}-{high:.decimals$}")
+}
+
+fn summary(rows: &[Row], frames: usize) -> String {
+    if rows.is_empty() {
+        return "tracking-table: no run tracked a frame".into();
+    }
+    let window = |r: &Row| r.width_px * r.height_px;
+    let smallest = rows
+        .iter()
+        .copied()
+        .min_by(|a, b| window(a).total_cmp(&window(b)));
+    let largest = rows
+        .iter()
+        .copied()
+        .max_by(|a, b| window(a).total_cmp(&window(b)));
+    let size = |r: Option<Row>| r.map_or(String::new(), |r| format!("{:.0}x{:.0}", r.width_px, r.height_px));
+    format!(
+        "tracking-table: {} runs, {frames} frames: {} ms per frame ({} FPS; seed 002: 40-55 ms, 18-25 FPS), \
+         windows {}-{} px (seed: 180x130-250x200), accuracy {} % (seed: 90-97 %)",
+        rows.len(),
+        span(rows, |r| r.ms, 2),
+        span(rows, Row::fps, 0),
+        size(smallest),
+        size(largest),
+        span(rows, |r| r.accuracy_pct, 1),
+    )
+}
+
+/// The page's schedule: the live track's frames go to run 0 for [`TRACKING_RUN_S`], then run 1, and so
+/// on up to [`TRACKING_RUNS`]; frames without a track are not part of any run. Clock: the page's, ms.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TrackingRuns {
+    started_ms: Option<f64>,
+    now_ms: f64,
+    table: TrackingTable,
+}
+
+impl TrackingRuns {
+    /// A frame the page processed at `now_ms` (`None`: it had no track). True once the runs are over.
+    pub fn push(&mut self, now_ms: f64, frame: Option<TrackedFrame>) -> bool {
+        let started = *self.started_ms.get_or_insert(now_ms);
+        self.now_ms = now_ms;
+        let run = ((now_ms - started).max(0.0) / (TRACKING_RUN_S * 1e3)).floor() as usize;
+        if run >= TRACKING_RUNS {
+            return true;
+        }
+        if let Some(frame) = frame {
+            self.table.push(run, frame);
+        }
+        false
+    }
+
+    /// 0..1 for a progress bar.
+    pub fn progress(&self) -> f64 {
+        self.started_ms.map_or(0.0, |started| {
+            ((self.now_ms - started) / (TRACKING_RUNS as f64 * TRACKING_RUN_S * 1e3)).clamp(0.0, 1.0)
+        })
+    }
+
+    pub fn table(&self) -> &TrackingTable {
+        &self.table
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    fn frame(ms: f64, window: Rect, on_reference: bool) -> TrackedFrame {
+        TrackedFrame {
+            ms,
+            window,
+            on_reference,
+        }
+    }
+
+    #[test]
+    fn the_centre_decides_whether_the_track_is_on_a_person() {
+        let person = Rect::new(100, 50, 60, 160);
+        // A torso-sized window inside: on the person.
+        assert!(on_reference(Rect::new(115, 80, 30, 80), false, &[person]));
+        // Half outside, centre still inside.
+        assert!(on_reference(Rect::new(140, 60, 30, 40), false, &[person]));
+        // Overlapping, centre outside (x = 165).
+        assert!(!on_reference(Rect::new(150, 60, 30, 40), false, &[person]));
+        // Lost, an empty window, or no reference: never.
+        assert!(!on_reference(Rect::new(115, 80, 30, 80), true, &[person]));
+        assert!(!on_reference(Rect::new(115, 80, 0, 80), false, &[person]));
+        assert!(!on_reference(Rect::new(115, 80, 30, 80), false, &[]));
+        // Any of several people.
+        let other = Rect::new(300, 50, 60, 160);
+        assert!(on_reference(Rect::new(310, 100, 40, 40), false, &[person, other]));
+    }
+
+    #[test]
+    fn rows_average_each_run_and_fps_follows_from_the_time() {
+        let mut table = TrackingTable::default();
+        for i in 0..10 {
+            table.push(0, frame(2.0, Rect::new(0, 0, 40, 80), i < 9));
+            table.push(2, frame(4.0, Rect::new(0, 0, 50 + 2 * (i % 2), 100), true));
+        }
+        assert_eq!(table.runs(), 2);
+        let report = table.report();
+        let csv = report.table.to_csv();
+        assert_eq!(
+            csv,
+            "run,frames,ms_per_frame,fps,window_w_px,window_h_px,accuracy_pct\n\
+             1,10,2.000,500.0,40,80,90.0\n\
+             3,10,4.000,250.0,51,100,100.0\n",
+        );
+        assert!(
+            report.summary.starts_with(
+                "tracking-table: 2 runs, 20 frames: 2.00-4.00 ms per frame (250-500 FPS; seed 002:"
+            ),
+            "{}",
+            report.summary
+        );
+        assert!(
+            report.summary.contains("windows 40x80-51x100 px"),
+            "{}",
+            report.summary
+        );
+        assert!(report.summary.ends_with("accuracy 90.0-100.0 % (seed: 90-97 %)"));
+        // The seed's five tests beside ours.
+        assert_eq!(report.chart.series[2].points.len(), 5);
+        assert_eq!(report.chart.series[3].points[2], (3.0, 97.0, 0.0));
+    }
+
+    #[test]
+    fn no_frames_no_rows() {
+        let report = TrackingTable::default().report();
+        assert_eq!(report.table.rows.len(), 0);
+        assert_eq!(report.summary, "tracking-table: no run tracked a frame");
+    }
+
+    #[test]
+    fn the_pages_runs_follow_the_clock() {
+        let mut runs = TrackingRuns::default();
+        let window = Rect::new(0, 0, 10, 10);
+        let mut now = 1000.0;
+        let mut done = false;
+        while !done {
+            // A frame every 33 ms, no track in the third run.
+            let in_third =
+                (now - 1000.0) >= 2.0 * TRACKING_RUN_S * 1e3 && (now - 1000.0) < 3.0 * TRACKING_RUN_S * 1e3;
+            done = runs.push(now, (!in_third).then_some(frame(1.0, window, true)));
+            now += 33.0;
+        }
+        assert_eq!(runs.progress(), 1.0);
+        let report = runs.table().report();
+        let ran: Vec<&str> = report.table.rows.iter().map(|r| r[0].as_str()).collect();
+        assert_eq!(ran, ["1", "2", "4", "5"]);
+        let frames: usize = report.table.rows[0][1].parse().unwrap();
+        assert!((181..=183).contains(&frames), "{frames}");
+    }
+}

@@ -1,0 +1,54 @@
+// Seed 002 Table 1 in the page: Chromium's fake webcam plays the reference clip (vtest frames 30-129,
+// people walking); the experiments panel measures the live CAMShift track (started and restarted by the
+// person detector) in 5 runs of 6 s and reports, per run, the tracker's ms per frame, the FPS it allows,
+// the window and the accuracy against the detector's people, with the seed's columns, and exports.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { startBridge, openPage, waitFor, fakeCameraArgs, testdata } from "./harness.mjs";
+
+const CLIP = testdata("video/vtest_f030-129_640x480.y4m");
+
+test("Table 1 of seed 002: the live track in 5 runs, ms per frame, FPS, window and accuracy", async () => {
+  const bridge = await startBridge(["--simulate"]);
+  const { browser, page, errors } = await openPage(bridge.url, { args: fakeCameraArgs(CLIP) });
+  try {
+    await waitFor(page, () => {
+      const s = window.cobotsense?.state();
+      return s && s.source === "camera" && s.track && !s.track.lost;
+    }, undefined, 90_000);
+    await page.locator("#experiments select").selectOption("tracking-table");
+    await page.locator("#experiments button.run").click();
+    await waitFor(page, () => window.cobotsense.state().experiment.phase === "running", undefined, 5_000);
+    await waitFor(page, () => ["done", "failed"].includes(window.cobotsense.state().experiment.phase), undefined, 60_000);
+    const experiment = (await page.evaluate(() => window.cobotsense.state())).experiment;
+    assert.equal(experiment.phase, "done", experiment.summary);
+    console.log(experiment.csv);
+    console.log(experiment.summary);
+    const [header, ...rows] = experiment.csv.trim().split("\n").map((line) => line.split(","));
+    assert.deepEqual(header, ["run", "frames", "ms_per_frame", "fps", "window_w_px", "window_h_px", "accuracy_pct"]);
+    // A person is in view throughout: the track runs in every one of the 5 runs.
+    assert.deepEqual(rows.map((r) => Number(r[0])), [1, 2, 3, 4, 5]);
+    let accurate = 0;
+    for (const row of rows) {
+      const [, frames, ms, fps, w, h, accuracy] = row.map(Number);
+      const line = row.join(",");
+      // 6 s of a 10 fps clip (the fake camera repeats frames up to the page's rate).
+      assert.ok(frames >= 30, line);
+      assert.ok(ms > 0 && ms < 100, line);
+      // FPS = 1000 / ms, ms rounded to 3 decimals in the CSV.
+      assert.ok(Math.abs(fps - 1000 / ms) <= 0.05 + 1000 * 0.0005 / (ms * ms), line);
+      assert.ok(w > 0 && h > 0 && w <= 640 && h <= 480, line);
+      assert.ok(accuracy >= 0 && accuracy <= 100, line);
+      accurate += accuracy >= 50 ? 1 : 0;
+    }
+    // The track is on one of the detector's people most of the time in most runs.
+    assert.ok(accurate >= 3, `runs with >= 50 % accuracy: ${accurate} of 5`);
+    assert.match(experiment.summary, /^tracking-table: 5 runs, \d+ frames: \d+\.\d\d-\d+\.\d\d ms per frame/);
+    await page.locator("#experiments .chart svg").waitFor();
+    await page.screenshot({ path: "artifacts/tracking-table.png", fullPage: true });
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+    await bridge.stop();
+  }
+});
