@@ -7,6 +7,7 @@ use clap::Args;
 use cobotsense_core::sim::Scenario;
 
 use crate::config::SensorArgs;
+use crate::record::RecordProfile;
 use crate::serve::args::ServeArgs;
 
 #[derive(Debug, Args)]
@@ -34,6 +35,15 @@ pub struct BridgeArgs {
     /// Record every raw line and every sample to this MCAP file (opens in Foxglove).
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
+    /// What `--record` writes.
+    #[arg(
+        long,
+        value_enum,
+        value_name = "PROFILE",
+        default_value_t = RecordProfile::Json,
+        requires = "record"
+    )]
+    pub record_profile: RecordProfile,
     /// Also write every serial line as received, one per line (the input of `sonar` and `pose`).
     #[arg(long, value_name = "FILE")]
     pub raw_log: Option<PathBuf>,

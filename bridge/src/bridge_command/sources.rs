@@ -34,7 +34,12 @@ pub fn start_sources(args: &BridgeArgs, sensors: &SensorConfig) -> Result<Source
     .into_iter()
     .filter_map(|(stream, port)| port.map(|port| (stream, port)))
     .collect();
-    let recorder = crate::record::Recorder::create(args.record.as_deref(), args.raw_log.as_deref())?;
+    let recorder = crate::record::Recorder::create(
+        args.record.as_deref(),
+        args.record_profile,
+        &sensors.sonar,
+        args.raw_log.as_deref(),
+    )?;
     if let Some(path) = &args.replay {
         return start_replay(args, sensors, path, recorder);
     }

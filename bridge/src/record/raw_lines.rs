@@ -31,10 +31,20 @@ pub fn read_raw_lines(path: &Path) -> Result<Vec<RecordedLine>> {
     parse_raw_lines(&bytes, path)
 }
 
+/// `Err` unless every length in the MCAP bytes fits its record (before the `mcap` crate parses them).
+pub fn check_mcap(bytes: &[u8], path: &Path) -> Result<()> {
+    mcap_check::check(bytes).map_err(|problem| {
+        anyhow::anyhow!(
+            "{} is not an MCAP file (or is damaged): {problem}",
+            path.display()
+        )
+    })
+}
+
 /// The raw `/serial/...` lines of MCAP bytes (`path` names them in errors), in time order.
 pub fn parse_raw_lines(bytes: &[u8], path: &Path) -> Result<Vec<RecordedLine>> {
     let not_mcap = || format!("{} is not an MCAP file (or is damaged)", path.display());
-    mcap_check::check(bytes).map_err(|problem| anyhow::anyhow!("{}: {problem}", not_mcap()))?;
+    check_mcap(bytes, path)?;
     let stream = mcap::MessageStream::new(bytes).with_context(not_mcap)?;
     let mut lines = Vec::new();
     for message in stream {
