@@ -14,6 +14,8 @@ APT_PACKAGES=(pkg-config libudev-dev ffmpeg brotli)
 [ "$PURPOSE" = test ] && APT_PACKAGES+=(chromium chromium-driver socat g++ arduino-mk arduino-core-avr gcc-avr avr-libc)
 # npm installs the pinned wasm-opt (and, for the tests, playwright-core): Debian's Node.js where none is there.
 command -v npm >/dev/null || APT_PACKAGES+=(nodejs npm)
+# The ROS 2 readers' venv (below) needs Python's venv module: Debian ships it apart.
+[ "$PURPOSE" = test ] && ! python3 -c 'import venv, ensurepip' 2>/dev/null && APT_PACKAGES+=(python3-venv)
 
 SCRIPT_PREFIX=setup
 # shellcheck source=scripts/lib.sh
@@ -59,4 +61,16 @@ if [ ! -x tests/node_modules/.bin/wasm-opt ] || [ ! -d tests/node_modules/playwr
   say "npm ci (playwright-core, binaryen)"
   (cd tests && npm ci --silent --no-audit --no-fund >/dev/null &&
     cp package-lock.json node_modules/.package-lock.json.installed)
+fi
+
+# The ROS 2 readers the ROS 2 recordings are checked with (bridge/tests/ros2.rs runs tests/ros2/decode.py):
+# PyPI's mcap-ros2-support and rosbags, pinned by tests/ros2/requirements.txt, in a venv of their own.
+# Reinstalled only when the requirements change.
+ROS2_VENV="$HOME/.cache/cobotsense/ros2-venv"
+if [ "$PURPOSE" = test ] && ! cmp -s tests/ros2/requirements.txt "$ROS2_VENV/requirements.installed"; then
+  say "python venv $ROS2_VENV (mcap-ros2-support 0.6.0, rosbags 0.11.9)"
+  [ -x "$ROS2_VENV/bin/python" ] || python3 -m venv "$ROS2_VENV"
+  "$ROS2_VENV/bin/pip" install --quiet --disable-pip-version-check -r tests/ros2/requirements.txt ||
+    die "pip install -r tests/ros2/requirements.txt failed"
+  cp tests/ros2/requirements.txt "$ROS2_VENV/requirements.installed"
 fi
