@@ -277,7 +277,8 @@ mod tests {
         let float_at = |offset: usize| f32::from_le_bytes(range[offset..offset + 4].try_into().unwrap());
         // 8 stamp + 4 length + "hcsr04_1\0" (9) = 21, uint8 at 21, floats from 24.
         assert_eq!(range[21], Range::ULTRASOUND);
-        assert!((float_at(24) - 0.5236).abs() < 1e-4);
+        // The full cone, 2 × 15° = π/6 = 0.5236 rad.
+        assert_eq!(float_at(24), std::f32::consts::FRAC_PI_6);
         assert_eq!([float_at(28), float_at(32)], [0.02, 4.0]);
         assert_eq!(float_at(36), 0.51132_f64 as f32);
         assert_eq!(float_at(40), 0.0);
