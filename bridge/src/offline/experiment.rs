@@ -60,9 +60,9 @@ pub struct ExperimentArgs {
     /// YUV4MPEG2 clip, 8-bit 4:2:0 (`tracking-table` only).
     #[arg(long, value_name = "FILE")]
     pub y4m: Option<PathBuf>,
-    /// Reference boxes for the accuracy (`tracking-table`): a CSV with columns frame,box_x,box_y,box_w,
-    /// box_h (frames from 0; other columns ignored, so a `cobotsense track` CSV serves) [default: the
-    /// person detector's people in each frame].
+    /// Reference boxes for the accuracy (`tracking-table`): a CSV whose header names the columns
+    /// `frame,box_x,box_y,box_w,box_h` (frames from 0; other columns ignored, so a `cobotsense track` CSV
+    /// serves) [default: the person detector's people in each frame].
     #[arg(long, value_name = "CSV")]
     pub reference: Option<PathBuf>,
     /// At most this many runs (`tracking-table`): one per person found at the start, most confident first.

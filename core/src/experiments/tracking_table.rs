@@ -217,36 +217,42 @@ fn chart(rows: &[Row]) -> Chart {
     }
 }
 
-/// `low-high` of `value` over the rows, with `decimals`.
-fn span(rows: &[Row], value: impl Fn(&Row) -> f64, decimals: usize) -> String {
-    let low = rows.iter().map(&value).fold(f64::INFINITY, f64::min);
-    let high = rows.iter().map(&value).fold(f64::NEG_INFINITY, f64::max);
+/// `low-high` of `values`, with `decimals`.
+fn span(values: impl Iterator<Item = f64> + Clone, decimals: usize) -> String {
+    let low = values.clone().fold(f64::INFINITY, f64::min);
+    let high = values.fold(f64::NEG_INFINITY, f64::max);
     format!("{low:.decimals$}-{high:.decimals$}")
 }
 
+/// The smallest and the largest window (by area) of `sizes`, as `WxH-WxH`.
+fn window_span(sizes: impl Iterator<Item = (f64, f64)> + Clone) -> String {
+    let area = |(w, h): &(f64, f64)| w * h;
+    let smallest = sizes.clone().min_by(|a, b| area(a).total_cmp(&area(b)));
+    let largest = sizes.max_by(|a, b| area(a).total_cmp(&area(b)));
+    let size = |s: Option<(f64, f64)>| s.map_or(String::new(), |(w, h)| format!("{w:.0}x{h:.0}"));
+    format!("{}-{}", size(smallest), size(largest))
+}
+
+/// One line: our ranges, the seed's beside them (from [`SEED_TABLE_1`]).
 fn summary(rows: &[Row], frames: usize) -> String {
     if rows.is_empty() {
         return "tracking-table: no run tracked a frame".into();
     }
-    let window = |r: &Row| r.width_px * r.height_px;
-    let smallest = rows
-        .iter()
-        .copied()
-        .min_by(|a, b| window(a).total_cmp(&window(b)));
-    let largest = rows
-        .iter()
-        .copied()
-        .max_by(|a, b| window(a).total_cmp(&window(b)));
-    let size = |r: Option<Row>| r.map_or(String::new(), |r| format!("{:.0}x{:.0}", r.width_px, r.height_px));
+    let ours = |value: fn(&Row) -> f64| rows.iter().map(value);
+    let seed = |value: fn(&SeedTest) -> f64| SEED_TABLE_1.iter().map(value);
+    let seed_window = |t: &SeedTest| (f64::from(t.window_px.0), f64::from(t.window_px.1));
     format!(
-        "tracking-table: {} runs, {frames} frames: {} ms per frame ({} FPS; seed 002: 40-55 ms, 18-25 FPS), \
-         windows {}-{} px (seed: 180x130-250x200), accuracy {} % (seed: 90-97 %)",
+        "tracking-table: {} runs, {frames} frames: {} ms per frame ({} FPS; seed 002: {} ms, {} FPS), \
+         windows {} px (seed: {}), accuracy {} % (seed: {} %)",
         rows.len(),
-        span(rows, |r| r.ms, 2),
-        span(rows, Row::fps, 0),
-        size(smallest),
-        size(largest),
-        span(rows, |r| r.accuracy_pct, 1),
+        span(ours(|r| r.ms), 2),
+        span(ours(Row::fps), 0),
+        span(seed(|t| t.ms), 0),
+        span(seed(|t| t.fps), 0),
+        window_span(rows.iter().map(|r| (r.width_px, r.height_px))),
+        window_span(SEED_TABLE_1.iter().map(seed_window)),
+        span(ours(|r| r.accuracy_pct), 1),
+        span(seed(|t| t.accuracy_pct), 0),
     )
 }
 
@@ -345,6 +351,17 @@ mod tests {
             report.summary
         );
         assert!(report.summary.ends_with("accuracy 90.0-100.0 % (seed: 90-97 %)"));
+        // The seed's ranges, from its table.
+        assert!(
+            report.summary.contains("seed 002: 40-55 ms, 18-25 FPS"),
+            "{}",
+            report.summary
+        );
+        assert!(
+            report.summary.contains("(seed: 180x130-250x200)"),
+            "{}",
+            report.summary
+        );
         // The seed's five tests beside ours.
         assert_eq!(report.chart.series[2].points.len(), 5);
         assert_eq!(report.chart.series[3].points[2], (3.0, 97.0, 0.0));
