@@ -19,38 +19,25 @@ pub struct SeedTest {
     pub accuracy_pct: f64,
 }
 
+impl SeedTest {
+    /// A row as the seed prints it: ms, width x height px, FPS, accuracy %.
+    const fn row(ms: f64, window_px: (u32, u32), fps: f64, accuracy_pct: f64) -> Self {
+        Self {
+            ms,
+            window_px,
+            fps,
+            accuracy_pct,
+        }
+    }
+}
+
 /// Seed 002 Table 1, tests 1-5.
 pub const SEED_TABLE_1: [SeedTest; 5] = [
-    SeedTest {
-        ms: 45.0,
-        window_px: (200, 150),
-        fps: 22.0,
-        accuracy_pct: 95.0,
-    },
-    SeedTest {
-        ms: 50.0,
-        window_px: (250, 200),
-        fps: 20.0,
-        accuracy_pct: 92.0,
-    },
-    SeedTest {
-        ms: 40.0,
-        window_px: (180, 130),
-        fps: 25.0,
-        accuracy_pct: 97.0,
-    },
-    SeedTest {
-        ms: 55.0,
-        window_px: (220, 180),
-        fps: 18.0,
-        accuracy_pct: 90.0,
-    },
-    SeedTest {
-        ms: 48.0,
-        window_px: (210, 160),
-        fps: 21.0,
-        accuracy_pct: 94.0,
-    },
+    SeedTest::row(45.0, (200, 150), 22.0, 95.0),
+    SeedTest::row(50.0, (250, 200), 20.0, 92.0),
+    SeedTest::row(40.0, (180, 130), 25.0, 97.0),
+    SeedTest::row(55.0, (220, 180), 18.0, 90.0),
+    SeedTest::row(48.0, (210, 160), 21.0, 94.0),
 ];
 
 /// The page's runs: this many, one after the other.
