@@ -193,10 +193,13 @@ fn track_runs(
                 people: people.len(),
             });
         }
-        let boxes: Vec<Rect> = match (references, &detected) {
-            (Some(references), _) => references.at(index).to_vec(),
-            (None, Some(people)) => people.iter().map(Detection::rect).collect(),
-            (None, None) => Vec::new(),
+        let detected_boxes: Vec<Rect>;
+        let boxes = match references {
+            Some(references) => references.at(index),
+            None => {
+                detected_boxes = detected.iter().flatten().map(Detection::rect).collect();
+                &detected_boxes
+            }
         };
         for (run, tracker) in trackers.iter_mut().enumerate() {
             let begun = Instant::now();
@@ -208,7 +211,7 @@ fn track_runs(
                 TrackedFrame {
                     ms,
                     window,
-                    on_reference: on_reference(window, step.lost, &boxes),
+                    on_reference: on_reference(window, step.lost, boxes),
                 },
             );
         }

@@ -1,7 +1,7 @@
 //! Seed 004 Table 1: the point cloud view at several frame rates; achieved FPS, processing time and
 //! refresh delay per rate, beside the seed's Python figures.
 
-use super::{Report, Table};
+use super::{Report, Table, low_high};
 use crate::chart::{Chart, Series, Style};
 
 /// Seed 004 Table 1 and its text: input frame rate (FPS), mean processing time (ms), image refresh delay
@@ -137,18 +137,12 @@ impl CloudRates {
             .rows
             .iter()
             .filter_map(CloudRateRow::processing_with_classify_ms)
-            .fold(None, |worst: Option<f64>, p| Some(worst.map_or(p, |w| w.max(p))))
+            .reduce(f64::max)
             .map_or("the classifier did not run".into(), |p| {
                 format!("{p:.1} ms with the classifier")
             });
-        let range = |value: fn(&CloudRateRow) -> f64| {
-            let values = self.rows.iter().map(value);
-            let low = values.clone().fold(f64::INFINITY, f64::min);
-            (
-                if low.is_finite() { low } else { 0.0 },
-                values.fold(0.0, f64::max),
-            )
-        };
+        let range =
+            |value: fn(&CloudRateRow) -> f64| low_high(self.rows.iter().map(value)).unwrap_or((0.0, 0.0));
         let (slowest, fastest) = range(|r| r.fps);
         let (_, longest_delay) = range(|r| r.refresh_delay_ms);
         Report {

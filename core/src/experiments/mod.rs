@@ -22,7 +22,7 @@ pub use pair_distance::{PAIR_11, measured_distance_mm, true_distance_mm};
 pub use simulated::{SimulatedRun, TofRecord, UnparsedLine};
 pub use sonar_accuracy::{AccuracyStep, DISTANCES_M, PER_STEP, SonarAccuracy};
 pub use sonar_step::SonarStep;
-pub use table::{Table, csv_field, mean_std, median};
+pub use table::{Table, csv_field, low_high, mean_std, median};
 pub use tof_fov::TofFov;
 pub use tof_histogram::TofHistogram;
 pub use tof_linearity::TofLinearity;

@@ -1,5 +1,5 @@
 //! A CSV table built in memory (fields that cannot be computed are empty, docs/cli.md), and the
-//! mean/standard deviation and median the experiments need.
+//! mean/standard deviation, range and median the experiments need.
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
@@ -44,6 +44,13 @@ pub fn mean_std(values: &[f64]) -> (f64, f64) {
     let mean = values.iter().sum::<f64>() / n;
     let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
     (mean, var.sqrt())
+}
+
+/// The lowest and the highest of `values`; `None` for no values.
+pub fn low_high(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    values.into_iter().fold(None, |range, v| {
+        Some(range.map_or((v, v), |(low, high): (f64, f64)| (low.min(v), high.max(v))))
+    })
 }
 
 /// The median (the mean of the middle two for an even count); `None` for no values.

@@ -246,3 +246,10 @@ fn the_tracking_tables_instructions_say_its_schedule() {
     assert_eq!(Kind::from_name("tracking-table"), Some(Kind::TrackingTable));
     assert_eq!(Kind::TrackingTable.scenario(), None);
 }
+
+#[test]
+fn low_high_is_the_range_or_none() {
+    assert_eq!(low_high([3.0, -1.0, 2.5]), Some((-1.0, 3.0)));
+    assert_eq!(low_high([4.0]), Some((4.0, 4.0)));
+    assert_eq!(low_high(std::iter::empty()), None);
+}

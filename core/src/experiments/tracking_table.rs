@@ -4,7 +4,7 @@
 //! on a clip (one run per person the detector finds at the start, each over the whole clip); the page
 //! runs it on its live track ([`TrackingRuns`]: [`TRACKING_RUNS`] runs of [`TRACKING_RUN_S`] each).
 
-use super::{Report, Table};
+use super::{Report, Table, low_high};
 use crate::chart::{Chart, Series, Style};
 use crate::vision::Rect;
 
@@ -205,10 +205,10 @@ fn chart(rows: &[Row]) -> Chart {
 }
 
 /// `low-high` of `values`, with `decimals`.
-fn span(values: impl Iterator<Item = f64> + Clone, decimals: usize) -> String {
-    let low = values.clone().fold(f64::INFINITY, f64::min);
-    let high = values.fold(f64::NEG_INFINITY, f64::max);
-    format!("{low:.decimals$}-{high:.decimals$}")
+fn span(values: impl Iterator<Item = f64>, decimals: usize) -> String {
+    low_high(values).map_or(String::new(), |(low, high)| {
+        format!("{low:.decimals$}-{high:.decimals$}")
+    })
 }
 
 /// The smallest and the largest window (by area) of `sizes`, as `WxH-WxH`.
