@@ -1,31 +1,27 @@
 //! The MCAP file of `--record`: `/serial/<port>` raw lines and the derived channels of
 //! [`crate::channels`] (the ones Foxglove gets live), each with its JSON Schema.
 
-use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
-use std::io::BufWriter;
+use std::collections::HashMap;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use cobotsense_core::protocol::Message;
 
+use super::mcap_writer::McapWriter;
 use super::raw_topic;
 use crate::channels::{self, Topic};
 
 pub struct McapRecording {
-    writer: mcap::Writer<BufWriter<File>>,
+    writer: McapWriter,
     raw_schema: u16,
     /// Raw `/serial/<port>` channels, added as ports appear.
     raw_channels: HashMap<String, u16>,
     derived: HashMap<Topic, u16>,
-    sequence: u32,
 }
 
 impl McapRecording {
     pub fn create(path: &Path) -> Result<Self> {
-        let file =
-            File::create(path).with_context(|| format!("cannot create the recording {}", path.display()))?;
-        let mut writer = mcap::Writer::new(BufWriter::new(file)).context("starting the MCAP recording")?;
+        let mut writer = McapWriter::create(path, mcap::WriteOptions::default())?;
         let raw_schema = writer.add_schema(
             "cobotsense.SerialLine",
             "jsonschema",
@@ -35,29 +31,14 @@ impl McapRecording {
         for topic in Topic::ALL {
             let schema_id =
                 writer.add_schema(topic.schema_name(), "jsonschema", topic.schema().as_bytes())?;
-            derived.insert(
-                topic,
-                writer.add_channel(schema_id, topic.name(), "json", &BTreeMap::new())?,
-            );
+            derived.insert(topic, writer.add_channel(schema_id, topic.name(), "json")?);
         }
         Ok(Self {
             writer,
             raw_schema,
             raw_channels: HashMap::new(),
             derived,
-            sequence: 0,
         })
-    }
-
-    fn write(&mut self, channel_id: u16, t_ns: u64, data: &[u8]) -> Result<()> {
-        self.sequence = self.sequence.wrapping_add(1);
-        let header = mcap::records::MessageHeader {
-            channel_id,
-            sequence: self.sequence,
-            log_time: t_ns,
-            publish_time: t_ns,
-        };
-        Ok(self.writer.write_to_known_channel(&header, data)?)
     }
 
     /// One raw line from `source` as received at `t_ns`.
@@ -66,22 +47,21 @@ impl McapRecording {
         let channel_id = match self.raw_channels.get(&topic) {
             Some(id) => *id,
             None => {
-                let id = self
-                    .writer
-                    .add_channel(self.raw_schema, &topic, "json", &BTreeMap::new())?;
+                let id = self.writer.add_channel(self.raw_schema, &topic, "json")?;
                 self.raw_channels.insert(topic, id);
                 id
             }
         };
         let json = channels::serial_line_json(line, t_ns);
-        self.write(channel_id, t_ns, json.as_bytes())
+        self.writer.write(channel_id, t_ns, json.as_bytes())
     }
 
     /// A derived message (sample or status) as sent on `/ws`, on its channels.
     pub fn message(&mut self, message: &Message, json: &str) -> Result<()> {
         for on_channel in channels::channel_messages(message, json) {
             if let Some(&channel_id) = self.derived.get(&on_channel.topic) {
-                self.write(channel_id, on_channel.t_ns, on_channel.payload.as_bytes())?;
+                self.writer
+                    .write(channel_id, on_channel.t_ns, on_channel.payload.as_bytes())?;
             }
         }
         Ok(())
@@ -89,7 +69,6 @@ impl McapRecording {
 
     /// Writes the summary and footer; the file is complete after this.
     pub fn finish(&mut self) -> Result<()> {
-        self.writer.finish().context("finishing the MCAP recording")?;
-        Ok(())
+        self.writer.finish()
     }
 }

@@ -10,6 +10,7 @@
 //! ROS 2 messages (CDR), no raw lines and no JSON channel.
 
 mod mcap_file;
+mod mcap_writer;
 mod raw_lines;
 mod raw_log;
 mod recorded_messages;

@@ -4,20 +4,18 @@
 //! carries them as they are): such a file does not `--replay`.
 
 use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use cobotsense_core::protocol::Message;
 
 use super::topics::{RangeSpec, Ros2Topic, ros2_messages};
+use crate::record::mcap_writer::McapWriter;
 
 pub struct Ros2Recording {
-    writer: mcap::Writer<BufWriter<File>>,
+    writer: McapWriter,
     channels: HashMap<Ros2Topic, u16>,
     spec: RangeSpec,
-    sequence: u32,
     /// Messages written, per topic.
     counts: BTreeMap<&'static str, u64>,
 }
@@ -25,13 +23,10 @@ pub struct Ros2Recording {
 impl Ros2Recording {
     /// A new file at `path`; `spec` gives every `Range` its cone and rated range.
     pub fn create(path: &Path, spec: RangeSpec) -> Result<Self> {
-        let file =
-            File::create(path).with_context(|| format!("cannot create the recording {}", path.display()))?;
-        let mut writer = mcap::WriteOptions::new()
+        let options = mcap::WriteOptions::new()
             .profile("ros2")
-            .library(concat!("cobotsense ", env!("CARGO_PKG_VERSION")))
-            .create(BufWriter::new(file))
-            .context("starting the MCAP recording")?;
+            .library(concat!("cobotsense ", env!("CARGO_PKG_VERSION")));
+        let mut writer = McapWriter::create(path, options)?;
         let mut schemas = HashMap::new();
         let mut channels = HashMap::new();
         for topic in Ros2Topic::ALL {
@@ -44,16 +39,12 @@ impl Ros2Recording {
                     id
                 }
             };
-            channels.insert(
-                topic,
-                writer.add_channel(schema_id, topic.name(), "cdr", &BTreeMap::new())?,
-            );
+            channels.insert(topic, writer.add_channel(schema_id, topic.name(), "cdr")?);
         }
         Ok(Self {
             writer,
             channels,
             spec,
-            sequence: 0,
             counts: BTreeMap::new(),
         })
     }
@@ -64,14 +55,7 @@ impl Ros2Recording {
             let Some(&channel_id) = self.channels.get(&out.topic) else {
                 continue;
             };
-            self.sequence = self.sequence.wrapping_add(1);
-            let header = mcap::records::MessageHeader {
-                channel_id,
-                sequence: self.sequence,
-                log_time: out.t_ns,
-                publish_time: out.t_ns,
-            };
-            self.writer.write_to_known_channel(&header, &out.data)?;
+            self.writer.write(channel_id, out.t_ns, &out.data)?;
             *self.counts.entry(out.topic.name()).or_default() += 1;
         }
         Ok(())
@@ -84,7 +68,6 @@ impl Ros2Recording {
 
     /// Writes the summary and footer; the file is complete after this.
     pub fn finish(&mut self) -> Result<()> {
-        self.writer.finish().context("finishing the MCAP recording")?;
-        Ok(())
+        self.writer.finish()
     }
 }
