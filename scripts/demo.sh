@@ -3,9 +3,11 @@
 # the app at a printed http://127.0.0.1 URL, with the simulated sensors and the demo video. Extra
 # arguments go to `cobotsense bridge` (e.g. `scripts/demo.sh --listen 127.0.0.1:9000`).
 #
-# The web app (wasm32, release) and the bridge (native, the `demo` profile: dependencies at opt-level 1)
-# build at the same time, so both cores stay busy; the bridge serves dist/ as a folder. Step times go to
-# stderr. The binary to copy next to the hardware, with the app inside, is scripts/build-bridge.sh's.
+# The web app (wasm32, release) and the bridge (native, the `demo` profile: dependencies at opt-level 1,
+# and without the cargo features `models` and `zenoh`: serving the app and simulating the boards need
+# neither tract nor Zenoh) build at the same time, so both cores stay busy; the bridge serves dist/ as a
+# folder. Step times go to stderr. The binary to copy next to the hardware, with the app, the offline
+# model tools and Zenoh inside, is scripts/build-bridge.sh's.
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
@@ -22,7 +24,7 @@ timed models scripts/models.sh
 timed media scripts/media.sh
 # Both builds hold different cargo locks (target/demo vs target/release and target/wasm32-...), so they
 # run side by side.
-timed bridge cargo build --quiet --profile demo -p cobotsense-bridge &
+timed bridge cargo build --quiet --profile demo -p cobotsense-bridge --no-default-features &
 bridge_build=$!
 if ! timed web scripts/build-web.sh --no-opt; then
   kill "$bridge_build" 2>/dev/null || true

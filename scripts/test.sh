@@ -53,6 +53,8 @@ export COBOTSENSE_WEB_DIST="$ROOT/dist"
 step clippy cargo clippy --quiet --workspace --all-targets -- -D warnings
 step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web -p cobotsense-worker --target wasm32-unknown-unknown \
   --all-targets -- -D warnings
+# `make demo`'s bridge leaves out tract and Zenoh (scripts/demo.sh): that build must stay clean too.
+step bridge-light cargo clippy --quiet -p cobotsense-bridge --no-default-features --bins -- -D warnings
 step native-tests cargo test --workspace
 step firmware scripts/firmware.sh
 step wasm-core-tests wasm_test cobotsense-core browser

@@ -30,9 +30,9 @@ pub enum Command {
     /// CAMShift person tracking on a Y4M clip -> CSV of boxes (the columns of the cv2 reference track).
     Track(crate::offline::track::TrackArgs),
     /// Top ImageNet classes of images (EfficientNet-Lite0 by default; any ImageNet ONNX model with a card).
-    Classify(crate::offline::classify::ClassifyArgs),
+    Classify(crate::offline::model_args::ClassifyArgs),
     /// People (SSDLite-MobileNetV2 by default) or objects (OIDv4 SSD) in images, boxes in pixels.
-    Detect(crate::offline::detect::DetectArgs),
+    Detect(crate::offline::model_args::DetectArgs),
     /// Depth image (or a photo as seed 004's pseudo-depth) -> binary PLY point cloud.
     Cloud(crate::offline::cloud::CloudArgs),
     /// Serve the web app and `/ws` for many cells: every bridge started with `--zenoh --cell NAME`.

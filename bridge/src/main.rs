@@ -2,6 +2,7 @@
 
 mod assets;
 mod bridge_command;
+mod build_features;
 mod bus;
 mod channels;
 mod cli;
@@ -35,10 +36,28 @@ fn main() -> Result<()> {
         cli::Command::Experiment(args) => offline::experiment::run(&args),
         cli::Command::Export(args) => offline::export::run(&args),
         cli::Command::Track(args) => offline::track::run(&args),
+        #[cfg(feature = "models")]
         cli::Command::Classify(args) => offline::classify::run(&args),
+        #[cfg(feature = "models")]
         cli::Command::Detect(args) => offline::detect::run(&args),
+        #[cfg(not(feature = "models"))]
+        cli::Command::Classify(_) => {
+            build_features::require(build_features::Feature::Models, "cobotsense classify")
+        }
+        #[cfg(not(feature = "models"))]
+        cli::Command::Detect(_) => {
+            build_features::require(build_features::Feature::Models, "cobotsense detect")
+        }
         cli::Command::Cloud(args) => offline::cloud::run(&args),
+        #[cfg(feature = "zenoh")]
         cli::Command::Hub(args) => hub::run(args),
+        #[cfg(feature = "zenoh")]
         cli::Command::Router(args) => hub::run_router(args),
+        #[cfg(not(feature = "zenoh"))]
+        cli::Command::Hub(_) => build_features::require(build_features::Feature::Zenoh, "cobotsense hub"),
+        #[cfg(not(feature = "zenoh"))]
+        cli::Command::Router(_) => {
+            build_features::require(build_features::Feature::Zenoh, "cobotsense router")
+        }
     }
 }

@@ -1,7 +1,8 @@
 // Seed 002 Table 1 in the page: Chromium's fake webcam plays the reference clip (vtest frames 30-129,
 // people walking); the experiments panel measures the live CAMShift track (started and restarted by the
 // person detector) in 5 runs of 6 s and reports, per run, the tracker's ms per frame, the FPS it allows,
-// the window and the accuracy against the detector's latest people, with the seed's columns.
+// the window and the accuracy (each of the detector's answers against the track of the frame it saw),
+// with the seed's columns.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { startBridge, openPage, waitFor, fakeCameraArgs, testdata } from "./harness.mjs";
@@ -28,23 +29,27 @@ test("Table 1 of seed 002: the live track in 5 runs, ms per frame, FPS, window a
     assert.deepEqual(header, ["run", "frames", "ms_per_frame", "fps", "window_w_px", "window_h_px", "accuracy_pct"]);
     // A person is in view throughout: the track runs in every one of the 5 runs.
     assert.deepEqual(rows.map((r) => Number(r[0])), [1, 2, 3, 4, 5]);
-    let onPeople = 0;
+    const accuracies = [];
     for (const row of rows) {
-      const [, frames, ms, fps, w, h, accuracy] = row.map(Number);
+      const [, frames, ms, fps, w, h] = row.map(Number);
       const line = row.join(",");
       // 6 s of a 10 fps clip (the fake camera repeats frames up to the page's rate).
       assert.ok(frames >= 30, line);
       assert.ok(ms > 0 && ms < 100, line);
-      // FPS = 1000 / ms, ms rounded to 3 decimals in the CSV.
+      // FPS = 1000 / ms as in the seed (within the CSV's rounding of ms to 3 decimals).
       assert.ok(Math.abs(fps - 1000 / ms) <= 0.05 + 1000 * 0.0005 / (ms * ms), line);
       assert.ok(w > 0 && h > 0 && w <= 640 && h <= 480, line);
-      assert.ok(accuracy >= 0 && accuracy <= 100, line);
-      onPeople += accuracy > 0 ? 1 : 0;
+      // The detector saw frames in every run (it looks whenever the worker is free during the runs).
+      assert.notEqual(row[6], "", line);
+      const accuracy = Number(row[6]);
+      assert.ok(accuracy >= 50 && accuracy <= 100, line);
+      accuracies.push(accuracy);
     }
-    // The reference here is the detector's latest people, up to 2 s old while the walkers move 30-50 px/s:
-    // the page's accuracy understates the track's (the CLI's per-frame reference measures it; 91-94 % on
-    // this clip, bridge/tests/tracking_table.rs). Still, the track is on a detected person in every run.
-    assert.equal(onPeople, 5, experiment.csv);
+    // Each answer of the detector checks the track of the frame it saw, as the CLI does per frame (99-100 %
+    // on this clip, bridge/tests/tracking_table.rs); the clip's loop back every 10 s costs the runs it falls
+    // in a few frames (94-95 % per run here; 7-98 % when checked against the detector's latest boxes).
+    const mean = accuracies.reduce((a, b) => a + b, 0) / accuracies.length;
+    assert.ok(mean >= 80, experiment.csv);
     assert.match(experiment.summary, /^tracking-table: 5 runs, \d+ frames: \d+\.\d\d-\d+\.\d\d ms per frame/);
     await page.locator("#experiments .chart svg").waitFor();
     await page.screenshot({ path: "artifacts/tracking-table.png", fullPage: true });

@@ -3,8 +3,6 @@
 //! the lab decides whether a run wants them.
 
 use cobotsense_core::experiments::TrackedFrame;
-use cobotsense_core::experiments::tracking_table::on_reference;
-use cobotsense_core::models::Detection;
 use cobotsense_core::vision::Rect;
 use cobotsense_core::worker_protocol::Role;
 use leptos::prelude::*;
@@ -16,21 +14,24 @@ use crate::lab::Lab;
 pub fn feed_experiments(lab: RwSignal<Lab>, vision: Vision) {
     Effect::new(move |_| {
         vision.frame.track();
-        if !lab.with_untracked(Lab::takes_track_frames) {
+        let wanted = lab.with_untracked(Lab::takes_track_frames);
+        // During a run the detector looks at every frame it can: each answer checks the track of the
+        // frame it saw (the camera loop's `track_on_person`), as the CLI checks every frame.
+        if vision.reference_detections.get_untracked() != wanted {
+            vision.reference_detections.set(wanted);
+        }
+        if !wanted {
             return;
         }
         let frame = vision.track.with_untracked(|track| {
             let track = track.as_ref()?;
-            let ms = vision.stats.with_untracked(|s| s.last_track_ms)?;
-            let window = Rect::new(track.x, track.y, track.w, track.h);
-            // The detector's latest people (a detection every few seconds, or sooner when in doubt).
-            let people: Vec<Rect> = vision
-                .people
-                .with_untracked(|p| p.iter().map(Detection::rect).collect());
+            let (ms, on_reference) = vision
+                .stats
+                .with_untracked(|s| (s.last_track_ms, s.track_on_person));
             Some(TrackedFrame {
-                ms,
-                window,
-                on_reference: on_reference(window, track.lost, &people),
+                ms: ms?,
+                window: Rect::new(track.x, track.y, track.w, track.h),
+                on_reference,
             })
         });
         lab.update(|l| l.on_track_frame(now_ms(), frame));

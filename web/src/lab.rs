@@ -607,7 +607,7 @@ mod tests {
             let tracked = TrackedFrame {
                 ms: 1.5,
                 window: Rect::new(10, 10, 40, 90),
-                on_reference: now < 3000.0,
+                on_reference: Some(now < 3000.0),
             };
             lab.on_track_frame(now, Some(tracked));
             now += 1e3 / 30.0;

@@ -25,6 +25,10 @@ pub struct Stats {
     pub detect_latency_ms: Option<f64>,
     /// The tracker's time on the last frame (back-projection + CAMShift), ms; `None`: no track.
     pub last_track_ms: Option<f64>,
+    /// Set on the frame a person detection came back: whether the track of the frame the detector saw
+    /// was on one of the people it found (`tracking_table::on_reference`); `None` on other frames or with
+    /// no track then. Seed 002 Table 1's accuracy on the page.
+    pub track_on_person: Option<bool>,
     /// How frames reach the page's thread ("video frame (I420)" or "canvas (RGBA)").
     pub capture_path: Option<&'static str>,
 }

@@ -9,6 +9,7 @@ use std::sync::Arc;
 use anyhow::{Context, Result};
 use cobotsense_core::protocol::{Hello, PROTOCOL_VERSION};
 
+use crate::build_features::{Feature, require};
 use crate::config::SensorConfig;
 use crate::serve::{OriginPolicy, ServerState, bind, check_serve_args, serve, session_id};
 use args::BridgeArgs;
@@ -18,6 +19,16 @@ pub fn run(args: BridgeArgs) -> Result<()> {
     if args.list_ports {
         return crate::serial::list_ports();
     }
+    if args.zenoh {
+        require(Feature::Zenoh, "cobotsense bridge --zenoh")?;
+    }
+    let left_out: Vec<String> = Feature::left_out().map(|f| f.to_string()).collect();
+    if !left_out.is_empty() {
+        tracing::info!(
+            "this binary was built without the cargo features {}: scripts/build-bridge.sh builds them in",
+            left_out.join(", ")
+        );
+    }
     let app = check_serve_args(&args.serve)?;
     let sensors = SensorConfig::from_args(&args.sensors)?;
     let session_id = session_id()?;
@@ -26,6 +37,7 @@ pub fn run(args: BridgeArgs) -> Result<()> {
         let listener = bind(&args.serve).await?;
         let sources = start_sources(&args, &sensors)?;
         let fanout = sources.fanout.clone();
+        #[cfg(feature = "zenoh")]
         if let Some(cell) = args.cell.as_ref().filter(|_| args.zenoh) {
             let session = args.zenoh_link.open().await?;
             tokio::spawn(crate::bus::publish(fanout.clone(), session, cell.clone()));

@@ -2,21 +2,8 @@
 //! its plugins — for cells and hubs on networks where they cannot be each other's peers.
 
 use anyhow::{Context, Result};
-use clap::Args;
 
-#[derive(Debug, Args)]
-pub struct RouterArgs {
-    /// Endpoint to listen on for cells and hubs.
-    #[arg(
-        long = "zenoh-listen",
-        value_name = "ENDPOINT",
-        default_value = "tcp/127.0.0.1:7447"
-    )]
-    pub listen: Vec<String>,
-    /// Another router to connect to (routers form a mesh); repeatable.
-    #[arg(long = "zenoh-connect", value_name = "ENDPOINT")]
-    pub connect: Vec<String>,
-}
+use super::RouterArgs;
 
 pub fn run(args: RouterArgs) -> Result<()> {
     let runtime = tokio::runtime::Runtime::new().context("starting the async runtime")?;

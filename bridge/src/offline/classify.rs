@@ -2,32 +2,15 @@
 //! table or JSON Lines (`{"image":..,"top":[{"id":..,"label":..,"prob":..},..]}`).
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use clap::Args;
 use cobotsense_core::models::{ImageClassifier, Prediction, Task};
 use serde::Serialize;
 
-use super::model_files::{ModelFiles, read_image};
-
-#[derive(Debug, Args)]
-pub struct ClassifyArgs {
-    /// PNG or JPEG images.
-    #[arg(required = true, value_name = "IMAGE")]
-    pub images: Vec<PathBuf>,
-    /// A models folder, a model card (.json) or an ONNX file with its card beside it
-    /// [default: $COBOTSENSE_MODELS, public/models or dist/models, EfficientNet-Lite0].
-    #[arg(long, value_name = "DIR_OR_FILE")]
-    pub model: Option<PathBuf>,
-    /// How many classes to report per image.
-    #[arg(long, default_value_t = 3)]
-    pub top: usize,
-    /// One JSON object per image per line instead of a table.
-    #[arg(long)]
-    pub json: bool,
-}
+use super::image_file::read_image;
+use super::model_args::ClassifyArgs;
+use super::model_files::ModelFiles;
 
 /// One JSON line, fields in this order.
 #[derive(Serialize)]

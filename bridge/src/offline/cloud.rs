@@ -11,7 +11,7 @@ use cobotsense_core::cloud::{
     ColorFrameDyn, DepthPng, Intrinsics, PointCloud, from_depth, pseudo_depth, to_ply, voxel_downsample,
 };
 
-use super::model_files::read_image;
+use super::image_file::read_image;
 
 #[derive(Debug, Args)]
 pub struct CloudArgs {

@@ -3,35 +3,15 @@
 //! JSON Lines (`{"image":..,"detections":[{"label":..,"score":..,"box_xyxy_px":[x1,y1,x2,y2]},..]}`).
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use clap::Args;
 use cobotsense_core::models::{Detector, Pick, Task};
 use serde::Serialize;
 
-use super::model_files::{ModelFiles, read_image};
-
-#[derive(Debug, Args)]
-pub struct DetectArgs {
-    /// PNG or JPEG images.
-    #[arg(required = true, value_name = "IMAGE")]
-    pub images: Vec<PathBuf>,
-    /// A models folder, a model card (.json) or an ONNX file with its card beside it
-    /// [default: $COBOTSENSE_MODELS, public/models or dist/models, the SSDLite person detector].
-    #[arg(long, value_name = "DIR_OR_FILE")]
-    pub model: Option<PathBuf>,
-    /// Report detections scoring above this (0..1).
-    #[arg(long, default_value_t = 0.5)]
-    pub threshold: f32,
-    /// Only this class (e.g. `person` with the OIDv4 model: that class's own score per box).
-    #[arg(long, value_name = "LABEL")]
-    pub class: Option<String>,
-    /// One JSON object per image per line instead of a table.
-    #[arg(long)]
-    pub json: bool,
-}
+use super::image_file::read_image;
+use super::model_args::DetectArgs;
+use super::model_files::ModelFiles;
 
 /// One JSON line, fields in this order.
 #[derive(Serialize)]

@@ -14,6 +14,7 @@ use cobotsense_core::experiments::{
 };
 use cobotsense_core::sim::Simulator;
 
+#[cfg(feature = "models")]
 use super::tracking_table::TrackingTableInput;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -89,6 +90,7 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
         bail!("--models {}: not a folder", models.display());
     }
     let report = match args.name {
+        #[cfg(feature = "models")]
         Experiment::TrackingTable => super::tracking_table::run(&TrackingTableInput {
             y4m: args
                 .y4m
@@ -98,6 +100,7 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             models: args.models.as_deref(),
             runs: args.runs,
         })?,
+        #[cfg(feature = "models")]
         Experiment::Lighting => {
             let images = args
                 .images
@@ -106,6 +109,13 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             let (chart, summary) =
                 super::lighting::run(images, args.models.as_deref(), &args.out, args.seed)?;
             return finish(&chart, &summary, &path);
+        }
+        #[cfg(not(feature = "models"))]
+        Experiment::TrackingTable | Experiment::Lighting => {
+            return crate::build_features::require(
+                crate::build_features::Feature::Models,
+                &format!("cobotsense experiment {name}"),
+            );
         }
         Experiment::SonarAccuracy => sonar_accuracy::simulate(&mut simulate(Kind::SonarAccuracy))?.report(),
         Experiment::SonarStep => sonar_step::simulate(&mut simulate(Kind::SonarStep))?,

@@ -15,7 +15,8 @@ use cobotsense_core::vision::exposure::{Sensor, expose};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
 use super::csv::CsvWriter;
-use super::model_files::{ModelFiles, read_image};
+use super::image_file::read_image;
+use super::model_files::ModelFiles;
 
 /// Seed 004 Table 2's levels, lux.
 pub const LEVELS_LUX: [f64; 6] = [100.0, 300.0, 500.0, 700.0, 1000.0, 1500.0];

@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use cobotsense_core::models::card::LabelSource;
 use cobotsense_core::models::{Labels, ModelCard, Task};
-use cobotsense_core::vision::{PackedFrame, PixelFormat};
 
 use crate::assets::AssetKind;
 
@@ -118,35 +117,4 @@ impl ModelFiles {
     pub fn context(&self) -> String {
         format!("model {} ({})", self.card.name, self.card_path.display())
     }
-}
-
-/// An image file's RGB pixels.
-pub struct Photo {
-    pub pixels: Vec<u8>,
-    pub width: usize,
-    pub height: usize,
-}
-
-impl Photo {
-    /// The pixels as a frame for `core`.
-    pub fn frame(&self) -> Result<PackedFrame<'_>> {
-        Ok(PackedFrame::new(
-            self.width,
-            self.height,
-            PixelFormat::Rgb,
-            &self.pixels,
-        )?)
-    }
-}
-
-/// Reads a PNG or JPEG (any colour type) as RGB.
-pub fn read_image(path: &Path) -> Result<Photo> {
-    let image = image::open(path).with_context(|| format!("cannot read the image {}", path.display()))?;
-    let rgb = image.to_rgb8();
-    let (width, height) = (rgb.width() as usize, rgb.height() as usize);
-    Ok(Photo {
-        pixels: rgb.into_raw(),
-        width,
-        height,
-    })
 }

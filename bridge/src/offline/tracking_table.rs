@@ -211,7 +211,7 @@ fn track_runs(
                 TrackedFrame {
                     ms,
                     window,
-                    on_reference: on_reference(window, step.lost, boxes),
+                    on_reference: Some(on_reference(window, step.lost, boxes)),
                 },
             );
         }

@@ -45,19 +45,12 @@ pub const TRACKING_RUNS: usize = 5;
 /// ... each this long, s (of the page's clock).
 pub const TRACKING_RUN_S: f64 = 6.0;
 
-/// Whether a track is on a reference person in a frame: not flagged lost, and the centre of its window
-/// inside one of the frame's reference boxes. (CAMShift's window follows the target's hues, often the
-/// clothes: a sub-box of the person, so the centre, not the overlap ratio, says whether it is on them.)
+/// Whether a track is on a reference person in a frame (the rule: the track overlaps a reference):
+/// not flagged lost, and its window shares at least one pixel with one of the frame's reference boxes.
+/// (CAMShift's window follows the target's hues, often the clothes: a sub-box of the person, so an
+/// overlap ratio such as IoU would call a good track poor.)
 pub fn on_reference(window: Rect, lost: bool, references: &[Rect]) -> bool {
-    let centre_x = f64::from(window.x) + f64::from(window.width) / 2.0;
-    let centre_y = f64::from(window.y) + f64::from(window.height) / 2.0;
-    let inside = |r: &Rect| {
-        let (x0, y0) = (f64::from(r.x), f64::from(r.y));
-        !r.is_empty()
-            && (x0..x0 + f64::from(r.width)).contains(&centre_x)
-            && (y0..y0 + f64::from(r.height)).contains(&centre_y)
-    };
-    !lost && !window.is_empty() && references.iter().any(inside)
+    !lost && references.iter().any(|r| !window.intersect(*r).is_empty())
 }
 
 /// One frame of a run.
@@ -67,8 +60,9 @@ pub struct TrackedFrame {
     pub ms: f64,
     /// The search window after the frame's step.
     pub window: Rect,
-    /// See [`on_reference`].
-    pub on_reference: bool,
+    /// See [`on_reference`]; `None` where the frame has no reference to check against (the page: frames the
+    /// detector did not see). The accuracy counts the frames that have one.
+    pub on_reference: Option<bool>,
 }
 
 /// One run's running sums.
@@ -78,6 +72,8 @@ struct RunSums {
     ms: f64,
     width_px: f64,
     height_px: f64,
+    /// Frames with a reference, and of those the ones on it.
+    referenced: usize,
     on_reference: usize,
 }
 
@@ -98,7 +94,8 @@ impl TrackingTable {
         sums.ms += frame.ms;
         sums.width_px += f64::from(frame.window.width);
         sums.height_px += f64::from(frame.window.height);
-        sums.on_reference += usize::from(frame.on_reference);
+        sums.referenced += usize::from(frame.on_reference.is_some());
+        sums.on_reference += usize::from(frame.on_reference == Some(true));
     }
 
     /// Runs with at least one frame: the table's rows.
@@ -129,7 +126,8 @@ impl TrackingTable {
                 ms: sums.ms / n,
                 width_px: sums.width_px / n,
                 height_px: sums.height_px / n,
-                accuracy_pct: 100.0 * sums.on_reference as f64 / n,
+                accuracy_pct: (sums.referenced > 0)
+                    .then(|| 100.0 * sums.on_reference as f64 / sums.referenced as f64),
             };
             table.push(vec![
                 row.run.to_string(),
@@ -138,7 +136,7 @@ impl TrackingTable {
                 format!("{:.1}", row.fps()),
                 format!("{:.0}", row.width_px),
                 format!("{:.0}", row.height_px),
-                format!("{:.1}", row.accuracy_pct),
+                row.accuracy_pct.map_or(String::new(), |a| format!("{a:.1}")),
             ]);
             measured.push(row);
         }
@@ -157,7 +155,8 @@ struct Row {
     ms: f64,
     width_px: f64,
     height_px: f64,
-    accuracy_pct: f64,
+    /// `None`: no frame of the run had a reference.
+    accuracy_pct: Option<f64>,
 }
 
 impl Row {
@@ -188,7 +187,10 @@ fn chart(rows: &[Row]) -> Chart {
             Series {
                 name: "accuracy % (this project)".into(),
                 style: Style::Line,
-                points: ours(|r| r.accuracy_pct),
+                points: rows
+                    .iter()
+                    .filter_map(|r| Some((r.run as f64, r.accuracy_pct?, 0.0)))
+                    .collect(),
             },
             Series {
                 name: "processing ms (seed, Python)".into(),
@@ -238,7 +240,7 @@ fn summary(rows: &[Row], frames: usize) -> String {
         span(seed(|t| t.fps), 0),
         window_span(rows.iter().map(|r| (r.width_px, r.height_px))),
         window_span(SEED_TABLE_1.iter().map(seed_window)),
-        span(ours(|r| r.accuracy_pct), 1),
+        span(rows.iter().filter_map(|r| r.accuracy_pct), 1),
         span(seed(|t| t.accuracy_pct), 0),
     )
 }
@@ -283,7 +285,7 @@ impl TrackingRuns {
 mod tests {
     use super::*;
 
-    fn frame(ms: f64, window: Rect, on_reference: bool) -> TrackedFrame {
+    fn frame(ms: f64, window: Rect, on_reference: Option<bool>) -> TrackedFrame {
         TrackedFrame {
             ms,
             window,
@@ -292,14 +294,15 @@ mod tests {
     }
 
     #[test]
-    fn the_centre_decides_whether_the_track_is_on_a_person() {
+    fn an_overlap_decides_whether_the_track_is_on_a_person() {
         let person = Rect::new(100, 50, 60, 160);
         // A torso-sized window inside: on the person.
         assert!(on_reference(Rect::new(115, 80, 30, 80), false, &[person]));
-        // Half outside, centre still inside.
+        // Half outside; one column in common (x = 159).
         assert!(on_reference(Rect::new(140, 60, 30, 40), false, &[person]));
-        // Overlapping, centre outside (x = 165).
-        assert!(!on_reference(Rect::new(150, 60, 30, 40), false, &[person]));
+        assert!(on_reference(Rect::new(159, 60, 30, 40), false, &[person]));
+        // Touching the box's edge is no overlap (x = 160 is outside it).
+        assert!(!on_reference(Rect::new(160, 60, 30, 40), false, &[person]));
         // Lost, an empty window, or no reference: never.
         assert!(!on_reference(Rect::new(115, 80, 30, 80), true, &[person]));
         assert!(!on_reference(Rect::new(115, 80, 0, 80), false, &[person]));
@@ -313,8 +316,8 @@ mod tests {
     fn rows_average_each_run_and_fps_follows_from_the_time() {
         let mut table = TrackingTable::default();
         for i in 0..10 {
-            table.push(0, frame(2.0, Rect::new(0, 0, 40, 80), i < 9));
-            table.push(2, frame(4.0, Rect::new(0, 0, 50 + 2 * (i % 2), 100), true));
+            table.push(0, frame(2.0, Rect::new(0, 0, 40, 80), Some(i < 9)));
+            table.push(2, frame(4.0, Rect::new(0, 0, 50 + 2 * (i % 2), 100), Some(true)));
         }
         assert_eq!(table.runs(), 2);
         let report = table.report();
@@ -355,6 +358,33 @@ mod tests {
     }
 
     #[test]
+    fn the_accuracy_counts_only_the_frames_with_a_reference() {
+        let mut table = TrackingTable::default();
+        // Run 1: 30 frames, a reference every third, 8 of those 10 on it; run 2: never a reference.
+        for i in 0..30 {
+            let checked = (i % 3 == 0).then_some(i < 24);
+            table.push(0, frame(1.0, Rect::new(0, 0, 20, 40), checked));
+            table.push(1, frame(1.0, Rect::new(0, 0, 20, 40), None));
+        }
+        let report = table.report();
+        let rows: Vec<Vec<&str>> = report
+            .table
+            .rows
+            .iter()
+            .map(|r| r.iter().map(String::as_str).collect())
+            .collect();
+        assert_eq!(rows[0][1..], ["30", "1.000", "1000.0", "20", "40", "80.0"]);
+        // Unknown, not 0 %: nothing to check against is not a wrong track.
+        assert_eq!(rows[1][1..], ["30", "1.000", "1000.0", "20", "40", ""]);
+        assert_eq!(report.chart.series[1].points, [(1.0, 80.0, 0.0)]);
+        assert!(
+            report.summary.contains("accuracy 80.0-80.0 %"),
+            "{}",
+            report.summary
+        );
+    }
+
+    #[test]
     fn no_frames_no_rows() {
         let report = TrackingTable::default().report();
         assert_eq!(report.table.rows.len(), 0);
@@ -371,7 +401,7 @@ mod tests {
             // A frame every 33 ms, no track in the third run.
             let in_third =
                 (now - 1000.0) >= 2.0 * TRACKING_RUN_S * 1e3 && (now - 1000.0) < 3.0 * TRACKING_RUN_S * 1e3;
-            done = runs.push(now, (!in_third).then_some(frame(1.0, window, true)));
+            done = runs.push(now, (!in_third).then_some(frame(1.0, window, Some(true))));
             now += 33.0;
         }
         assert_eq!(runs.progress(), 1.0);

@@ -9,6 +9,8 @@ use crate::clock::now_ms;
 use std::cell::RefCell;
 use std::rc::Rc;
 
+use cobotsense_core::experiments::tracking_table::on_reference;
+use cobotsense_core::models::Detection;
 use cobotsense_core::vision::{ColorFrame, PixelFormat, Rect};
 use cobotsense_core::worker_protocol::{FrameLayout, Role};
 use js_sys::Reflect;
@@ -35,6 +37,8 @@ struct LoopState {
     settings: TrackSettings,
     worker: Option<WorkerLink>,
     inbox: Rc<RefCell<Inbox>>,
+    /// The frame in the person detector, if one is.
+    person_query: Option<PersonQuery>,
     /// Which of the background models runs next when the worker is free.
     next_background: Role,
     vision: Vision,
@@ -43,6 +47,15 @@ struct LoopState {
     bytes: Vec<u8>,
     /// Where the 3D view picks up the frame's pseudo-depth cloud.
     cloud: Rc<RefCell<CloudFeed>>,
+}
+
+/// A frame sent to the person detector: the track on it, to check the answer against, and whether the
+/// track asked for the detection (else it is an experiment's reference, which the track does not take).
+#[derive(Debug, Clone, Copy)]
+struct PersonQuery {
+    /// The track's window on the frame and whether it was lost; `None`: no track.
+    track: Option<(Rect, bool)>,
+    for_track: bool,
 }
 
 /// A box the user is dragging, in frame pixels; `done` once the mouse is released.
@@ -89,6 +102,7 @@ pub fn start(
         settings: vision.settings.get_untracked(),
         worker,
         inbox,
+        person_query: None,
         next_background: Role::Classify,
         vision,
         last_media_time: None,
@@ -262,10 +276,18 @@ impl LoopState {
                 .start(frame, window, Start::Hand, &settings)
                 .map_err(|e| e.to_string())?;
         }
+        let mut track_on_person = None;
         if let Some(people) = self.inbox.borrow_mut().people.take() {
-            self.supervisor
-                .on_people(frame, &people, &settings, t_s)
-                .map_err(|e| e.to_string())?;
+            let query = self.person_query.take();
+            if query.is_none_or(|q| q.for_track) {
+                self.supervisor
+                    .on_people(frame, &people, &settings, t_s)
+                    .map_err(|e| e.to_string())?;
+            }
+            let boxes: Vec<Rect> = people.iter().map(Detection::rect).collect();
+            track_on_person = query
+                .and_then(|q| q.track)
+                .map(|(window, lost)| on_reference(window, lost, &boxes));
         }
         // The back-projection is computed around the search only, unless it is shown.
         let show_prob = vision.show_backprojection.get_untracked();
@@ -274,9 +296,16 @@ impl LoopState {
             .step(frame, show_prob, now_ms)
             .map_err(|e| e.to_string())?;
         let tracked = now_ms();
+        let track = stepped.map(|(view, _)| view);
 
         if let Some(worker) = self.worker.as_ref().filter(|w| !w.busy()) {
-            let roles = if self.supervisor.wants_detection(t_s) && vision.model_ready(Role::Person) {
+            let for_track = self.supervisor.wants_detection(t_s);
+            let wanted = for_track || vision.reference_detections.get_untracked();
+            let roles = if wanted && vision.model_ready(Role::Person) {
+                self.person_query = Some(PersonQuery {
+                    track: track.map(|t| (Rect::new(t.x, t.y, t.w, t.h), t.lost)),
+                    for_track,
+                });
                 vec![Role::Person]
             } else {
                 let first = self.next_background;
@@ -311,7 +340,6 @@ impl LoopState {
                 }
             }
         }
-        let track = stepped.map(|(view, _)| view);
         let (people, objects, labels) = (
             vision.people.get_untracked(),
             vision.objects.get_untracked(),
@@ -338,6 +366,7 @@ impl LoopState {
                 stats.record("camshift", times.camshift_ms);
             }
             stats.last_track_ms = stepped.map(|(_, t)| t.backproject_ms + t.camshift_ms);
+            stats.track_on_person = track_on_person;
             stats.record("overlay", finished - tracked);
             // This thread's time on the frame: the capture call, then from its return here to now.
             stats.record("main_thread", begun.capture_ms + (finished - resumed));

@@ -25,6 +25,9 @@ pub struct Vision {
     pub running: RwSignal<bool>,
     pub show_backprojection: RwSignal<bool>,
     pub settings: RwSignal<TrackSettings>,
+    /// An experiment wants the person detector on every frame the worker is free for (its reference:
+    /// `Stats::track_on_person`); the track still takes the detector's answers on its own schedule only.
+    pub reference_detections: RwSignal<bool>,
     /// A problem with the frames or the worker, for people.
     pub problem: RwSignal<Option<String>>,
 }
@@ -45,6 +48,7 @@ impl Vision {
             running: RwSignal::new(true),
             show_backprojection: RwSignal::new(false),
             settings: RwSignal::new(TrackSettings::default()),
+            reference_detections: RwSignal::new(false),
             problem: RwSignal::new(None),
         }
     }
