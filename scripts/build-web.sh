@@ -1,58 +1,25 @@
 #!/usr/bin/env bash
 # Builds the browser app into dist/: wasm32 release build, wasm-bindgen --target web, npm's wasm-opt
-# (never Debian's), then index.html and public/ beside it.
-# Usage: scripts/build-web.sh [--no-opt] [--side-by-side]
-#   --no-opt        skip wasm-opt on the page
-#   --side-by-side  build the page in its own target folder ($CARGO_TARGET_DIR/web-page) at the same time
-#                   as the worker, whose tract is one long chain of crates (`make demo` on a cold machine);
-#                   without it both share $CARGO_TARGET_DIR one after the other, as the wasm tests reuse
-#                   the page's dependencies from there.
+# (never Debian's), then index.html and public/ beside it. Usage: scripts/build-web.sh [--no-opt]
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
 cd "$ROOT"
 
-optimise=true side_by_side=false
-for arg in "$@"; do
-  case "$arg" in
-    --no-opt) optimise=false ;;
-    --side-by-side) side_by_side=true ;;
-    *) echo "usage: scripts/build-web.sh [--no-opt] [--side-by-side]" >&2; exit 2 ;;
-  esac
-done
-
 # The page (leptos UI) and its inference worker (tract models), two wasm modules: the page stays small
 # and starts fast, the worker loads tract on its own thread. Two cargo runs: built together, cargo would
 # unify core's features and link tract into the page too.
-build_wasm() { cargo build --quiet -p "$1" --target wasm32-unknown-unknown --release; }
-page_target="$CARGO_TARGET_DIR"
-if $side_by_side; then
-  page_target="$CARGO_TARGET_DIR/web-page"
-  # The worker's chain (tract-core alone is ~5 CPU-minutes) first in line for a core; the page fills the
-  # other.
-  CARGO_TARGET_DIR="$page_target" nice -n 5 cargo build --quiet -p cobotsense-web \
-    --target wasm32-unknown-unknown --release &
-  page=$!
-  if ! build_wasm cobotsense-worker; then
-    kill "$page" 2>/dev/null || true
-    exit 1
-  fi
-  wait "$page"
-else
-  build_wasm cobotsense-web
-  build_wasm cobotsense-worker
-fi
+cargo build --quiet -p cobotsense-web --target wasm32-unknown-unknown --release
+cargo build --quiet -p cobotsense-worker --target wasm32-unknown-unknown --release
 dist="$ROOT/dist"
 rm -rf "$dist/pkg"
 mkdir -p "$dist/pkg"
 for crate in cobotsense_web cobotsense_worker; do
-  built="$CARGO_TARGET_DIR"
-  [ "$crate" = cobotsense_web ] && built="$page_target"
   wasm-bindgen --target web --no-typescript --out-dir "$dist/pkg" \
-    "$built/wasm32-unknown-unknown/release/$crate.wasm"
+    "$CARGO_TARGET_DIR/wasm32-unknown-unknown/release/$crate.wasm"
   # wasm-opt (npm's binaryen, itself wasm) needs minutes on the 19 MB worker and gains little on
   # rustc's opt-level 3 output: only the page is optimised.
-  if $optimise && [ "$crate" = cobotsense_web ]; then
+  if [ "${1:-}" != "--no-opt" ] && [ "$crate" = cobotsense_web ]; then
     tests/node_modules/.bin/wasm-opt -O2 --enable-simd --enable-bulk-memory --enable-nontrapping-float-to-int \
       --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue \
       "$dist/pkg/${crate}_bg.wasm" -o "$dist/pkg/${crate}_bg.wasm"

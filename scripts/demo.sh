@@ -3,10 +3,10 @@
 # the app at a printed http://127.0.0.1 URL, with the simulated sensors and the demo video. Extra
 # arguments go to `cobotsense bridge` (e.g. `scripts/demo.sh --listen 127.0.0.1:9000`).
 #
-# The web app (wasm32, release: the page and the worker side by side) and the bridge (native, the `demo`
-# profile: dependencies at opt-level 1, and without the cargo features `models` and `zenoh`: serving the
-# app and simulating the boards need neither tract nor Zenoh) build at the same time, so both cores stay
-# busy; the bridge serves dist/ as a folder. Step times go to stderr. The binary to copy next to the hardware, with the app, the offline
+# The web app (wasm32, release) and the bridge (native, the `demo` profile: dependencies at opt-level 1,
+# and without the cargo features `models` and `zenoh`: serving the app and simulating the boards need
+# neither tract nor Zenoh) build at the same time, so both cores stay busy; the bridge serves dist/ as a
+# folder. Step times go to stderr. The binary to copy next to the hardware, with the app, the offline
 # model tools and Zenoh inside, is scripts/build-bridge.sh's.
 set -euo pipefail
 # shellcheck source=scripts/env.sh
@@ -23,12 +23,13 @@ timed setup scripts/setup.sh demo
 timed models scripts/models.sh
 # The demo video (one ffmpeg thread, about a minute the first time) and the two builds run side by side:
 # the builds hold different cargo locks (target/demo vs target/release and target/wasm32-...).
-# The web app's worker (tract: the longest chain) gets a core first; the rest fill the other (nice 5).
-timed media nice -n 5 scripts/media.sh &
+# (Building the page and the worker side by side too, the page in its own target folder, was slower:
+# 1264 s against 1172 s to the URL on the same machine; BENCHMARKS.md.)
+timed media scripts/media.sh &
 media=$!
-timed bridge nice -n 5 cargo build --quiet --profile demo -p cobotsense-bridge --no-default-features &
+timed bridge cargo build --quiet --profile demo -p cobotsense-bridge --no-default-features &
 bridge_build=$!
-if ! timed web scripts/build-web.sh --no-opt --side-by-side; then
+if ! timed web scripts/build-web.sh --no-opt; then
   kill "$bridge_build" "$media" 2>/dev/null || true
   exit 1
 fi
