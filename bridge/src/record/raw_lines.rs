@@ -26,31 +26,35 @@ struct RawRecord {
 
 /// The raw `/serial/...` lines of an MCAP file, in time order.
 pub fn read_raw_lines(path: &Path) -> Result<Vec<RecordedLine>> {
-    let bytes =
-        std::fs::read(path).with_context(|| format!("cannot read the recording {}", path.display()))?;
-    parse_raw_lines(&bytes, path)
+    parse_raw_lines(&read_recording(path)?, path)
 }
 
-/// `Err` unless every length in the MCAP bytes fits its record (before the `mcap` crate parses them).
-pub fn check_mcap(bytes: &[u8], path: &Path) -> Result<()> {
-    mcap_check::check(bytes).map_err(|problem| {
-        anyhow::anyhow!(
-            "{} is not an MCAP file (or is damaged): {problem}",
-            path.display()
-        )
-    })
+/// A recording's bytes.
+pub fn read_recording(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).with_context(|| format!("cannot read the recording {}", path.display()))
+}
+
+/// Visits every message of MCAP bytes in file order (`path` names them in errors), after checking that
+/// every length in them fits its record (before the `mcap` crate parses them).
+pub fn visit_messages(
+    bytes: &[u8],
+    path: &Path,
+    mut visit: impl FnMut(&mcap::Message<'_>) -> Result<()>,
+) -> Result<()> {
+    let not_mcap = || format!("{} is not an MCAP file (or is damaged)", path.display());
+    mcap_check::check(bytes).map_err(|problem| anyhow::anyhow!("{}: {problem}", not_mcap()))?;
+    for message in mcap::MessageStream::new(bytes).with_context(not_mcap)? {
+        visit(&message.with_context(not_mcap)?)?;
+    }
+    Ok(())
 }
 
 /// The raw `/serial/...` lines of MCAP bytes (`path` names them in errors), in time order.
 pub fn parse_raw_lines(bytes: &[u8], path: &Path) -> Result<Vec<RecordedLine>> {
-    let not_mcap = || format!("{} is not an MCAP file (or is damaged)", path.display());
-    check_mcap(bytes, path)?;
-    let stream = mcap::MessageStream::new(bytes).with_context(not_mcap)?;
     let mut lines = Vec::new();
-    for message in stream {
-        let message = message.with_context(not_mcap)?;
+    visit_messages(bytes, path, |message| {
         if !message.channel.topic.starts_with("/serial/") {
-            continue;
+            return Ok(());
         }
         let record: RawRecord = serde_json::from_slice(&message.data).with_context(|| {
             format!(
@@ -64,7 +68,8 @@ pub fn parse_raw_lines(bytes: &[u8], path: &Path) -> Result<Vec<RecordedLine>> {
             t_ns: record.t_ns,
             line: record.line,
         });
-    }
+        Ok(())
+    })?;
     if lines.is_empty() {
         bail!(
             "{} holds no /serial/... channel: nothing to replay",

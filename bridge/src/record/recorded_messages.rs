@@ -7,30 +7,26 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use cobotsense_core::protocol::Message;
 
-use super::raw_lines::check_mcap;
+use super::raw_lines::{read_recording, visit_messages};
 use crate::channels::Topic;
 
 /// The samples and statuses of a JSON recording, in the order they were written (the order the bridge
 /// published them).
 pub fn read_recorded_messages(path: &Path) -> Result<Vec<Message>> {
-    let bytes =
-        std::fs::read(path).with_context(|| format!("cannot read the recording {}", path.display()))?;
-    check_mcap(&bytes, path)?;
-    let not_mcap = || format!("{} is not an MCAP file (or is damaged)", path.display());
     let own_topics = [Topic::Hcsr04, Topic::Tof, Topic::Status].map(Topic::name);
     let mut messages = Vec::new();
-    for message in mcap::MessageStream::new(&bytes).with_context(not_mcap)? {
-        let message = message.with_context(not_mcap)?;
+    visit_messages(&read_recording(path)?, path, |message| {
         let topic = message.channel.topic.as_str();
         if !own_topics.contains(&topic) || message.channel.message_encoding != "json" {
-            continue;
+            return Ok(());
         }
         let text = std::str::from_utf8(&message.data)
             .with_context(|| format!("{}: a {topic} message is not UTF-8", path.display()))?;
         let decoded = Message::from_json(text)
             .with_context(|| format!("{}: a {topic} message is not a /ws message", path.display()))?;
         messages.push(decoded);
-    }
+        Ok(())
+    })?;
     if messages.is_empty() {
         bail!(
             "{} holds no JSON /hcsr04, /tof or /status message (is it a `--record` file of the json profile?)",
