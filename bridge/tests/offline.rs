@@ -6,7 +6,7 @@
     reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
 )]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use cobotsense_core::ultrasonic::sound::speed_of_sound_m_s;
@@ -14,12 +14,8 @@ use cobotsense_core::ultrasonic::tof::TofGeometry;
 use cobotsense_core::ultrasonic::tof::calibrate::distances_at_mm;
 use cobotsense_core::ultrasonic::tof::pose::pose_from_xyz_rpy;
 
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cobotsense-offline-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+#[path = "../../tests/support/scratch.rs"]
+mod scratch;
 
 fn cobotsense(args: &[&str]) -> std::process::Output {
     let output = Command::new(env!("CARGO_BIN_EXE_cobotsense"))
@@ -66,7 +62,7 @@ fn sonar(log: &Path, csv: &Path) -> String {
 
 #[test]
 fn sonar_log_to_csv() {
-    let dir = temp_dir("sonar");
+    let dir = scratch::dir("offline", "sonar");
     let log = dir.join("serial.log");
     // (0, 0.5) at 20 °C: d = 0.509902 m, t = 2·d / 343.2146 m/s = 2971.3 µs; then no echo, junk, plain cm.
     std::fs::write(
@@ -90,7 +86,7 @@ fn sonar_log_to_csv() {
 fn the_offline_tools_read_lines_by_the_live_bridges_rules() {
     // A line the bridge drops (over 256 bytes, here an HC line padded with spaces before its newline) is
     // malformed offline too, counted, and the count line names the kind without a stray comma.
-    let dir = temp_dir("line-rules");
+    let dir = scratch::dir("offline", "line-rules");
     let log = dir.join("serial.log");
     let long = format!("HC,2,2971.3,2971.3{}\n", " ".repeat(300));
     std::fs::write(
@@ -127,7 +123,7 @@ fn sonar_first_row(dir: &Path, log: &Path, flags: &[&str], column: usize) -> f64
 
 #[test]
 fn sonar_takes_the_issues_mode_flag() {
-    let dir = temp_dir("sonar-mode");
+    let dir = scratch::dir("offline", "sonar-mode");
     let log = dir.join("serial.log");
     // Object at (0.1, 0.5) m, 20 °C, sensor 2's TRIG blocked: t1 = 2·d1/v, t2 = (d1 + d2)/v.
     std::fs::write(&log, "HC,1,3138.07,3025.85\n").unwrap();
@@ -146,7 +142,7 @@ fn sonar_takes_the_issues_mode_flag() {
 
 #[test]
 fn sonar_reads_a_plate_with_the_plane_target() {
-    let dir = temp_dir("sonar-target");
+    let dir = scratch::dir("offline", "sonar-target");
     let log = dir.join("serial.log");
     // A plate 0.3 m ahead, facing the pair, 20 °C: each sensor hears its perpendicular, d1 = d2 = 0.3 m,
     // t = 2·0.3 m / 343.2146 m/s = 1748.18 µs.
@@ -172,7 +168,7 @@ fn sonar_reads_a_plate_with_the_plane_target() {
 
 #[test]
 fn sonar_error_budget_from_a_file() {
-    let dir = temp_dir("sonar-budget");
+    let dir = scratch::dir("offline", "sonar-budget");
     let log = dir.join("serial.log");
     std::fs::write(&log, "HC,1,2971.3,2971.3\n").unwrap();
     let d_d_m = |flags: &[&str]| sonar_first_row(&dir, &log, flags, 6);
@@ -213,7 +209,7 @@ fn sonar_error_budget_from_a_file() {
 
 #[test]
 fn pose_log_to_csv_with_and_without_jump_correction() {
-    let dir = temp_dir("pose");
+    let dir = scratch::dir("offline", "pose");
     // Facing boards 400 mm apart at 20 °C: t_ij from the geometry, to 0.01 µs as boards send them;
     // a one-period jump (25 µs) on pair 22 of sample 30.
     let layout = TofGeometry::default().layout().unwrap();
@@ -273,7 +269,7 @@ fn pose_log_to_csv_with_and_without_jump_correction() {
 
 #[test]
 fn pose_in_the_parts_frames_applies_the_geometry_files_transforms() {
-    let dir = temp_dir("pose-parts");
+    let dir = scratch::dir("offline", "pose-parts");
     let layout = TofGeometry::default().layout().unwrap();
     let truth = pose_from_xyz_rpy([10.0, -5.0, 400.0], [180.0, 0.0, 0.0]);
     let speed_mm_us = speed_of_sound_m_s(20.0) / 1000.0;
@@ -323,7 +319,7 @@ fn pose_in_the_parts_frames_applies_the_geometry_files_transforms() {
 
 #[test]
 fn experiments_write_csv_svg_and_summary() {
-    let dir = temp_dir("experiments");
+    let dir = scratch::dir("offline", "experiments");
     for (name, header) in [
         ("sonar-accuracy", "true_m,n,mean_m,std_m,dD_m,seed_eq3_mean_m"),
         ("sonar-step", "t_s,D_m,dD_m,valid,true_D_m"),
@@ -392,7 +388,7 @@ fn experiments_write_csv_svg_and_summary() {
 
 #[test]
 fn bad_arguments_are_clear_errors_and_write_nothing() {
-    let csv = temp_dir("bad-arguments").join("out.csv");
+    let csv = scratch::dir("offline", "bad-arguments").join("out.csv");
     let csv_arg = csv.to_str().unwrap();
     let stderr = cobotsense_fails(&["sonar", "--input", "/nonexistent.log", "--csv", csv_arg]);
     assert!(stderr.contains("cannot open /nonexistent.log"), "{stderr}");

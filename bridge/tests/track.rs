@@ -13,6 +13,8 @@ use std::process::Command;
 
 use cobotsense_core::vision::y4m::Y4m;
 
+#[path = "../../tests/support/scratch.rs"]
+mod scratch;
 #[path = "../../tests/support/testdata.rs"]
 mod testdata;
 
@@ -25,13 +27,6 @@ const CROP: &str = concat!(
 );
 const CROP_RECT: (usize, usize, usize, usize) = (488, 184, 152, 152);
 const CROP_FRAMES: usize = 5;
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cobotsense-track-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// The real clip and cv2's track of it (`tests/data/`).
 fn reference_clip() -> (PathBuf, String) {
@@ -88,7 +83,7 @@ fn iou(a: (i64, i64, i64, i64), b: (i64, i64, i64, i64)) -> f64 {
 #[test]
 fn track_matches_cv2_frame_by_frame() {
     let (clip, reference) = reference_clip();
-    let dir = temp_dir("clip");
+    let dir = scratch::dir("track", "clip");
     let out = dir.join("track.csv");
     let output = track(&clip, "512,199,55,111", &out, &[]);
     assert!(
@@ -160,7 +155,7 @@ fn browser_fixture_is_a_crop_of_the_clip_with_the_same_track() {
         std::fs::read(CROP).unwrap() == cut,
         "{CROP} is not the crop (COBOTSENSE_WRITE_FIXTURES=1 rewrites it)"
     );
-    let dir = temp_dir("crop");
+    let dir = scratch::dir("track", "crop");
     let out = dir.join("track.csv");
     let (x0, y0, ..) = CROP_RECT;
     let window = format!("{},{},55,111", 512 - x0, 199 - y0);
@@ -200,7 +195,7 @@ fn browser_fixture_is_a_crop_of_the_clip_with_the_same_track() {
 #[test]
 fn start_and_frames_select_a_span() {
     let (clip, reference) = reference_clip();
-    let dir = temp_dir("span");
+    let dir = scratch::dir("track", "span");
     let out = dir.join("track.csv");
     // Start at frame 0 but stop after 3: the first rows of the reference, frame numbers from the file.
     let output = track(&clip, "512,199,55,111", &out, &["--frames", "3"]);
@@ -229,7 +224,7 @@ fn start_and_frames_select_a_span() {
 
 #[test]
 fn bad_input_is_a_clear_error() {
-    let dir = temp_dir("errors");
+    let dir = scratch::dir("track", "errors");
     let out = dir.join("track.csv");
     let not_y4m = dir.join("not.y4m");
     std::fs::write(&not_y4m, "RIFF....").unwrap();

@@ -9,9 +9,11 @@
     reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
 )]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
+#[path = "../../tests/support/scratch.rs"]
+mod scratch;
 #[path = "../../tests/support/testdata.rs"]
 mod testdata;
 
@@ -20,13 +22,6 @@ const CLIP_FRAMES: usize = 100;
 /// cv2's CamShift track of the person in the light shirt, from frame 0 (`tests/data/camshift/`).
 const CV2_TRACK: &str = "camshift/vtest_f030_camshift_cv4.csv";
 const HEADER: &str = "run,frames,ms_per_frame,fps,window_w_px,window_h_px,accuracy_pct";
-
-fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cobotsense-tracking-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// Runs `cobotsense` in the repository root, so the default `public/models` is found.
 fn cobotsense(args: &[&str]) -> Output {
@@ -51,7 +46,7 @@ struct Row {
 
 /// Runs the experiment with `extra` flags; its rows and summary.
 fn tracking_table(name: &str, extra: &[&str]) -> (Vec<Row>, String) {
-    let out = temp_dir(name);
+    let out = scratch::dir("tracking", name);
     let clip = testdata::path(CLIP);
     let mut args = vec![
         "experiment",
@@ -159,7 +154,7 @@ fn a_reference_csv_gives_the_accuracy_against_its_boxes() {
     assert!(rows[0].accuracy_pct >= 90.0, "{rows:?}");
 
     // Boxes nobody is in: 0 %. Several boxes in a frame, any counts.
-    let dir = temp_dir("own");
+    let dir = scratch::dir("tracking", "own");
     let nowhere = dir.join("nowhere.csv");
     let mut text = String::from("frame,box_x,box_y,box_w,box_h\n");
     for frame in 0..CLIP_FRAMES {
@@ -181,7 +176,7 @@ fn a_reference_csv_gives_the_accuracy_against_its_boxes() {
 
 #[test]
 fn bad_input_is_a_clear_error() {
-    let dir = temp_dir("bad");
+    let dir = scratch::dir("tracking", "bad");
     let out = dir.join("out");
     let out = out.to_str().unwrap();
     let clip = testdata::path(CLIP);
