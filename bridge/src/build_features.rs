@@ -16,14 +16,6 @@ pub enum Feature {
 impl Feature {
     pub const ALL: [Feature; 2] = [Feature::Models, Feature::Zenoh];
 
-    /// The cargo feature's name.
-    pub fn cargo_name(self) -> &'static str {
-        match self {
-            Feature::Models => "models",
-            Feature::Zenoh => "zenoh",
-        }
-    }
-
     fn what(self) -> &'static str {
         match self {
             Feature::Models => "the image models (tract)",
@@ -45,9 +37,13 @@ impl Feature {
     }
 }
 
+/// The cargo feature's name.
 impl fmt::Display for Feature {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.cargo_name())
+        f.write_str(match self {
+            Feature::Models => "models",
+            Feature::Zenoh => "zenoh",
+        })
     }
 }
 

@@ -3,7 +3,6 @@
 //! the lab decides whether a run wants them.
 
 use cobotsense_core::experiments::TrackedFrame;
-use cobotsense_core::vision::Rect;
 use cobotsense_core::worker_protocol::Role;
 use leptos::prelude::*;
 
@@ -30,7 +29,7 @@ pub fn feed_experiments(lab: RwSignal<Lab>, vision: Vision) {
                 .with_untracked(|s| (s.last_track_ms, s.track_on_person));
             Some(TrackedFrame {
                 ms: ms?,
-                window: Rect::new(track.x, track.y, track.w, track.h),
+                window: track.window(),
                 on_reference,
             })
         });

@@ -73,6 +73,13 @@ pub struct TrackView {
     pub started_by: &'static str,
 }
 
+impl TrackView {
+    /// The CAMShift search window as a rect.
+    pub fn window(&self) -> Rect {
+        Rect::new(self.x, self.y, self.w, self.h)
+    }
+}
+
 /// How a track was started.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Start {

@@ -45,8 +45,8 @@ pub const TRACKING_RUNS: usize = 5;
 /// ... each this long, s (of the page's clock).
 pub const TRACKING_RUN_S: f64 = 6.0;
 
-/// Whether a track is on a reference person in a frame (the rule: the track overlaps a reference):
-/// not flagged lost, and its window shares at least one pixel with one of the frame's reference boxes.
+/// Whether a track is on a reference person in a frame: not flagged lost, and its window overlaps (shares at
+/// least one pixel with) one of the frame's reference boxes.
 /// (CAMShift's window follows the target's hues, often the clothes: a sub-box of the person, so an
 /// overlap ratio such as IoU would call a good track poor.)
 pub fn on_reference(window: Rect, lost: bool, references: &[Rect]) -> bool {

@@ -303,7 +303,7 @@ impl LoopState {
             let wanted = for_track || vision.reference_detections.get_untracked();
             let roles = if wanted && vision.model_ready(Role::Person) {
                 self.person_query = Some(PersonQuery {
-                    track: track.map(|t| (Rect::new(t.x, t.y, t.w, t.h), t.lost)),
+                    track: track.map(|t| (t.window(), t.lost)),
                     for_track,
                 });
                 vec![Role::Person]
