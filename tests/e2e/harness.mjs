@@ -2,8 +2,9 @@
 // and launches Debian's Chromium through playwright-core with the flags of docs/toolchain.md; finds the
 // project's test data (tests/data/).
 import { spawn } from "node:child_process";
-import { existsSync } from "node:fs";
-import { resolve } from "node:path";
+import { closeSync, existsSync, mkdirSync, openSync, readFileSync, renameSync, writeSync } from "node:fs";
+import { tmpdir } from "node:os";
+import { basename, resolve } from "node:path";
 import { createInterface } from "node:readline";
 import { chromium } from "playwright-core";
 
@@ -74,6 +75,49 @@ export function fakeCameraArgs(y4m) {
     "--use-fake-device-for-media-stream", "--use-fake-ui-for-media-stream",
     ...(y4m ? [`--use-file-for-fake-video-capture=${y4m}`] : []),
   ];
+}
+
+/**
+ * `y4m` (8-bit 4:2:0) played forward then backward, as a new clip in the temp folder (made once): Chromium's
+ * fake webcam loops its file, and a clip's end jumping back to its start moves every person at once, which
+ * no real camera does. Forward then backward, the people walk on without a jump.
+ */
+export function forwardThenBackY4m(y4m) {
+  const out = resolve(tmpdir(), "cobotsense-e2e", `${process.pid}_${basename(y4m, ".y4m")}_forward-back.y4m`);
+  const bytes = readFileSync(y4m);
+  const headerEnd = bytes.indexOf(0x0a);
+  const header = bytes.subarray(0, headerEnd).toString("latin1");
+  const tag = (letter) => header.split(" ").find((t) => t.startsWith(letter))?.slice(1);
+  const [width, height] = [Number(tag("W")), Number(tag("H"))];
+  const chroma = tag("C") ?? "420";
+  if (!header.startsWith("YUV4MPEG2 ") || !(width > 0 && height > 0) || !chroma.startsWith("420")) {
+    throw new Error(`${y4m}: not an 8-bit 4:2:0 YUV4MPEG2 clip (header "${header}")`);
+  }
+  const pictureBytes = width * height + 2 * Math.ceil(width / 2) * Math.ceil(height / 2);
+  const frames = [];
+  for (let at = headerEnd + 1; at < bytes.length;) {
+    const lineEnd = bytes.indexOf(0x0a, at);
+    if (lineEnd < 0 || bytes.subarray(at, at + 5).toString("latin1") !== "FRAME") {
+      throw new Error(`${y4m}: no FRAME header at byte ${at}`);
+    }
+    const picture = bytes.subarray(lineEnd + 1, lineEnd + 1 + pictureBytes);
+    if (picture.length !== pictureBytes) throw new Error(`${y4m}: the last frame is cut short`);
+    frames.push(picture);
+    at = lineEnd + 1 + pictureBytes;
+  }
+  // 0, 1, ..., n-1, n-2, ..., 1: the loop back to 0 then continues the walk too.
+  const order = [...frames.keys(), ...[...frames.keys()].reverse().slice(1, -1)];
+  mkdirSync(resolve(out, ".."), { recursive: true });
+  const partial = `${out}.${process.pid}.partial`;
+  const fd = openSync(partial, "w");
+  writeSync(fd, bytes.subarray(0, headerEnd + 1));
+  for (const index of order) {
+    writeSync(fd, "FRAME\n");
+    writeSync(fd, frames[index]);
+  }
+  closeSync(fd);
+  renameSync(partial, out);
+  return out;
 }
 
 /** A headless Chromium page that records every console error and uncaught exception. */

@@ -1,13 +1,16 @@
 // Seed 002 Table 1 in the page: Chromium's fake webcam plays the reference clip (vtest frames 30-129,
-// people walking); the experiments panel measures the live CAMShift track (started and restarted by the
+// people walking, forward then back); the experiments panel measures the live CAMShift track (started and restarted by the
 // person detector) in 5 runs of 6 s and reports, per run, the tracker's ms per frame, the FPS it allows,
 // the window and the accuracy (each of the detector's answers against the track of the frame it saw),
 // with the seed's columns.
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { startBridge, openPage, waitFor, fakeCameraArgs, testdata } from "./harness.mjs";
+import { rmSync } from "node:fs";
+import { startBridge, openPage, waitFor, fakeCameraArgs, forwardThenBackY4m, testdata } from "./harness.mjs";
 
-const CLIP = testdata("video/vtest_f030-129_640x480.y4m");
+// Forward then back (20 s at 10 fps): the fake webcam's loop then moves nobody at once (a jump that costs the
+// run it falls in the frames until the detector's next answer, and says nothing of the tracker).
+const CLIP = forwardThenBackY4m(testdata("video/vtest_f030-129_640x480.y4m"));
 
 test("Table 1 of seed 002: the live track in 5 runs, ms per frame, FPS, window and accuracy", async () => {
   const bridge = await startBridge(["--simulate"]);
@@ -46,8 +49,9 @@ test("Table 1 of seed 002: the live track in 5 runs, ms per frame, FPS, window a
       accuracies.push(accuracy);
     }
     // Each answer of the detector checks the track of the frame it saw, as the CLI does per frame (99-100 %
-    // on this clip, bridge/tests/tracking_table.rs); the clip's loop back every 10 s costs the runs it falls
-    // in a few frames (94-95 % per run here; 7-98 % when checked against the detector's latest boxes).
+    // on this clip, bridge/tests/tracking_table.rs): 92-100 % per run here, also with both cores loaded
+    // (7-98 % when checked against the detector's latest boxes; 47-94 % on a loaded machine with the clip
+    // jumping back to its start every 10 s).
     const mean = accuracies.reduce((a, b) => a + b, 0) / accuracies.length;
     assert.ok(mean >= 80, experiment.csv);
     assert.match(experiment.summary, /^tracking-table: 5 runs, \d+ frames: \d+\.\d\d-\d+\.\d\d ms per frame/);
@@ -57,5 +61,6 @@ test("Table 1 of seed 002: the live track in 5 runs, ms per frame, FPS, window a
   } finally {
     await browser.close();
     await bridge.stop();
+    rmSync(CLIP);
   }
 });

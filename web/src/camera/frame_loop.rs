@@ -49,13 +49,12 @@ struct LoopState {
     cloud: Rc<RefCell<CloudFeed>>,
 }
 
-/// A frame sent to the person detector: the track on it, to check the answer against, and whether the
-/// track asked for the detection (else it is an experiment's reference, which the track does not take).
+/// A frame sent to the person detector: the track on it, to check the answer against (the answer comes
+/// back frames later, when the track has moved on).
 #[derive(Debug, Clone, Copy)]
 struct PersonQuery {
     /// The track's window on the frame and whether it was lost; `None`: no track.
     track: Option<(Rect, bool)>,
-    for_track: bool,
 }
 
 /// A box the user is dragging, in frame pixels; `done` once the mouse is released.
@@ -278,16 +277,17 @@ impl LoopState {
         }
         let mut track_on_person = None;
         if let Some(people) = self.inbox.borrow_mut().people.take() {
-            let query = self.person_query.take();
-            if query.is_none_or(|q| q.for_track) {
-                self.supervisor
-                    .on_people(frame, &people, &settings, t_s)
-                    .map_err(|e| e.to_string())?;
-            }
+            // Checked against the track of the frame the detector saw, before the answer can restart it.
             let boxes: Vec<Rect> = people.iter().map(Detection::rect).collect();
-            track_on_person = query
+            track_on_person = self
+                .person_query
+                .take()
                 .and_then(|q| q.track)
                 .map(|(window, lost)| on_reference(window, lost, &boxes));
+            // Every answer is evidence: one that finds nobody on the track restarts it, whoever asked.
+            self.supervisor
+                .on_people(frame, &people, &settings, t_s)
+                .map_err(|e| e.to_string())?;
         }
         // The back-projection is computed around the search only, unless it is shown.
         let show_prob = vision.show_backprojection.get_untracked();
@@ -299,12 +299,10 @@ impl LoopState {
         let track = stepped.map(|(view, _)| view);
 
         if let Some(worker) = self.worker.as_ref().filter(|w| !w.busy()) {
-            let for_track = self.supervisor.wants_detection(t_s);
-            let wanted = for_track || vision.reference_detections.get_untracked();
+            let wanted = self.supervisor.wants_detection(t_s) || vision.reference_detections.get_untracked();
             let roles = if wanted && vision.model_ready(Role::Person) {
                 self.person_query = Some(PersonQuery {
                     track: track.map(|t| (t.window(), t.lost)),
-                    for_track,
                 });
                 vec![Role::Person]
             } else {
