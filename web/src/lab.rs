@@ -7,7 +7,7 @@
 pub use cobotsense_core::experiments::Kind;
 use cobotsense_core::experiments::{
     CloudRateRun, DISTANCES_M, PER_STEP, Report, SAWTOOTH_S, STATIC_NOISE_S, SonarAccuracy, SonarStep,
-    TofFov, TofHistogram, TofLinearity, TofSawtooth, TofStaticNoise, TrackedFrame, TrackingRuns,
+    TofFov, TofHistogram, TofLinearity, TofSawtooth, TofStaticNoise, TrackedFrame, TrackingRuns, Venue,
     tof_histogram,
 };
 use cobotsense_core::protocol::{Hcsr04Sample, TofSample};
@@ -33,6 +33,8 @@ enum Accumulator {
     Histogram(TofHistogram),
     Rates(CloudRateRun),
     Tracking(TrackingRuns),
+    /// An experiment the page does not run (`Kind::venue`): it never starts.
+    Elsewhere,
 }
 
 /// Where a run is.
@@ -138,6 +140,7 @@ impl Lab {
             Kind::TofHistogram => Accumulator::Histogram(TofHistogram::default()),
             Kind::CloudRates => Accumulator::Rates(CloudRateRun::default()),
             Kind::TrackingTable => Accumulator::Tracking(TrackingRuns::default()),
+            Kind::Lighting => Accumulator::Elsewhere,
         }
     }
 
@@ -156,6 +159,11 @@ impl Lab {
             lab.accumulator = Self::accumulator(kind, step_to_m);
         }
         lab.phase = match (kind.hardware_instructions(), simulated) {
+            _ if kind.venue() == Venue::Cli => Phase::Failed(format!(
+                "{} runs in the CLI only: cobotsense experiment {}",
+                kind.name(),
+                kind.name()
+            )),
             // The Table 1 runs need frames, not the simulator: they run from the next frame.
             _ if kind.scenario().is_none() => Phase::Running,
             (_, true) => Phase::WaitingForScenario,
@@ -222,6 +230,7 @@ impl Lab {
             Accumulator::Histogram(histogram) => histogram.len() as f64 / tof_histogram::RECORDS as f64,
             Accumulator::Rates(run) => run.progress(self.view_now_ms),
             Accumulator::Tracking(runs) => runs.progress(),
+            Accumulator::Elsewhere => 0.0,
         }
     }
 
@@ -434,17 +443,18 @@ impl Lab {
     }
 
     fn complete(&mut self) {
-        self.report = Some(match &self.accumulator {
-            Accumulator::Accuracy(acc) => acc.report(),
-            Accumulator::Step(step) => step.report(),
-            Accumulator::Noise(noise) => noise.report(),
-            Accumulator::Sawtooth(sawtooth) => sawtooth.report(),
-            Accumulator::Linearity(linearity) => linearity.report(),
-            Accumulator::Fov(fov) => fov.report(),
-            Accumulator::Histogram(histogram) => histogram.report(),
-            Accumulator::Rates(run) => run.rates().report(),
-            Accumulator::Tracking(runs) => runs.table().report(),
-        });
+        self.report = match &self.accumulator {
+            Accumulator::Accuracy(acc) => Some(acc.report()),
+            Accumulator::Step(step) => Some(step.report()),
+            Accumulator::Noise(noise) => Some(noise.report()),
+            Accumulator::Sawtooth(sawtooth) => Some(sawtooth.report()),
+            Accumulator::Linearity(linearity) => Some(linearity.report()),
+            Accumulator::Fov(fov) => Some(fov.report()),
+            Accumulator::Histogram(histogram) => Some(histogram.report()),
+            Accumulator::Rates(run) => Some(run.rates().report()),
+            Accumulator::Tracking(runs) => Some(runs.table().report()),
+            Accumulator::Elsewhere => None,
+        };
         self.phase = Phase::Done;
     }
 }
@@ -594,6 +604,18 @@ mod tests {
         let lab = Lab::start(Kind::TofSawtooth, false, 1.0);
         assert!(matches!(lab.phase, Phase::Failed(ref why) if why.contains("--simulate")));
         assert_eq!(Kind::from_name("sonar-step"), Some(Kind::SonarStep));
+    }
+
+    #[test]
+    fn an_experiment_of_the_cli_does_not_start_in_the_page() {
+        assert!(Kind::in_page().all(|k| k != Kind::Lighting));
+        let lab = Lab::start(Kind::Lighting, true, 1.0);
+        assert!(
+            matches!(lab.phase, Phase::Failed(ref why) if why.contains("cobotsense experiment lighting")),
+            "{:?}",
+            lab.phase
+        );
+        assert!(!lab.is_active());
     }
 
     #[test]

@@ -3,9 +3,11 @@
 //! CSV, an SVG plot and a one-line summary.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use crate::config::{SensorArgs, SensorConfig};
 use anyhow::{Context, Result, bail};
+use clap::builder::PossibleValue;
 use clap::{Args, ValueEnum};
 use cobotsense_core::chart::Chart;
 use cobotsense_core::experiments::{
@@ -17,29 +19,52 @@ use cobotsense_core::sim::Simulator;
 #[cfg(feature = "models")]
 use super::tracking_table::TrackingTableInput;
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Experiment {
-    /// Seed 000 exp. 1: 10-100 cm in 10 cm steps, 10 measurements each: mean ± error vs true (Fig. 3).
-    SonarAccuracy,
-    /// Seed 000 exp. 2: step 50 -> 100 cm: distance vs time and the update time (Fig. 4).
-    SonarStep,
-    /// Seed 003 Fig. 8: static receiver, standard deviation of X, Y, Z over 10 s on the axis and 10 s at
-    /// the seed's Fig. 8 pose (140, 80, 410) mm.
-    TofStaticNoise,
-    /// Seed 003 Fig. 6: sawtooth (triangle) motion along the axis, measured vs true.
-    TofSawtooth,
-    /// Seed 003 Fig. 4: one pair's measured vs true distance over 2-750 mm along the axis.
-    TofLinearity,
-    /// Seed 003 Fig. 5: the widest receiving angle at 20-700 mm, receiver moved sideways.
-    TofFov,
-    /// Seed 003 Fig. 3a: histogram and σ of 4200 records of one pair's distance.
-    TofHistogram,
-    /// Seed 004 Table 2: photos (--images) re-exposed from 100 to 1500 lux; top-1 agreement, person
-    /// recall and time per level (the models from $COBOTSENSE_MODELS or public/models).
-    Lighting,
-    /// Seed 002 Table 1: CAMShift person tracking on a clip (--y4m), one run per person the detector
-    /// finds at the start: ms per frame, FPS, window size and accuracy (% of frames on a reference person).
-    TrackingTable,
+/// `NAME`: one of the seeds' experiments that the CLI runs (core's [`Kind`]s but the page's own).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Experiment(pub Kind);
+
+impl ValueEnum for Experiment {
+    fn value_variants<'a>() -> &'a [Self] {
+        static IN_CLI: OnceLock<Vec<Experiment>> = OnceLock::new();
+        IN_CLI.get_or_init(|| Kind::in_cli().map(Experiment).collect())
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        Some(PossibleValue::new(self.0.name()).help(help(self.0)))
+    }
+}
+
+/// The help line of `NAME`'s value: what the run does, and what it needs from the command line.
+fn help(kind: Kind) -> &'static str {
+    match kind {
+        Kind::SonarAccuracy => {
+            "Seed 000 exp. 1: 10-100 cm in 10 cm steps, 10 measurements each: mean ± error vs true (Fig. 3)"
+        }
+        Kind::SonarStep => {
+            "Seed 000 exp. 2: step 50 -> 100 cm: distance vs time and the update time (Fig. 4)"
+        }
+        Kind::TofStaticNoise => {
+            "Seed 003 Fig. 8: static receiver, standard deviation of X, Y, Z over 10 s on the axis and 10 s at \
+             the seed's Fig. 8 pose (140, 80, 410) mm"
+        }
+        Kind::TofSawtooth => "Seed 003 Fig. 6: sawtooth (triangle) motion along the axis, measured vs true",
+        Kind::TofLinearity => {
+            "Seed 003 Fig. 4: one pair's measured vs true distance over 2-750 mm along the axis"
+        }
+        Kind::TofFov => "Seed 003 Fig. 5: the widest receiving angle at 20-700 mm, receiver moved sideways",
+        Kind::TofHistogram => "Seed 003 Fig. 3a: histogram and σ of 4200 records of one pair's distance",
+        Kind::Lighting => {
+            "Seed 004 Table 2: photos (--images) re-exposed from 100 to 1500 lux; top-1 agreement, person \
+             recall and time per level (the models from $COBOTSENSE_MODELS or public/models)"
+        }
+        Kind::TrackingTable => {
+            "Seed 002 Table 1: CAMShift person tracking on a clip (--y4m), one run per person the detector \
+             finds at the start: ms per frame, FPS, window size and accuracy (% of frames on a reference \
+             person)"
+        }
+        // Not offered (the page's own); its title, should it ever be.
+        Kind::CloudRates => Kind::CloudRates.title(),
+    }
 }
 
 #[derive(Debug, Args)]
@@ -76,11 +101,8 @@ pub struct ExperimentArgs {
 pub fn run(args: &ExperimentArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let sensors = SensorConfig::from_args(&args.sensors)?;
-    let name = args
-        .name
-        .to_possible_value()
-        .map(|v| v.get_name().to_owned())
-        .unwrap_or_default();
+    let Experiment(kind) = args.name;
+    let name = kind.name();
     let path = |extension: &str| args.out.join(format!("{name}.{extension}"));
     let simulate = |kind: Kind| {
         let simulator = Simulator::new(kind.sim_config(args.seed), sensors.sonar, sensors.tof.clone());
@@ -89,9 +111,9 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
     if let Some(models) = args.models.as_deref().filter(|m| !m.is_dir()) {
         bail!("--models {}: not a folder", models.display());
     }
-    let report = match args.name {
+    let report = match kind {
         #[cfg(feature = "models")]
-        Experiment::TrackingTable => super::tracking_table::run(&TrackingTableInput {
+        Kind::TrackingTable => super::tracking_table::run(&TrackingTableInput {
             y4m: args
                 .y4m
                 .as_deref()
@@ -101,7 +123,7 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             runs: args.runs,
         })?,
         #[cfg(feature = "models")]
-        Experiment::Lighting => {
+        Kind::Lighting => {
             let images = args
                 .images
                 .as_deref()
@@ -111,19 +133,20 @@ pub fn run(args: &ExperimentArgs) -> Result<()> {
             return finish(&chart, &summary, &path);
         }
         #[cfg(not(feature = "models"))]
-        Experiment::TrackingTable | Experiment::Lighting => {
+        Kind::TrackingTable | Kind::Lighting => {
             return crate::build_features::require(
                 crate::build_features::Feature::Models,
                 &format!("cobotsense experiment {name}"),
             );
         }
-        Experiment::SonarAccuracy => sonar_accuracy::simulate(&mut simulate(Kind::SonarAccuracy))?.report(),
-        Experiment::SonarStep => sonar_step::simulate(&mut simulate(Kind::SonarStep))?,
-        Experiment::TofStaticNoise => tof_noise::simulate(&mut simulate(Kind::TofStaticNoise))?.report(),
-        Experiment::TofSawtooth => tof_sawtooth::simulate(&mut simulate(Kind::TofSawtooth))?,
-        Experiment::TofLinearity => tof_linearity::simulate(&mut simulate(Kind::TofLinearity))?,
-        Experiment::TofFov => tof_fov::simulate(&mut simulate(Kind::TofFov))?.report(),
-        Experiment::TofHistogram => tof_histogram::simulate(&mut simulate(Kind::TofHistogram))?,
+        Kind::SonarAccuracy => sonar_accuracy::simulate(&mut simulate(kind))?.report(),
+        Kind::SonarStep => sonar_step::simulate(&mut simulate(kind))?,
+        Kind::TofStaticNoise => tof_noise::simulate(&mut simulate(kind))?.report(),
+        Kind::TofSawtooth => tof_sawtooth::simulate(&mut simulate(kind))?,
+        Kind::TofLinearity => tof_linearity::simulate(&mut simulate(kind))?,
+        Kind::TofFov => tof_fov::simulate(&mut simulate(kind))?.report(),
+        Kind::TofHistogram => tof_histogram::simulate(&mut simulate(kind))?,
+        Kind::CloudRates => bail!("{name} runs in the page only (it needs the 3D view)"),
     };
     write_report(&report, &path)
 }

@@ -1,6 +1,6 @@
-//! Which of the seeds' experiments: its name (files, `cobotsense experiment`, the page), the simulator
-//! scenario a sensor experiment runs on, how long the timed ones take, and what a user does on real
-//! hardware.
+//! Which of the seeds' experiments: its name (files, `cobotsense experiment`, the page), where it runs (the
+//! page, the CLI or both), the simulator scenario a sensor experiment runs on, how long the timed ones take,
+//! and what a user does on real hardware.
 
 use crate::sim::{Scenario, SimConfig};
 
@@ -24,10 +24,24 @@ pub enum Kind {
     /// Seed 002 Table 1: CAMShift person tracking, time per frame, window and accuracy per run (camera
     /// frames and the person detector: the page, or `cobotsense experiment tracking-table --y4m`).
     TrackingTable,
+    /// Seed 004 Table 2: photos re-exposed from 100 to 1500 lux, the classifier's and the person
+    /// detector's answers per level (a folder of photos: the CLI only).
+    Lighting,
+}
+
+/// Where an experiment can run: what it needs decides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Venue {
+    /// The page and `cobotsense experiment`.
+    Both,
+    /// The page only (it needs the 3D view's renderer).
+    Page,
+    /// `cobotsense experiment` only (it needs files: a folder of photos).
+    Cli,
 }
 
 impl Kind {
-    pub const ALL: [Kind; 9] = [
+    pub const ALL: [Kind; 10] = [
         Kind::SonarAccuracy,
         Kind::SonarStep,
         Kind::TofStaticNoise,
@@ -35,9 +49,28 @@ impl Kind {
         Kind::TofLinearity,
         Kind::TofFov,
         Kind::TofHistogram,
+        Kind::Lighting,
         Kind::CloudRates,
         Kind::TrackingTable,
     ];
+
+    pub fn venue(self) -> Venue {
+        match self {
+            Kind::CloudRates => Venue::Page,
+            Kind::Lighting => Venue::Cli,
+            _ => Venue::Both,
+        }
+    }
+
+    /// The experiments the page offers.
+    pub fn in_page() -> impl Iterator<Item = Kind> {
+        Kind::ALL.into_iter().filter(|k| k.venue() != Venue::Cli)
+    }
+
+    /// The experiments `cobotsense experiment` runs.
+    pub fn in_cli() -> impl Iterator<Item = Kind> {
+        Kind::ALL.into_iter().filter(|k| k.venue() != Venue::Page)
+    }
 
     /// The name used for files, by `cobotsense experiment` and by the page.
     pub fn name(self) -> &'static str {
@@ -51,6 +84,7 @@ impl Kind {
             Kind::TofHistogram => "tof-histogram",
             Kind::CloudRates => "cloud-rates",
             Kind::TrackingTable => "tracking-table",
+            Kind::Lighting => "lighting",
         }
     }
 
@@ -69,6 +103,9 @@ impl Kind {
             Kind::TrackingTable => {
                 "Seed 002 Table 1: CAMShift person tracking, ms per frame, FPS, window and accuracy per run"
             }
+            Kind::Lighting => {
+                "Seed 004 Table 2: the models' answers on photos re-exposed from 100 to 1500 lux"
+            }
         }
     }
 
@@ -86,7 +123,7 @@ impl Kind {
             Kind::TofLinearity => Some(Scenario::AxialSweep),
             Kind::TofFov => Some(Scenario::LateralSweep),
             Kind::TofHistogram => Some(Scenario::Static),
-            Kind::CloudRates | Kind::TrackingTable => None,
+            Kind::CloudRates | Kind::TrackingTable | Kind::Lighting => None,
         }
     }
 
@@ -124,9 +161,12 @@ impl Kind {
             ),
             Kind::TrackingTable => Some(
                 "Needs camera frames (the webcam or the demo video) with a person in view: the live track, \
-                 started and restarted by the person detector, is measured in 5 runs of 6 s; accuracy is \
-                 against the detector's latest people.",
+                 started and restarted by the person detector, is measured in 5 runs of 6 s; accuracy: the \
+                 detector looks at every frame it can, and each answer checks the track of the frame it saw.",
             ),
+            Kind::Lighting => {
+                Some("Runs on a folder of photos: cobotsense experiment lighting --images DIR --out DIR.")
+            }
         }
     }
 }

@@ -17,7 +17,7 @@ pub mod tof_sawtooth;
 pub mod tracking_table;
 
 pub use cloud_rates::{CloudRateRow, CloudRateRun, CloudRates, PER_RATE_S, RATES_FPS};
-pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S};
+pub use kind::{Kind, SAWTOOTH_S, STATIC_NOISE_S, Venue};
 pub use pair_distance::{PAIR_11, measured_distance_mm, true_distance_mm};
 pub use simulated::{SimulatedRun, TofRecord, UnparsedLine};
 pub use sonar_accuracy::{AccuracyStep, DISTANCES_M, PER_STEP, SonarAccuracy};

@@ -42,7 +42,7 @@ pub fn ExperimentsPanel(live: Live, link: StoredValue<BridgeLink, LocalStorage>)
         <div class="controls">
             <select on:change=move |e| if let Some(k) = Kind::from_name(&event_target_value(&e)) { kind.set(k) }
                 prop:disabled=active>
-                {Kind::ALL.map(|k| view! { <option value=k.name()>{k.title()}</option> }).to_vec()}
+                {Kind::in_page().map(|k| view! { <option value=k.name()>{k.title()}</option> }).collect::<Vec<_>>()}
             </select>
             <Show when=move || kind.get() == Kind::SonarStep && !simulated()>
                 <label>"step to "
