@@ -1,11 +1,6 @@
 //! `cobotsense cloud` on the real RGB-D frame and in seed 004's pseudo-depth mode: binary PLY with the fixed
 //! header, Open3D's point count and first point, colours from the colour image; clear errors.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::Path;
 use std::process::{Command, Output};

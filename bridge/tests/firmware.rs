@@ -2,11 +2,10 @@
 //! (`firmware/*/hc_line.h`, `tof_line.h`) are compiled on the host with the system C++ compiler, and
 //! every line they print is parsed with `core`'s own serial parser and compared with the inputs it was
 //! formatted from. (The sketches themselves are compiled for an Uno by `scripts/firmware.sh`.)
+#![cfg(test)]
 #![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
     clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+    reason = "the cleanup of test processes and files: its errors are not under test"
 )]
 
 use std::path::Path;

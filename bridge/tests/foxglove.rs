@@ -3,12 +3,7 @@
 //! `advertise` with JSON Schemas, subscribe / unsubscribe, binary message-data frames whose payloads
 //! validate against the advertised schemas, errors as `status`; and an MCAP written by `--record` holds
 //! the same channels with the same schemas.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 mod common;
 

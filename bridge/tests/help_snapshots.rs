@@ -2,12 +2,7 @@
 //! snapshot in `bridge/tests/help/` (`cobotsense.txt` for the top level, `NAME.txt` per subcommand).
 //! After a deliberate change, `COBOTSENSE_UPDATE_SNAPSHOTS=1 cargo test --test help_snapshots`
 //! rewrites them; review the diff.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

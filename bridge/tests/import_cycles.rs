@@ -3,12 +3,7 @@
 //! outside `mod tests` (and outside files that are test modules); a path from a module into its own
 //! descendants does not count (a parent re-exporting its children is how Rust modules are built).
 //! The test fails on any cycle of such edges and names one, e.g. `cli -> config -> cli`.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};

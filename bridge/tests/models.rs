@@ -1,12 +1,7 @@
 //! `cobotsense classify` and `detect` on the reference photos: JSON Lines in the documented shape, the
 //! same top-1 class and person boxes as onnxruntime (`tests/data/refs/models/`), the OIDv4 model
 //! by `--model`, and clear errors for a missing card or a model of the wrong kind.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,10 +1,5 @@
 //! The offline subcommands on real files: `sonar` and `pose` on serial logs, `experiment` outputs.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::Path;
 use std::process::Command;

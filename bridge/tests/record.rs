@@ -1,11 +1,6 @@
 //! `--record` writes an MCAP file with raw lines and samples; `--replay` plays it through the same
 //! pipeline and reproduces the recorded samples exactly.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 mod common;
 

@@ -4,12 +4,7 @@
 //! sample for sample: each HC-SR04 sample a `Range` on d1 and d2 (+Inf for no distance) and a
 //! `PointStamped` when it has a position, each valid TOF sample one `/tf`, each status one
 //! `/diagnostics`, every stamp the sample's `t_ns`.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 mod common;
 

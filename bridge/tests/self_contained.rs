@@ -2,12 +2,7 @@
 //! clone; a user's clone never does, so no tracked file may point into it, except the two asset
 //! scripts, which may use it as an optional cache (`scripts/models.sh`, `scripts/media.sh`). Test data
 //! lives in `tests/data/`, specs in `docs/`.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::Path;
 use std::process::Command;

@@ -1,11 +1,10 @@
 //! The bridge reading a real serial port: a socat pty pair stands in for the board. Lines written to the
 //! pty arrive at a WebSocket client with their derived values; garbage and over-long lines are counted
 //! and do not disturb the next good line; killing and restarting the device side reconnects.
+#![cfg(test)]
 #![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
     clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+    reason = "the cleanup of test processes and files: its errors are not under test"
 )]
 
 mod common;

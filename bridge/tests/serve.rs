@@ -1,9 +1,8 @@
 //! The real `cobotsense bridge` binary: serves the app, says hello on `/ws`, checks origins.
+#![cfg(test)]
 #![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
     clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+    reason = "the cleanup of test processes and files: its errors are not under test"
 )]
 
 mod common;

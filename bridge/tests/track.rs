@@ -1,12 +1,7 @@
 //! `cobotsense track` against cv2: the real clip (`tests/data/`) tracked by the real CLI, frame
 //! by frame against `cv2.CamShift`'s track; and the crop embedded in the wasm test, checked to be the
 //! clip's pixels and to give the same track.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

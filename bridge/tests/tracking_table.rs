@@ -2,12 +2,7 @@
 //! real person detector (`public/models`): the seed's columns, one run per person found at the start, each
 //! over the rest of the clip; accuracy against the detector's people and against a `--reference` CSV
 //! (cv2's track of one person; boxes where nobody is; the whole frame); clear errors for bad input.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::path::Path;
 use std::process::{Command, Output};

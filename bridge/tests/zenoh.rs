@@ -2,11 +2,10 @@
 //! and through a router. The hub's `/ws` carries both cells' samples under the right names (each sample
 //! is one its own bridge sent), a stopped bridge shows as offline, and a restarted one comes back
 //! without restarting the hub.
+#![cfg(test)]
 #![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
     clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
+    reason = "the cleanup of test processes and files: its errors are not under test"
 )]
 
 mod common;

@@ -1,12 +1,7 @@
 //! core compiled to wasm32 and run in headless Chromium (`wasm-pack test --headless --chrome core`).
 //! Proves the browser build computes what the native build does.
 #![cfg(target_arch = "wasm32")]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use cobotsense_core::protocol::{Hello, Message, PROTOCOL_VERSION, Source, Stream};
 use wasm_bindgen_test::*;

@@ -2,12 +2,7 @@
 //! (`refs/open3d_ref.json`: point counts, bounds, mean, first points) and MRPT's own cloud of the
 //! bookshelf frame (every point within 1e-5 m).
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 #[path = "common/npy.rs"]
 mod npy;

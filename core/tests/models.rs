@@ -3,12 +3,7 @@
 //! boxes end to end from the image files, the OIDv4 detector's detections, the SSD anchors against the
 //! shipped ones, and clear errors for mismatched models, cards and labels.
 #![cfg(all(not(target_arch = "wasm32"), feature = "models"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 #[path = "common/npy.rs"]
 mod npy;

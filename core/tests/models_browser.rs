@@ -6,12 +6,7 @@
 //! `wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install
 //! core --test models_browser`
 #![cfg(all(target_arch = "wasm32", feature = "models"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use cobotsense_core::models::{ClassDetector, ImageClassifier, Labels, ModelCard};
 use cobotsense_core::vision::{PackedFrame, PixelFormat};

@@ -1,12 +1,7 @@
 //! Guard: `core` stays pure. It must never pull in a platform crate, on wasm32 or natively, so the
 //! maths stays testable and identical in the bridge and the browser. Based on `cargo tree`.
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::process::Command;
 

@@ -3,12 +3,7 @@
 //! sample's temperature is then unknown: `temp_assumed`, the default 20 °C used, for HC-SR04 and
 //! TOF samples alike; the line itself still parses.
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use cobotsense_core::pipeline::Pipeline;
 use cobotsense_core::protocol::Message;

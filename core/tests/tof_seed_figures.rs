@@ -2,12 +2,7 @@
 //! parser and the pipeline, default sensors, seed 1), each checked against what the simulator's
 //! physics gives in closed form; the figures docs/ultrasonic.md quotes.
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use cobotsense_core::experiments::{
     Kind, Report, SimulatedRun, tof_fov, tof_histogram, tof_linearity, tof_noise,

@@ -3,12 +3,7 @@
 //! sensors, seed 1), the TOF board's static noise from its covariance, and the speed-of-sound and
 //! wavelength figures.
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use cobotsense_core::experiments::{
     Kind, Report, SimulatedRun, SonarAccuracy, TofStaticNoise, sonar_accuracy, sonar_step, tof_noise,

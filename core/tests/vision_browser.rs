@@ -4,12 +4,7 @@
 //! `wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install
 //! core --test vision_browser`
 #![cfg(target_arch = "wasm32")]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::hint::black_box;
 

@@ -3,12 +3,7 @@
 //! of points in front of the camera — lands in the middle of the picture in its colour, the rest is the
 //! view's background, and both backends draw the same picture.
 #![cfg(target_arch = "wasm32")]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use cobotsense_core::cloud::PointCloud;
 use cobotsense_web::cloud_view::orbit::Orbit;

@@ -1,12 +1,7 @@
 //! The app's components mounted in headless Chromium (`wasm-pack test --headless --chrome web`): the
 //! connection badge, and the 3D view's panel with its draw loop.
 #![cfg(target_arch = "wasm32")]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 use std::cell::RefCell;
 use std::rc::Rc;

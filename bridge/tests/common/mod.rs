@@ -1,6 +1,10 @@
 //! What the bridge's integration tests share: a bridge process on a free port, a scratch folder with a
 //! stand-in web app, and reading `/ws` messages.
 #![allow(dead_code)] // each test file uses a different part
+#![allow(
+    clippy::let_underscore_must_use,
+    reason = "the cleanup of test processes and files: its errors are not under test"
+)]
 
 use std::ffi::OsStr;
 use std::io::{BufRead, BufReader};

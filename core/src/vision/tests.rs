@@ -1,11 +1,7 @@
 //! Tests across the vision stages: the reference clip (histogram and track against cv2's), and the
 //! tracker's quality figure on synthetic drift and loss.
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+// Clippy counts a module as test code by a `cfg(test)` on the module itself (`clippy.toml`).
+#![cfg(test)]
 
 use super::y4m::Y4m;
 use super::*;

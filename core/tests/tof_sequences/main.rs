@@ -3,12 +3,7 @@
 //! lost lines, counter restarts and time gaps, with seed noise or none and one-period jumps on any
 //! channels. The reference is `--no-unwrap` on the same times and the solve of the jump-free times.
 #![cfg(not(target_arch = "wasm32"))]
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+#![cfg(test)]
 
 mod judge;
 mod scenario;

@@ -1,9 +1,5 @@
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::let_underscore_must_use,
-    reason = "tests, benches and the fuzzer: a panic is a failed run with its message; results they drop are not under test"
-)]
+// Clippy counts a module as test code by a `cfg(test)` on the module itself (`clippy.toml`).
+#![cfg(test)]
 use nalgebra::{Isometry3, Vector3};
 use proptest::prelude::*;
 
