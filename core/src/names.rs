@@ -67,7 +67,7 @@ macro_rules! named_enum {
             /// Every variant, in declaration order.
             pub const ALL: [$name; [$($word),+].len()] = [$($name::$variant),+];
             /// Every variant's word, in declaration order.
-            pub const NAMES: [&'static str; [$($word),+].len()] = [$($word),+];
+            pub(crate) const NAMES: [&'static str; [$($word),+].len()] = [$($word),+];
 
             /// Its word (on the wire, in files and on the command line).
             pub fn name(self) -> &'static str {

@@ -5,7 +5,7 @@
 use std::fmt;
 
 /// Magnitudes below this are written in fixed point (at most 9 digits before the point).
-pub const FIXED_BELOW: f64 = 1e9;
+pub(crate) const FIXED_BELOW: f64 = 1e9;
 
 /// `value` with `decimals` digits after the point, or in scientific notation when it is huge, not
 /// finite or would round to zero while it is not (`Display`).

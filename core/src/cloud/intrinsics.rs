@@ -94,7 +94,7 @@ impl Intrinsics {
     }
 
     /// The seed's pseudo-depth camera: fx = fy = 500, cx = w // 2, cy = h // 2, depth already in metres.
-    pub fn seed_004(width: usize, height: usize) -> Self {
+    pub(crate) fn seed_004(width: usize, height: usize) -> Self {
         Self {
             width,
             height,

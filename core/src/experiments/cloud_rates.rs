@@ -6,7 +6,7 @@ use crate::chart::{Chart, Series, Style};
 
 /// Seed 004 Table 1 and its text: input frame rate (FPS), mean processing time (ms), image refresh delay
 /// (ms) and point cloud refresh rate (FPS, not given at 40 FPS) of its Python loop.
-pub const SEED_TABLE_1: [(f64, f64, f64, Option<f64>); 7] = [
+pub(crate) const SEED_TABLE_1: [(f64, f64, f64, Option<f64>); 7] = [
     (15.0, 53.0, 72.0, Some(10.0)),
     (20.0, 62.0, 87.0, Some(13.0)),
     (25.0, 77.0, 104.0, Some(17.0)),
@@ -34,12 +34,12 @@ pub struct CloudRateRow {
 
 impl CloudRateRow {
     /// Build + render: the 3D view's own time per frame.
-    pub fn processing_ms(&self) -> f64 {
+    pub(crate) fn processing_ms(&self) -> f64 {
         self.build_ms + self.render_ms
     }
 
     /// The seed's processing time: the view's plus the classifier's, as one loop would spend them.
-    pub fn processing_with_classify_ms(&self) -> Option<f64> {
+    pub(crate) fn processing_with_classify_ms(&self) -> Option<f64> {
         self.classify_ms.map(|c| self.processing_ms() + c)
     }
 }
@@ -192,7 +192,7 @@ pub struct CloudRateRun {
 
 impl CloudRateRun {
     /// The input rate being driven (`None`: the run is over).
-    pub fn target_fps(&self) -> Option<f64> {
+    pub(crate) fn target_fps(&self) -> Option<f64> {
         RATES_FPS.get(self.rate_index).copied()
     }
 

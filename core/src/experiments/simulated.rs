@@ -58,7 +58,7 @@ impl SimulatedRun {
     }
 
     /// The next line's sample: (simulated seconds, truth, message).
-    pub fn next_sample(&mut self) -> Result<(f64, Truth, Message), UnparsedLine> {
+    pub(crate) fn next_sample(&mut self) -> Result<(f64, Truth, Message), UnparsedLine> {
         let line = self.simulator.next_line();
         let parsed = parse_line(line.text.as_bytes()).map_err(|source| UnparsedLine {
             line: line.text.clone(),
@@ -72,7 +72,7 @@ impl SimulatedRun {
     }
 
     /// The next TOF sample (the pair's lines in between are passed over).
-    pub fn next_tof(&mut self) -> Result<TofRecord, UnparsedLine> {
+    pub(crate) fn next_tof(&mut self) -> Result<TofRecord, UnparsedLine> {
         loop {
             if let (t_s, Truth::Tof(truth), Message::Tof(sample)) = self.next_sample()? {
                 return Ok(TofRecord {

@@ -8,9 +8,9 @@ use crate::protocol::{Hcsr04Sample, Message};
 use crate::sim::Truth;
 
 /// Seconds of the simulated run: the `step` scenario moves the object at 5 s.
-pub const STEP_RUN_S: f64 = 10.0;
+pub(crate) const STEP_RUN_S: f64 = 10.0;
 /// Where the `step` scenario's object ends up, m.
-pub const STEP_TO_M: f64 = 1.0;
+pub(crate) const STEP_TO_M: f64 = 1.0;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct SonarStep {

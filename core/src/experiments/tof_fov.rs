@@ -12,7 +12,7 @@ use crate::sim::tof_sweeps::LATERAL_SWEEP_SAMPLES;
 use crate::ultrasonic::tof::Layout;
 
 /// What seed 003 reads off Fig. 5: (distance mm, widest angle degrees).
-pub const SEED_ANGLES: [(f64, f64); 2] = [(100.0, 71.0), (410.0, 45.0)];
+pub(crate) const SEED_ANGLES: [(f64, f64); 2] = [(100.0, 71.0), (410.0, 45.0)];
 
 /// One initial distance's widest angles so far, degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,11 +12,11 @@ use crate::ultrasonic::tof::Layout;
 /// Records, as seed 003 took.
 pub const RECORDS: usize = 4200;
 /// The histogram's bin width, mm.
-pub const BIN_MM: f64 = 0.2;
+pub(crate) const BIN_MM: f64 = 0.2;
 /// Records this close to the median are jump-free (7.5σ of the noise; a jump is a wavelength, 8.6 mm).
-pub const JUMP_FREE_WITHIN_MM: f64 = 4.0;
+pub(crate) const JUMP_FREE_WITHIN_MM: f64 = 4.0;
 /// Seed 003's standard deviation, mm.
-pub const SEED_SIGMA_MM: f64 = 0.53;
+pub(crate) const SEED_SIGMA_MM: f64 = 0.53;
 /// Samples the simulated run waits for its records at most (a pair that never hears ends it).
 const MAX_SAMPLES: usize = 4 * RECORDS;
 

@@ -10,7 +10,7 @@ use crate::protocol::{TofSample, TofTruth};
 use crate::sim::tof_sweeps::AXIAL_SWEEP_SAMPLES;
 use crate::ultrasonic::tof::Layout;
 /// Seed 003's bounds: non-linearity under 1 % above 20 mm and under 0.1 % above 300 mm.
-pub const SEED_BOUNDS: [(f64, f64); 2] = [(20.0, 1.0), (300.0, 0.1)];
+pub(crate) const SEED_BOUNDS: [(f64, f64); 2] = [(20.0, 1.0), (300.0, 0.1)];
 
 /// One true distance's records.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,7 +74,7 @@ impl TofLinearity {
     }
 
     /// The largest |non-linearity| at or above `from_mm`, %.
-    pub fn worst_pct_from(&self, from_mm: f64) -> f64 {
+    pub(crate) fn worst_pct_from(&self, from_mm: f64) -> f64 {
         self.rows()
             .iter()
             .filter(|r| r.true_mm >= from_mm)

@@ -8,7 +8,7 @@ use crate::protocol::TofSample;
 use crate::sim::Scenario;
 
 /// What seed 003 measured: std of X, Y, Z, mm.
-pub const SEED_STD_MM: [f64; 3] = [1.10, 0.96, 0.83];
+pub(crate) const SEED_STD_MM: [f64; 3] = [1.10, 0.96, 0.83];
 /// The first pose's name (the receiver 400 mm straight ahead, facing; or wherever the user holds it).
 pub const ON_AXIS: &str = "on-axis";
 /// Seed 003 Fig. 8's pose, (140, 80, 410) mm.

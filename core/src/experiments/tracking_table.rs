@@ -32,7 +32,7 @@ impl SeedTest {
 }
 
 /// Seed 002 Table 1, tests 1-5.
-pub const SEED_TABLE_1: [SeedTest; 5] = [
+pub(crate) const SEED_TABLE_1: [SeedTest; 5] = [
     SeedTest::row(45.0, (200, 150), 22.0, 95.0),
     SeedTest::row(50.0, (250, 200), 20.0, 92.0),
     SeedTest::row(40.0, (180, 130), 25.0, 97.0),

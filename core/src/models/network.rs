@@ -103,7 +103,7 @@ impl Network {
     }
 
     /// Output shapes, in the order given to [`Network::load`].
-    pub fn output_shapes(&self) -> &[Vec<usize>] {
+    pub(crate) fn output_shapes(&self) -> &[Vec<usize>] {
         &self.output_shapes
     }
 
@@ -117,7 +117,7 @@ impl Network {
     }
 
     /// [`Network::run`], timed on the clock `now_ms` (the caller's: this crate has none).
-    pub fn run_timed(
+    pub(crate) fn run_timed(
         &self,
         input: &[f32],
         now_ms: impl Fn() -> f64,

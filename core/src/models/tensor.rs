@@ -24,7 +24,7 @@ impl ModelInput {
 }
 
 /// Fills `out` with `rgb` (packed, `input.width` x `input.height`) as the model's input tensor.
-pub fn fill_input(rgb: &[u8], input: &Input, out: &mut Vec<f32>) {
+pub(crate) fn fill_input(rgb: &[u8], input: &Input, out: &mut Vec<f32>) {
     let pixels = input.width * input.height;
     out.resize(pixels * 3, 0.0);
     let (mean, std) = (input.normalisation.mean, input.normalisation.std);

@@ -37,7 +37,7 @@ impl ApproachSpeed {
     }
 
     /// Approach speed, m/s (negative: moving away); `None` until there are enough points.
-    pub fn m_s(&self) -> Option<f64> {
+    pub(crate) fn m_s(&self) -> Option<f64> {
         let n = self.points.len();
         if n < MIN_POINTS {
             return None;

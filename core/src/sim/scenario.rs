@@ -54,14 +54,14 @@ pub fn triangle(t_s: f64, low: f64, high: f64, speed: f64) -> f64 {
 }
 
 /// The sweep's level for sample `n`: 0.10, 0.20, ... 1.00 (scaled by the caller), `dwell` samples each.
-pub fn sweep_step(n: u64, dwell: u32) -> f64 {
+pub(crate) fn sweep_step(n: u64, dwell: u32) -> f64 {
     let step = (n / u64::from(dwell.max(1))) % 10;
     (step + 1) as f64 / 10.0
 }
 
 /// The step scenario's level at `t_s`: `before` until `at_s`, then moved at a steady speed to reach
 /// `after` `ramp_s` later (at once when `ramp_s` is 0).
-pub fn step_level(t_s: f64, before: f64, after: f64, at_s: f64, ramp_s: f64) -> f64 {
+pub(crate) fn step_level(t_s: f64, before: f64, after: f64, at_s: f64, ramp_s: f64) -> f64 {
     if t_s < at_s {
         return before;
     }

@@ -18,7 +18,7 @@ use crate::ultrasonic::sonar::{Mode, SonarGeometry, Target};
 use crate::ultrasonic::sound::speed_of_sound_m_s;
 
 /// One ping cycle (the HC-SR04 datasheet asks for at least 60 ms between triggers).
-pub const CYCLE_NS: u64 = 60_000_000;
+pub(crate) const CYCLE_NS: u64 = 60_000_000;
 /// One-sigma range noise (the module's 3 mm resolution).
 const RANGE_NOISE_M: f64 = 0.003;
 
@@ -45,11 +45,11 @@ impl SonarBoard {
         }
     }
 
-    pub fn next_at_ns(&self) -> u64 {
+    pub(crate) fn next_at_ns(&self) -> u64 {
         self.next_at_ns
     }
 
-    pub fn restart_scenario(&mut self) {
+    pub(crate) fn restart_scenario(&mut self) {
         self.scenario_samples = 0;
         self.scenario_start_ns = self.next_at_ns;
         self.walk = (0.0, SONAR_STATIC_M);

@@ -16,7 +16,7 @@ impl Thermometer {
     /// The temperature the thermometer reports at `at_ns` with the air at `air_c` (before the
     /// reporting resolution): the lagged air plus `bias_c`. Readings come in time order; a reading
     /// earlier than the last one is taken as simultaneous with it.
-    pub fn read_c(&mut self, air_c: f64, at_ns: u64, bias_c: f64, time_constant_s: f64) -> f64 {
+    pub(crate) fn read_c(&mut self, air_c: f64, at_ns: u64, bias_c: f64, time_constant_s: f64) -> f64 {
         let sensed_c = match self.sensed {
             Some((previous_c, last_ns)) if time_constant_s > 0.0 => {
                 let dt_s = at_ns.saturating_sub(last_ns) as f64 * 1e-9;
@@ -30,6 +30,6 @@ impl Thermometer {
 }
 
 /// The reported temperature: the thermometer's 0.1 °C resolution.
-pub fn reported_c(temp_c: f64) -> f64 {
+pub(crate) fn reported_c(temp_c: f64) -> f64 {
     (temp_c * 10.0).round() / 10.0
 }

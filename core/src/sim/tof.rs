@@ -17,7 +17,7 @@ use crate::ultrasonic::tof::pose::{pose_from_xyz_rpy, wrap_deg};
 use crate::ultrasonic::tof::{Layout, PAIRS};
 
 /// 60 Hz, the seed's top sampling rate.
-pub const PERIOD_NS: u64 = 16_666_667;
+pub(crate) const PERIOD_NS: u64 = 16_666_667;
 /// One-sigma noise of one distance (seed 003 Fig. 3a).
 const DISTANCE_NOISE_MM: f64 = 0.53;
 /// Facing boards: the receiver turned half a turn about x (docs/ultrasonic.md).
@@ -45,11 +45,11 @@ impl TofBoard {
         }
     }
 
-    pub fn next_at_ns(&self) -> u64 {
+    pub(crate) fn next_at_ns(&self) -> u64 {
         self.next_at_ns
     }
 
-    pub fn restart_scenario(&mut self) {
+    pub(crate) fn restart_scenario(&mut self) {
         self.scenario_samples = 0;
         self.scenario_start_ns = self.next_at_ns;
         self.walk = ([0.0, 0.0, TOF_STATIC_Z_MM], FACING_RPY_DEG);

@@ -22,14 +22,14 @@ use crate::ultrasonic::tof::{Layout, PAIRS};
 /// No edge beyond this path, mm (seed 003: "useful range is almost up to 70 cm").
 pub const RANGE_MM: f64 = 700.0;
 /// The widest half-angle, degrees, up to `WIDE_UNTIL_MM` of axial distance.
-pub const WIDE_ANGLE_DEG: f64 = 71.0;
-pub const WIDE_UNTIL_MM: f64 = 100.0;
+pub(crate) const WIDE_ANGLE_DEG: f64 = 71.0;
+pub(crate) const WIDE_UNTIL_MM: f64 = 100.0;
 /// The half-angle from `NARROW_FROM_MM` of axial distance on, degrees.
-pub const NARROW_ANGLE_DEG: f64 = 44.0;
-pub const NARROW_FROM_MM: f64 = 400.0;
+pub(crate) const NARROW_ANGLE_DEG: f64 = 44.0;
+pub(crate) const NARROW_FROM_MM: f64 = 400.0;
 /// The near-field bias at zero distance and its decay length, mm.
-pub const NEAR_FIELD_BIAS_MM: f64 = 1.0;
-pub const NEAR_FIELD_DECAY_MM: f64 = 6.0;
+pub(crate) const NEAR_FIELD_BIAS_MM: f64 = 1.0;
+pub(crate) const NEAR_FIELD_DECAY_MM: f64 = 6.0;
 
 /// θ_max: the widest half-angle heard at `axial_mm` in front of an emitter, degrees.
 pub fn max_angle_deg(axial_mm: f64) -> f64 {
@@ -55,7 +55,7 @@ pub fn hears(emitter: &Point3<f64>, receiver: &Point3<f64>, receiver_axis: &Vect
 }
 
 /// Which of the nine channels (line order) the receiver board at `pose` hears.
-pub fn heard_channels(layout: &Layout, pose: &Isometry3<f64>) -> [bool; PAIRS] {
+pub(crate) fn heard_channels(layout: &Layout, pose: &Isometry3<f64>) -> [bool; PAIRS] {
     let receiver_axis = pose.rotation * Vector3::z();
     std::array::from_fn(|k| {
         hears(

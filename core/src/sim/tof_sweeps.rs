@@ -4,7 +4,7 @@
 
 /// The receiver turned half a turn about x and about z: R1 faces E1, R3 faces E2, R2 faces E3, so those
 /// three pairs lie on lines parallel to the axis and their distance is the receiver's z.
-pub const COAXIAL_RPY_DEG: [f64; 3] = [180.0, 0.0, 180.0];
+pub(crate) const COAXIAL_RPY_DEG: [f64; 3] = [180.0, 0.0, 180.0];
 
 /// Seed 003 Fig. 4's range, 0-70 cm, finer where the near field bends it, to 690 mm (10 mm inside the
 /// range); 750 mm is beyond it.
@@ -13,7 +13,7 @@ pub const LINEARITY_DISTANCES_MM: [f64; 26] = [
     350.0, 400.0, 450.0, 500.0, 550.0, 600.0, 650.0, 690.0, 750.0,
 ];
 /// Samples at each linearity distance (the noise of their median: 1.25·0.53 mm/√200 = 0.047 mm).
-pub const LINEARITY_SAMPLES_PER_STEP: u64 = 200;
+pub(crate) const LINEARITY_SAMPLES_PER_STEP: u64 = 200;
 /// One pass of the axial sweep, samples.
 pub const AXIAL_SWEEP_SAMPLES: u64 = LINEARITY_DISTANCES_MM.len() as u64 * LINEARITY_SAMPLES_PER_STEP;
 
@@ -24,7 +24,7 @@ pub const FOV_DISTANCES_MM: [f64; 15] = [
 /// The sideways move's angle step (the angle of the receiver seen from the emitters), degrees.
 pub const FOV_ANGLE_STEP_DEG: f64 = 0.5;
 /// Angles per distance: 0° to 80°.
-pub const FOV_ANGLES: u64 = 161;
+pub(crate) const FOV_ANGLES: u64 = 161;
 /// One pass of the lateral sweep, samples (one per angle: what is heard does not depend on chance).
 pub const LATERAL_SWEEP_SAMPLES: u64 = FOV_DISTANCES_MM.len() as u64 * FOV_ANGLES;
 
@@ -32,13 +32,13 @@ pub const LATERAL_SWEEP_SAMPLES: u64 = FOV_DISTANCES_MM.len() as u64 * FOV_ANGLE
 pub const FIG8_XYZ_MM: [f64; 3] = [140.0, 80.0, 410.0];
 
 /// The axial sweep's distance at sample `n`, mm.
-pub fn axial_sweep_mm(n: u64) -> f64 {
+pub(crate) fn axial_sweep_mm(n: u64) -> f64 {
     let step = (n / LINEARITY_SAMPLES_PER_STEP) as usize % LINEARITY_DISTANCES_MM.len();
     LINEARITY_DISTANCES_MM[step]
 }
 
 /// The lateral sweep at sample `n`: (axial distance mm, angle off the axis degrees).
-pub fn lateral_sweep(n: u64) -> (f64, f64) {
+pub(crate) fn lateral_sweep(n: u64) -> (f64, f64) {
     let n = n % LATERAL_SWEEP_SAMPLES;
     let distance = FOV_DISTANCES_MM[(n / FOV_ANGLES) as usize];
     (distance, (n % FOV_ANGLES) as f64 * FOV_ANGLE_STEP_DEG)

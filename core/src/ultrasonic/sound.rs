@@ -4,7 +4,7 @@
 use std::ops::Range;
 
 /// Temperature used when a sample carries none (or one no working thermometer means), °C.
-pub const DEFAULT_TEMP_C: f64 = 20.0;
+pub(crate) const DEFAULT_TEMP_C: f64 = 20.0;
 
 /// Air temperatures a reading is believed in, °C. The line grammar accepts -60..100 °C, but the air
 /// around a cell is never below -40 °C (the rated floor of the usual thermometers: DS18B20, DHT22,
@@ -12,16 +12,16 @@ pub const DEFAULT_TEMP_C: f64 = 20.0;
 /// it was read before its first conversion (its power-on value), the commonest thermometer fault on
 /// these boards. At 85 °C the speed of sound is 10.5 % above 20 °C's: every distance would read
 /// 10.5 % long, silently.
-pub const PLAUSIBLE_AIR_TEMP_C: Range<f64> = -40.0..85.0;
+pub(crate) const PLAUSIBLE_AIR_TEMP_C: Range<f64> = -40.0..85.0;
 
 /// The temperature a reading reports, if a working thermometer can mean it (`None` otherwise: the
 /// sample's temperature is unknown and [`DEFAULT_TEMP_C`] is assumed).
-pub fn measured_air_temp_c(reported_c: Option<f64>) -> Option<f64> {
+pub(crate) fn measured_air_temp_c(reported_c: Option<f64>) -> Option<f64> {
     reported_c.filter(|temp_c| PLAUSIBLE_AIR_TEMP_C.contains(temp_c))
 }
 
 /// The temperature the maths uses for a reading: the measured one, else [`DEFAULT_TEMP_C`].
-pub fn air_temp_c(reported_c: Option<f64>) -> f64 {
+pub(crate) fn air_temp_c(reported_c: Option<f64>) -> f64 {
     measured_air_temp_c(reported_c).unwrap_or(DEFAULT_TEMP_C)
 }
 
@@ -37,7 +37,7 @@ pub fn speed_of_sound_m_s(temp_c: f64) -> f64 {
 }
 
 /// d v / d T at `temp_c`, (m/s)/°C: used to propagate a temperature error.
-pub fn speed_of_sound_slope_m_s_per_c(temp_c: f64) -> f64 {
+pub(crate) fn speed_of_sound_slope_m_s_per_c(temp_c: f64) -> f64 {
     speed_of_sound_m_s(temp_c) / (2.0 * (273.15 + temp_c))
 }
 

@@ -45,7 +45,7 @@ pub enum VisionError {
 
 impl VisionError {
     /// `Ok` when an image of size `got` (width, height) matches the `expected` size, else `SizeMismatch`.
-    pub fn check_size(expected: (usize, usize), got: (usize, usize)) -> Result<(), VisionError> {
+    pub(crate) fn check_size(expected: (usize, usize), got: (usize, usize)) -> Result<(), VisionError> {
         if got == expected {
             return Ok(());
         }

@@ -24,7 +24,12 @@ pub struct HueHistogram {
 
 impl HueHistogram {
     /// Hues of the pixels inside `window` (clipped to the image) whose `mask` is non-zero.
-    pub fn of_window(hsv: &HsvImage, mask: &Plane, window: Rect, bins: usize) -> Result<Self, VisionError> {
+    pub(crate) fn of_window(
+        hsv: &HsvImage,
+        mask: &Plane,
+        window: Rect,
+        bins: usize,
+    ) -> Result<Self, VisionError> {
         if !(1..=256).contains(&bins) {
             return Err(VisionError::Bins(bins));
         }
@@ -70,7 +75,7 @@ impl HueHistogram {
     /// the scale `255 * (1 / (max - min))` in double rounded to float, the shift `-(min * scale)` to
     /// float, then one fused multiply-add per bin in float (the AVX2 `convertTo` path cv2 runs).
     /// All bins equal gives all zeros, like OpenCV.
-    pub fn normalized(&self) -> Vec<f32> {
+    pub(crate) fn normalized(&self) -> Vec<f32> {
         let bins = self.counts.iter().map(|&c| c as f32);
         let min = f64::from(bins.clone().fold(f32::INFINITY, f32::min));
         let max = f64::from(bins.clone().fold(f32::NEG_INFINITY, f32::max));

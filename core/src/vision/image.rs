@@ -32,7 +32,7 @@ impl Plane {
         &self.data
     }
 
-    pub fn data_mut(&mut self) -> &mut [u8] {
+    pub(crate) fn data_mut(&mut self) -> &mut [u8] {
         &mut self.data
     }
 
@@ -57,7 +57,7 @@ impl Plane {
     }
 
     /// Sum of the values inside `rect` (clipped to the plane): OpenCV's `prob[y:y+h, x:x+w].sum()`.
-    pub fn sum_in(&self, rect: Rect) -> u64 {
+    pub(crate) fn sum_in(&self, rect: Rect) -> u64 {
         self.rows_in(rect)
             .map(|(_, row)| row.iter().map(|&p| u64::from(p)).sum::<u64>())
             .sum()

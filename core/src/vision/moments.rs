@@ -55,7 +55,7 @@ impl Moments {
 
     /// `mu20 = m20 - m10·cx`, `mu11 = m11 - m10·cy`, `mu02 = m02 - m01·cy` with `cx = m10·(1/m00)`:
     /// OpenCV's expressions, so the rounding is the same (not the algebraically equal alternatives).
-    pub fn central(&self) -> CentralMoments {
+    pub(crate) fn central(&self) -> CentralMoments {
         let inv_m00 = if self.m00.abs() > f64::EPSILON {
             1.0 / self.m00
         } else {

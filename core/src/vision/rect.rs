@@ -49,7 +49,7 @@ impl Rect {
     }
 
     /// The smallest rect holding both; an empty one adds nothing.
-    pub fn union(&self, other: Rect) -> Rect {
+    pub(crate) fn union(&self, other: Rect) -> Rect {
         if other.is_empty() {
             return *self;
         }

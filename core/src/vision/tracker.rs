@@ -42,7 +42,7 @@ use super::{
 
 /// How far around the search window a step back-projects (see the module doc): the target may move this
 /// far between frames before a step needs the whole frame.
-pub const SEARCH_MARGIN_PX: i32 = 32;
+pub(crate) const SEARCH_MARGIN_PX: i32 = 32;
 
 /// The tracking recipe (defaults: OpenCV's camshift sample, as the reference track).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -162,7 +162,7 @@ impl SonarFix {
 }
 
 /// The two distances the echo times stand for, in `mode`, at speed of sound `speed_m_s`.
-pub fn distances_m(mode: Mode, t1_us: f64, t2_us: f64, speed_m_s: f64) -> (f64, f64) {
+pub(crate) fn distances_m(mode: Mode, t1_us: f64, t2_us: f64, speed_m_s: f64) -> (f64, f64) {
     let d1_m = speed_m_s * t1_us * 1e-6 / 2.0;
     let d2_m = match mode {
         Mode::Monostatic => speed_m_s * t2_us * 1e-6 / 2.0,

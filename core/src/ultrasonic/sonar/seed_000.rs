@@ -9,7 +9,7 @@
 //!   distance: it is not eq. 4 evaluated at any point.
 
 /// Seed 000 eq. 3 (and its Arduino `D`), `theta_rad` the angle between the sensor axes.
-pub fn distance_eq3_m(d1_m: f64, d2_m: f64, theta_rad: f64) -> f64 {
+pub(crate) fn distance_eq3_m(d1_m: f64, d2_m: f64, theta_rad: f64) -> f64 {
     ((d1_m.powi(2) + d2_m.powi(2) - 2.0 * d1_m * d2_m * theta_rad.cos()) / 2.0)
         .max(0.0)
         .sqrt()

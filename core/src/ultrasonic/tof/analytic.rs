@@ -71,7 +71,7 @@ fn centroid(points: &[Point3<f64>; 3]) -> Point3<f64> {
 
 /// The receivers' positions in the emitter frame from the nine distances (line order).
 /// Spheres that miss each other by up to `tolerance_mm2` (noise) are taken as touching.
-pub fn receivers_in_emitter_frame(
+pub(crate) fn receivers_in_emitter_frame(
     layout: &Layout,
     distances_mm: &[f64; PAIRS],
     tolerance_mm2: f64,

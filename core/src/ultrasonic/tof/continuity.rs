@@ -11,12 +11,12 @@ use super::unwrap::MAX_JUMP_PERIODS;
 /// receivers move, so a larger change since the newest history sample is a different recording or a
 /// board carried elsewhere, not motion. 3 m/s is above the fastest motion the jump correction is
 /// documented and tested for (2000 mm/s, docs/ultrasonic.md) and above ISO 13855's 2 m/s hand speed.
-pub const MAX_BOARD_SPEED_MM_S: f64 = 3000.0;
+pub(crate) const MAX_BOARD_SPEED_MM_S: f64 = 3000.0;
 
 /// A longer time than this since the newest history sample ends the history, s: the prediction is
 /// a straight line through the last 8 samples (0.13 s at 60 Hz), and carrying it further than the
 /// span it was fitted on is guessing.
-pub const MAX_GAP_S: f64 = 0.1;
+pub(crate) const MAX_GAP_S: f64 = 0.1;
 
 /// Lines read together carry the same host time, so the time between two samples can read 0: the
 /// speed limit then allows for at least one sample period of the board's 60 Hz, s.
@@ -65,7 +65,7 @@ impl SeqTracker {
 }
 
 /// Whether a history whose newest sample is `newest` still describes a sample of `distances_mm`.
-pub fn history_break(
+pub(crate) fn history_break(
     distances_mm: &[f64; PAIRS],
     newest: &Newest,
     wavelength_mm: f64,
@@ -89,7 +89,7 @@ pub fn history_break(
 /// Whether the pose of `fix` is one the board can have reached from the newest accepted pose: no
 /// receiver moved further than the board can move in the time, plus the two poses' noise. `true`
 /// when there is no accepted pose to compare with.
-pub fn reachable(layout: &Layout, fix: &TofFix, newest: &Newest) -> bool {
+pub(crate) fn reachable(layout: &Layout, fix: &TofFix, newest: &Newest) -> bool {
     let (Some(pose), Some(spread_mm), Some(last)) =
         (fix.emitter_from_receiver, fix.position_spread_mm(), newest.pose)
     else {

@@ -9,7 +9,7 @@ pub const PAIRS: usize = 9;
 
 /// Explicit transducer coordinates beyond this, mm, are refused: no board is 100 m across, and the
 /// solver's squares of such numbers overflow.
-pub const MAX_COORDINATE_MM: f64 = 1e5;
+pub(crate) const MAX_COORDINATE_MM: f64 = 1e5;
 
 /// Board layout and calibration. Every field has the seed's value as default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -74,7 +74,7 @@ pub struct Layout {
 
 /// Vertices of an equilateral triangle of side `side_mm` in z = 0, centred on the origin, at 90°,
 /// 210°, 330° from +x (vertex 1 on +y).
-pub fn equilateral_triangle_mm(side_mm: f64) -> [Point3<f64>; 3] {
+pub(crate) fn equilateral_triangle_mm(side_mm: f64) -> [Point3<f64>; 3] {
     let radius = side_mm / 3f64.sqrt();
     [90f64, 210.0, 330.0].map(|deg| {
         let (sin, cos) = deg.to_radians().sin_cos();

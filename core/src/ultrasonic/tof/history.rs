@@ -17,7 +17,7 @@ pub const HISTORY: usize = 8;
 /// another pose, or spanning a reversal, can be off by periods on some channels and still look
 /// consistent; and a short line's extrapolation is noisier (σ_e = 1.83σ with three samples, against
 /// 1.27σ with eight), which lets a misread pass as sharp.
-pub const MIN_SAMPLES_TO_PREDICT: usize = HISTORY;
+pub(crate) const MIN_SAMPLES_TO_PREDICT: usize = HISTORY;
 
 /// The history describes the motion only when its samples lie on their lines up to what noise and
 /// the motion all channels share leave: for every sample, the RMS over its nine channels of its
@@ -25,7 +25,7 @@ pub const MIN_SAMPLES_TO_PREDICT: usize = HISTORY;
 /// distance sigmas. Noise alone gives about 1.1σ for a sample of the eight (at most 1.7σ in the
 /// moving-board tests), a tilt reversal at 70°/s up to 2.5σ; two recordings joined, or one sample that
 /// fitted another pose, leave periods of misfit on some of its channels (3.4σ and more).
-pub const MAX_DIFFERENTIAL_MISFIT_SIGMAS: f64 = 3.0;
+pub(crate) const MAX_DIFFERENTIAL_MISFIT_SIGMAS: f64 = 3.0;
 
 /// A sample up to this many of the history's newest sample intervals after its newest sample is the
 /// next one (timing jitter allowed for); later, samples were flagged or lost in between.
@@ -78,7 +78,7 @@ pub struct AcceptedPose {
 impl Prediction {
     /// The history's samples lie on their lines ([`MAX_DIFFERENTIAL_MISFIT_SIGMAS`]) for distance
     /// noise `sigma_mm`.
-    pub fn coherent(&self, sigma_mm: f64) -> bool {
+    pub(crate) fn coherent(&self, sigma_mm: f64) -> bool {
         self.differential_misfit_mm <= MAX_DIFFERENTIAL_MISFIT_SIGMAS * sigma_mm
     }
 }
@@ -102,7 +102,7 @@ impl JumpHistory {
 
     /// The prediction for a sample at `t_s`, `None` until [`MIN_SAMPLES_TO_PREDICT`] samples are
     /// known.
-    pub fn predict(&self, t_s: f64) -> Option<Prediction> {
+    pub(crate) fn predict(&self, t_s: f64) -> Option<Prediction> {
         let n = self.samples.len();
         if n < MIN_SAMPLES_TO_PREDICT {
             return None;

@@ -94,7 +94,7 @@ impl TofFix {
     }
 
     /// The position's overall one-sigma spread, √(σx² + σy² + σz²), mm.
-    pub fn position_spread_mm(&self) -> Option<f64> {
+    pub(crate) fn position_spread_mm(&self) -> Option<f64> {
         self.covariance
             .map(|c| (c[(3, 3)] + c[(4, 4)] + c[(5, 5)]).sqrt())
     }
@@ -102,7 +102,7 @@ impl TofFix {
 
 /// Distances (mm) from raw times (µs) at `temp_c` (the default temperature when it is `None` or no
 /// working thermometer can mean it: `sound::air_temp_c`), dead times off.
-pub fn distances_from_times_mm(
+pub(crate) fn distances_from_times_mm(
     layout: &Layout,
     raw_times_us: &[f64; PAIRS],
     temp_c: Option<f64>,
@@ -118,7 +118,7 @@ pub fn distances_from_times_mm(
 /// Channel `k`'s distance (mm, line order) from its raw time (µs) at `temp_c` (as for
 /// [`distances_from_times_mm`]), its dead time off; `None` when the time is missing (`0`: no edge),
 /// not after the dead time or not a number.
-pub fn distance_from_time_mm(
+pub(crate) fn distance_from_time_mm(
     layout: &Layout,
     k: usize,
     raw_time_us: f64,

@@ -9,12 +9,12 @@ pub fn roll_pitch_yaw_deg(rotation: &Rotation3<f64>) -> [f64; 3] {
 }
 
 /// The rotation for (roll, pitch, yaw) in degrees.
-pub fn rotation_from_rpy_deg([roll, pitch, yaw]: [f64; 3]) -> Rotation3<f64> {
+pub(crate) fn rotation_from_rpy_deg([roll, pitch, yaw]: [f64; 3]) -> Rotation3<f64> {
     Rotation3::from_euler_angles(roll.to_radians(), pitch.to_radians(), yaw.to_radians())
 }
 
 /// `angle_deg` in (-180°, 180°].
-pub fn wrap_deg(angle_deg: f64) -> f64 {
+pub(crate) fn wrap_deg(angle_deg: f64) -> f64 {
     let wrapped = (angle_deg + 180.0).rem_euclid(360.0) - 180.0;
     if wrapped == -180.0 { 180.0 } else { wrapped }
 }

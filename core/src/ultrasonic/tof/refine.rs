@@ -111,7 +111,7 @@ fn apply(pose: &Isometry3<f64>, step: &Vector6<f64>) -> Isometry3<f64> {
 }
 
 /// Refines `initial` to the least-squares pose.
-pub fn refine(layout: &Layout, distances_mm: &[f64; PAIRS], initial: Isometry3<f64>) -> Refined {
+pub(crate) fn refine(layout: &Layout, distances_mm: &[f64; PAIRS], initial: Isometry3<f64>) -> Refined {
     const MAX_ITERATIONS: u32 = 30;
     // A step this small (mm, rad) no longer moves the pose measurably.
     const STEP_DONE: f64 = 1e-8;

@@ -8,7 +8,11 @@ use super::{Layout, PAIRS, TofFix, solve_distances};
 
 /// `base` with each of `channels` moved by -1, 0 or +1 more period, every combination (3^n sets, `base`
 /// among them; at most `max_periods` off any channel).
-pub fn with_channels_moved(base: [i32; PAIRS], channels: &[usize], max_periods: i32) -> Vec<[i32; PAIRS]> {
+pub(crate) fn with_channels_moved(
+    base: [i32; PAIRS],
+    channels: &[usize],
+    max_periods: i32,
+) -> Vec<[i32; PAIRS]> {
     channels.iter().fold(vec![base], |sets, &k| {
         sets.iter()
             .flat_map(|set| {
@@ -25,7 +29,7 @@ pub fn with_channels_moved(base: [i32; PAIRS], channels: &[usize], max_periods: 
 /// The set of `sets` (periods to take off each channel of `distances_mm`, λ = `wavelength_mm`)
 /// whose solve fits clearly best, with that solve; `None` when no set gives a valid pose or two fit
 /// about equally well.
-pub fn clearly_best_shift(
+pub(crate) fn clearly_best_shift(
     layout: &Layout,
     distances_mm: &[f64; PAIRS],
     wavelength_mm: f64,

@@ -36,54 +36,54 @@ use super::history::{Prediction, median};
 /// channel has σ_e = [`FULL_HISTORY_ERROR_SIGMAS`]·σ: 0.4 λ = 3.4 mm is 5.1σ_e at
 /// σ = 0.53 mm, so noise alone leaves a clean channel outside it with probability 3e-7, while a clean
 /// channel would need a 7.7σ_e error (0.6 λ) to be read as jumped.
-pub const JUMP_TOLERANCE_WAVELENGTHS: f64 = 0.4;
+pub(crate) const JUMP_TOLERANCE_WAVELENGTHS: f64 = 0.4;
 
 /// The error of a clean channel against a full history's line, in distance sigmas: the sample's own
 /// σ and the 8-sample line's extrapolation one sample ahead, √(1 + 1/8 + 4.5²/42).
-pub const FULL_HISTORY_ERROR_SIGMAS: f64 = 1.27;
+pub(crate) const FULL_HISTORY_ERROR_SIGMAS: f64 = 1.27;
 
 /// A reading is sharp when the RMS of what is left over on the nine channels (after the common part
 /// and the whole periods) is within this many sigmas σ_e of a full history
 /// ([`FULL_HISTORY_ERROR_SIGMAS`]·σ, whatever the history's length): noise alone exceeds 2σ_e with
 /// probability 4e-5 (χ² with 9 degrees of freedom above 36), while motion the line misses
 /// differently per channel (a sideways reversal near the board, a tilt reversal) leaves more.
-pub const SHARP_RMS_SIGMAS: f64 = 2.0;
+pub(crate) const SHARP_RMS_SIGMAS: f64 = 2.0;
 
 /// ... and no single channel's left-over exceeds this many σ_e: noise alone exceeds 3.5σ_e on one of
 /// nine channels with probability 4e-3, while a channel that motion pushed far enough to be read a
 /// period off sits near the edge of the 0.4 λ tolerance (5.1σ_e with a full history).
-pub const SHARP_CHANNEL_SIGMAS: f64 = 3.5;
+pub(crate) const SHARP_CHANNEL_SIGMAS: f64 = 3.5;
 
 /// A reading that is not sharp is considered at all only with at most this many channels unread
 /// (they are then tried moved by a period either way, every combination): one or two channels'
 /// motion the line missed (a tilt or sideways reversal) is what the history allows for; more, and
 /// the prediction itself has failed.
-pub const MAX_UNREAD_CHANNELS: usize = 2;
+pub(crate) const MAX_UNREAD_CHANNELS: usize = 2;
 
 /// The most periods one channel is read as off. The threshold fires one carrier period late (seed
 /// 003 §II.A, and the simulator's jumps); an error of two or more periods is motion the
 /// prediction missed, or a different board position, not a jump. Reading larger jumps would also let
 /// a stale prediction (after the board was carried elsewhere) find a "correction" for far more
 /// samples.
-pub const MAX_JUMP_PERIODS: i32 = 1;
+pub(crate) const MAX_JUMP_PERIODS: i32 = 1;
 
 /// Below this speed of every channel's straight-line fit the board counts as still, mm/s: the
 /// 8-sample line's slope has a noise of 4.9 mm/s at σ = 0.53 mm (σ/√Σ(t - t̄)² at 60 Hz), so a still
 /// board passes with a 4σ margin, and a still board that starts to move within one sample adds at
 /// most 2·20 mm/s·Δt = 0.7 mm at 60 Hz.
-pub const STILL_SPEED_MM_S: f64 = 20.0;
+pub(crate) const STILL_SPEED_MM_S: f64 = 20.0;
 
 /// Noise allowance of the common part, in distance sigmas: the median over nine channels of the
 /// carried prediction's error has σ ≈ 1.02σ (each channel d − 2·d₋₁ + d₋₂ has √6·σ; the median of
 /// nine, 1.25/√9 of that), so 4σ leaves it outside with probability 6e-5.
-pub const COMMON_SLACK_SIGMAS: f64 = 4.0;
+pub(crate) const COMMON_SLACK_SIGMAS: f64 = 4.0;
 
 /// A reading with more shifted channels than this, while the common part is [`Common::Ambiguous`],
 /// cannot be told from the other channels shifted the other way with the board moved a period:
 /// k shifted channels against 9 - k. Up to two (against seven) the fewer is taken: independent jumps
 /// on 7 given channels are ((1 - p)/p)⁵ times less likely than on 2 (3e13 at p = 0.2 %, the
 /// simulator's rate per channel and sample).
-pub const MAX_MINORITY_JUMPS: usize = 2;
+pub(crate) const MAX_MINORITY_JUMPS: usize = 2;
 
 /// What the common part of the prediction error says.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,18 +119,18 @@ pub struct JumpReading {
 
 impl JumpReading {
     /// Number of channels read as shifted.
-    pub fn shifted_channels(&self) -> usize {
+    pub(crate) fn shifted_channels(&self) -> usize {
         self.periods.iter().filter(|&&p| p != 0).count()
     }
 
     /// The channels left unread.
-    pub fn unread_channels(&self) -> Vec<usize> {
+    pub(crate) fn unread_channels(&self) -> Vec<usize> {
         (0..PAIRS).filter(|&k| self.unread[k]).collect()
     }
 
     /// The history explains the sample and tells which channels are off: its reading may outweigh a
     /// sample that fits (but not within noise).
-    pub fn trusted(&self) -> bool {
+    pub(crate) fn trusted(&self) -> bool {
         self.sharp
             && match self.common {
                 Common::Periods(_) => true,
@@ -141,14 +141,14 @@ impl JumpReading {
 
     /// The common part is ambiguous and so many channels are read as shifted that the other reading
     /// (the rest shifted the other way) is about as likely.
-    pub fn undecidable(&self) -> bool {
+    pub(crate) fn undecidable(&self) -> bool {
         self.common == Common::Ambiguous && self.shifted_channels() > MAX_MINORITY_JUMPS
     }
 }
 
 /// Reads `distances_mm` against `prediction`, with carrier wavelength `wavelength_mm` and distance
 /// noise `sigma_mm`.
-pub fn read_jumps(
+pub(crate) fn read_jumps(
     distances_mm: &[f64; PAIRS],
     prediction: &Prediction,
     wavelength_mm: f64,
@@ -228,7 +228,7 @@ fn common_periods(
 
 /// Whole periods in a reading `error_mm` away from its prediction: `Some(k)` when it sits within
 /// [`JUMP_TOLERANCE_WAVELENGTHS`] of k·λ (k = 0 included), `None` when it sits between.
-pub fn jump_periods(error_mm: f64, wavelength_mm: f64) -> Option<i32> {
+pub(crate) fn jump_periods(error_mm: f64, wavelength_mm: f64) -> Option<i32> {
     let periods = (error_mm / wavelength_mm).round();
     let off = (error_mm - periods * wavelength_mm).abs();
     (off <= JUMP_TOLERANCE_WAVELENGTHS * wavelength_mm && periods.abs() <= f64::from(i32::MAX))
