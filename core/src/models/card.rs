@@ -194,7 +194,7 @@ impl ModelCard {
         }
     }
 
-    pub(crate) fn expect_task(&self, expected: Task) -> Result<(), ModelError> {
+    pub fn expect_task(&self, expected: Task) -> Result<(), ModelError> {
         if self.task() == expected {
             Ok(())
         } else {

@@ -10,7 +10,7 @@ use crate::vision::Rect;
 pub const DEFAULT_TOP: usize = 3;
 
 /// Seed 002: a person is a detection of class person with score > 0.5.
-pub(crate) const DEFAULT_THRESHOLD: f32 = 0.5;
+pub const DEFAULT_THRESHOLD: f32 = 0.5;
 
 /// One class and its probability.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -76,7 +76,7 @@ pub fn softmax(logits: &[f32]) -> Vec<f32> {
 }
 
 /// Indices of the `k` largest values, largest first (ties: lower index first). NaN counts as smallest.
-pub(crate) fn top_k(values: &[f32], k: usize) -> Vec<usize> {
+pub fn top_k(values: &[f32], k: usize) -> Vec<usize> {
     let mut order: Vec<usize> = (0..values.len()).collect();
     let key = |i: usize| {
         if values[i].is_nan() {
