@@ -2,7 +2,7 @@
 // and launches Debian's Chromium through playwright-core with the flags of docs/toolchain.md; finds the
 // project's test data (tests/data/).
 import { spawn } from "node:child_process";
-import { closeSync, existsSync, mkdirSync, openSync, readFileSync, renameSync, writeSync } from "node:fs";
+import { closeSync, existsSync, mkdirSync, openSync, readFileSync, writeSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { basename, resolve } from "node:path";
 import { createInterface } from "node:readline";
@@ -78,7 +78,7 @@ export function fakeCameraArgs(y4m) {
 }
 
 /**
- * `y4m` (8-bit 4:2:0) played forward then backward, as a new clip in the temp folder (made once): Chromium's
+ * `y4m` (8-bit 4:2:0) played forward then backward, as a new clip in the temp folder (one per process): Chromium's
  * fake webcam loops its file, and a clip's end jumping back to its start moves every person at once, which
  * no real camera does. Forward then backward, the people walk on without a jump.
  */
@@ -108,15 +108,13 @@ export function forwardThenBackY4m(y4m) {
   // 0, 1, ..., n-1, n-2, ..., 1: the loop back to 0 then continues the walk too.
   const order = [...frames.keys(), ...[...frames.keys()].reverse().slice(1, -1)];
   mkdirSync(resolve(out, ".."), { recursive: true });
-  const partial = `${out}.${process.pid}.partial`;
-  const fd = openSync(partial, "w");
+  const fd = openSync(out, "w");
   writeSync(fd, bytes.subarray(0, headerEnd + 1));
   for (const index of order) {
     writeSync(fd, "FRAME\n");
     writeSync(fd, frames[index]);
   }
   closeSync(fd);
-  renameSync(partial, out);
   return out;
 }
 

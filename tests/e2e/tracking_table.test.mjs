@@ -1,15 +1,15 @@
 // Seed 002 Table 1 in the page: Chromium's fake webcam plays the reference clip (vtest frames 30-129,
-// people walking, forward then back); the experiments panel measures the live CAMShift track (started and restarted by the
-// person detector) in 5 runs of 6 s and reports, per run, the tracker's ms per frame, the FPS it allows,
-// the window and the accuracy (each of the detector's answers against the track of the frame it saw),
+// people walking, forward then back); the experiments panel measures the live CAMShift track (started and
+// restarted by the person detector) in 5 runs of 6 s and reports, per run, the tracker's ms per frame, the FPS
+// it allows, the window and the accuracy (each of the detector's answers against the track of the frame it saw),
 // with the seed's columns.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { rmSync } from "node:fs";
 import { startBridge, openPage, waitFor, fakeCameraArgs, forwardThenBackY4m, testdata } from "./harness.mjs";
 
-// Forward then back (20 s at 10 fps): the fake webcam's loop then moves nobody at once (a jump that costs the
-// run it falls in the frames until the detector's next answer, and says nothing of the tracker).
+// Forward then back (198 frames, about 20 s at 10 fps): the fake webcam's loop then moves nobody at once (a
+// jump costs the run it falls in the frames until the detector's next answer, and says nothing of the tracker).
 const CLIP = forwardThenBackY4m(testdata("video/vtest_f030-129_640x480.y4m"));
 
 test("Table 1 of seed 002: the live track in 5 runs, ms per frame, FPS, window and accuracy", async () => {
