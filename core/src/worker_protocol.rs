@@ -1,7 +1,8 @@
-//! Messages between the page and its inference worker (a Web Worker running the models off the UI
-//! thread). Each message is a JS object `{ json, pixels? }`: `json` is one of these types as JSON text,
-//! `pixels` a transferred `ArrayBuffer` holding a frame's bytes (RGBA, or I420 as a video frame gives
-//! them). One definition for both sides.
+//! Messages between the page and its inference workers (Web Workers running the models off the UI
+//! thread). A worker's first message is `{ module }`, the worker's compiled `WebAssembly.Module` (the page
+//! compiles it once for all its workers); every later message is a JS object `{ json, pixels? }`: `json`
+//! is one of these types as JSON text, `pixels` a transferred `ArrayBuffer` holding a frame's bytes (RGBA,
+//! or I420 as a video frame gives them). One definition for both sides.
 
 use serde::{Deserialize, Serialize};
 
@@ -123,6 +124,10 @@ pub struct RoleResult {
 pub enum FromWorker {
     /// The worker's wasm is running and takes messages.
     Ready,
+    /// The worker could not start (its wasm did not instantiate): none of its roles will run.
+    Failed {
+        message: String,
+    },
     Model {
         role: Role,
         state: ModelState,
@@ -218,5 +223,13 @@ mod tests {
         };
         let text = serde_json::to_string(&result).unwrap();
         assert_eq!(serde_json::from_str::<FromWorker>(&text).unwrap(), result);
+        // What public/worker.js posts when the wasm does not start.
+        let failed = r#"{"kind":"failed","message":"worker failed to start: CompileError"}"#;
+        assert_eq!(
+            serde_json::from_str::<FromWorker>(failed).unwrap(),
+            FromWorker::Failed {
+                message: "worker failed to start: CompileError".into()
+            }
+        );
     }
 }

@@ -19,6 +19,16 @@ const CLIP = testdata("video/vtest_f030-129_640x480.y4m");
 const REFERENCE = readFileSync(testdata("camshift/vtest_f030_camshift_cv4.csv"), "utf8")
   .trim().split("\n").slice(1).map((line) => line.split(",").map(Number));
 
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  return sorted.length ? (sorted[(sorted.length - 1) >> 1] + sorted[sorted.length >> 1]) / 2 : null;
+};
+const summary = (values) => ({
+  median: median(values),
+  max: Math.max(...values),
+  answers: values.length,
+  each: values.map((ms) => Math.round(ms)),
+});
 const overlaps = (a, b) => a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
 /** How far a person of the clip walks, at most, px per second (the reference track: 3-5 px a frame at 10 fps). */
 const WALK_PX_PER_S = 50;
@@ -40,8 +50,19 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     const samples = [];
     const until = Date.now() + 12_000;
     let lastFrame = -1;
+    // Each person detection's frame-sent -> boxes-back and wanted -> boxes-back times (a new value is a
+    // new answer).
+    const latencies = [];
+    const delays = [];
+    let lastLatency = null;
+    const started = { at: Date.now(), runs: (await page.evaluate(() => window.cobotsense.state())).model_runs };
     while (Date.now() < until) {
       const s = await page.evaluate(() => window.cobotsense.state());
+      if (s.detect_latency_ms !== null && s.detect_latency_ms !== lastLatency) {
+        latencies.push(s.detect_latency_ms);
+        if (s.detect_delay_ms !== null) delays.push(s.detect_delay_ms);
+        lastLatency = s.detect_latency_ms;
+      }
       if (s.frame !== lastFrame && s.media_time !== null) {
         samples.push({ t: s.media_time, track: s.track, people: s.people.map((p) => p.box_xyxy_px) });
         lastFrame = s.frame;
@@ -75,6 +96,12 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
       `the misses: ${JSON.stringify(misses)}`);
 
     const state = await page.evaluate(() => window.cobotsense.state());
+    // One worker below 4 cores, two from 4 (web/src/camera/workers.rs).
+    const cores = await page.evaluate(() => navigator.hardwareConcurrency);
+    assert.equal(page.workers().length, cores >= 4 ? 2 : 1, `${cores} cores`);
+    const windowS = (Date.now() - started.at) / 1e3;
+    const runsPerS = Object.fromEntries(Object.entries(state.model_runs)
+      .map(([role, runs]) => [role, (runs - (started.runs[role] ?? 0)) / windowS]));
     assert.equal(state.source, "camera");
     assert.equal(state.capture_path, "video frame (I420)");
     assert.ok(samples.some((s) => s.people.length > 0), "the person detector found someone during the clip");
@@ -101,13 +128,17 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
       backproject_ms: state.timings_ms.backproject,
       camshift_ms: state.timings_ms.camshift,
       video_fps: state.fps,
-      model_runs_per_s: state.model_fps,
+      // Over the whole sampling window (12 s).
+      model_runs_per_s: runsPerS,
       model_ms: { person: state.timings_ms.person, classify: state.timings_ms.classify, objects: state.timings_ms.objects },
       model_alone_ms: {
         person: state.timings_ms.person_model, classify: state.timings_ms.classify_model, objects: state.timings_ms.objects_model,
       },
       frame_to_overlay_ms: state.overlay_latency_ms,
-      frame_to_detection_ms: state.detect_latency_ms,
+      // Frame sent to the person detector -> its boxes back on the page, every answer in the window.
+      frame_to_detection_ms: summary(latencies),
+      // The first frame a detection was wanted on -> its boxes back (with the wait for a free worker).
+      wanted_to_detection_ms: summary(delays),
     };
     writeFileSync("artifacts/camera_perf.json", JSON.stringify(perf, null, 1));
     console.log("camera perf", JSON.stringify(perf));
@@ -120,6 +151,28 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     await page.evaluate(() => { document.querySelector("canvas.overlay").style.visibility = "hidden"; });
     const without = await feed.screenshot();
     assert.notDeepEqual(withOverlay, without, "the overlay changes what is on screen");
+    assert.deepEqual(errors, []);
+  } finally {
+    await browser.close();
+    bridge.stop();
+  }
+});
+
+test("with two workers (?workers=2) the three models run and the person is tracked", async () => {
+  const bridge = await startBridge(["--simulate"]);
+  const { browser, page, errors } = await openPage(`${bridge.url}?workers=2`, { args: fakeCameraArgs(CLIP) });
+  try {
+    await page.waitForFunction(() => {
+      const s = window.cobotsense?.state();
+      return s && s.track && !s.track.lost && s.labels.length === 3 && s.model_runs.person > 0 &&
+        s.model_runs.classify > 0 && s.model_runs.objects > 0;
+    }, null, { timeout: 90_000, polling: 200 });
+    const state = await page.evaluate(() => window.cobotsense.state());
+    for (const role of ["person", "classify", "objects"]) assert.equal(state.models[role].state, "ready", role);
+    assert.equal(state.track.started_by, "detector");
+    assert.ok(state.detect_latency_ms > 0 && state.detect_delay_ms >= state.detect_latency_ms - 1, JSON.stringify(state));
+    // Two workers, each running worker.js.
+    assert.deepEqual(page.workers().map((w) => new URL(w.url()).pathname), ["/worker.js", "/worker.js"]);
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();

@@ -165,11 +165,8 @@ impl BridgeLink {
 
 /// `?bridge=ADDRESS` in the page's URL, as a WebSocket URL.
 fn query_bridge_url() -> Option<String> {
-    let location = web_sys::window()?.location();
-    let search = location.search().ok()?;
-    let params = web_sys::UrlSearchParams::new_with_str(&search).ok()?;
-    let secure = location.protocol().ok()? == "https:";
-    crate::connection::bridge_url_from_input(&params.get("bridge")?, secure).ok()
+    let secure = web_sys::window()?.location().protocol().ok()? == "https:";
+    crate::connection::bridge_url_from_input(&crate::query::param("bridge")?, secure).ok()
 }
 
 /// The `/ws` URL of the page's own origin.

@@ -30,6 +30,8 @@ mod experiment_feed;
 #[cfg(target_arch = "wasm32")]
 mod panels;
 #[cfg(target_arch = "wasm32")]
+mod query;
+#[cfg(target_arch = "wasm32")]
 mod test_hook;
 #[cfg(target_arch = "wasm32")]
 mod video_source;

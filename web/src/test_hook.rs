@@ -85,10 +85,12 @@ pub fn snapshot(
         "models": models,
         "fps": stats.fps(),
         "model_fps": stats.model_fps(),
+        "model_runs": stats.model_runs,
         "timings_ms": stats.timings_ms,
         "capture_path": stats.capture_path,
         "overlay_latency_ms": stats.overlay_latency_ms,
         "detect_latency_ms": stats.detect_latency_ms,
+        "detect_delay_ms": stats.detect_delay_ms,
         "problem": vision.problem.get_untracked(),
         "cloud": {
             "points": cloud.points,

@@ -19,10 +19,15 @@ pub struct Stats {
     pub timings_ms: BTreeMap<&'static str, f64>,
     frames: Rate,
     models: BTreeMap<&'static str, Rate>,
+    /// Runs of each model role since the page loaded.
+    pub model_runs: BTreeMap<&'static str, u64>,
     /// Frame presented -> its overlay drawn, ms (smoothed).
     pub overlay_latency_ms: Option<f64>,
-    /// Frame captured -> the detector's boxes for it back on the page, ms (last).
+    /// Frame posted to the person detector's worker -> its boxes back on the page, ms (the last answer).
     pub detect_latency_ms: Option<f64>,
+    /// The first frame on which a detection was wanted (by the track or an experiment) -> the boxes back
+    /// on the page, ms (the last answer): with the wait for a free worker and the next frame.
+    pub detect_delay_ms: Option<f64>,
     /// The tracker's time on the last frame (back-projection + CAMShift), ms; `None`: no track.
     pub last_track_ms: Option<f64>,
     /// Set on the frame a person detection came back: whether the track of the frame the detector saw
@@ -58,6 +63,7 @@ impl Stats {
         model_ms: f64,
     ) {
         self.models.entry(role).or_default().tick(t_s);
+        *self.model_runs.entry(role).or_default() += 1;
         self.record(role, ms);
         self.record(model_key, model_ms);
     }
@@ -93,6 +99,7 @@ mod tests {
         stats.model_run(("detect", "detect_model"), 0.0, 90.0, 80.0);
         stats.model_run(("detect", "detect_model"), 0.5, 110.0, 100.0);
         assert!((stats.model_fps()["detect"] - 2.0).abs() < 1e-9);
+        assert_eq!(stats.model_runs["detect"], 2);
         assert!((stats.timings_ms["detect_model"] - 84.0).abs() < 1e-9);
     }
 }

@@ -50,6 +50,8 @@ async function main() {
   const frame = await frameRgba("frame.png");
   const ours = new Worker("worker.js", { type: "module" });
   const fromOurs = inbox(ours, (data) => JSON.parse(data.json));
+  // The worker's first message is its compiled wasm (as the app's page gives it).
+  ours.postMessage({ module: await WebAssembly.compileStreaming(fetch("pkg/cobotsense_worker_bg.wasm")) });
   const ortWorker = new Worker("ort_worker.mjs", { type: "module" });
   const fromOrt = inbox(ortWorker);
   const ready = await fromOurs();

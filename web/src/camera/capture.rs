@@ -20,6 +20,16 @@ pub struct Captured {
     pub pixels: Uint8Array,
 }
 
+impl Captured {
+    /// The same frame in a buffer of its own (for a second worker: a transferred buffer is gone).
+    pub fn copy(&self) -> Self {
+        Self {
+            layout: self.layout,
+            pixels: self.pixels.slice(0, self.pixels.length()),
+        }
+    }
+}
+
 /// A capture, done now (canvas) or once `copy` settles (video frame; `frame` is closed then).
 pub enum Grab {
     Now(Captured),

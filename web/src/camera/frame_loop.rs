@@ -1,8 +1,8 @@
 //! The per-frame loop on the page's thread (requestVideoFrameCallback, requestAnimationFrame where
 //! that is missing): capture the video frame (`capture`: I420 from a video frame, else RGBA from a
-//! canvas), step CAMShift, hand the worker the latest frame
-//! when it is idle (person detection when the track wants one, else the classifier and the object
-//! detector in turn), draw the overlay and update the numbers. Everything heavy runs in the worker.
+//! canvas), step CAMShift, hand each idle inference worker the latest frame (the person detector when
+//! the track wants a detection, else the classifier and the object detector in turn; `workers`), draw
+//! the overlay and update the numbers. Everything heavy runs in the workers.
 
 use crate::canvas::context_2d;
 use crate::clock::now_ms;
@@ -23,9 +23,10 @@ use super::capture::{self, Capture, Captured, Grab};
 use super::overlay::{self, Scene};
 use super::signals::Vision;
 use super::video_frames::{Rearm, VideoFrameLoop};
-use super::worker_link::{Inbox, WorkerLink};
+use super::worker_link::Inbox;
+use super::workers::Workers;
 use crate::cloud_view::feed::CloudFeed;
-use crate::tracking::{Start, Supervisor, TrackSettings};
+use crate::tracking::{Start, Supervisor, TrackSettings, TrackView};
 
 /// What the loop keeps between frames.
 struct LoopState {
@@ -35,11 +36,11 @@ struct LoopState {
     capture: Capture,
     supervisor: Supervisor,
     settings: TrackSettings,
-    worker: Option<WorkerLink>,
+    workers: Option<Rc<Workers>>,
     inbox: Rc<RefCell<Inbox>>,
     /// The frame in the person detector, if one is.
     person_query: Option<PersonQuery>,
-    /// Which of the background models runs next when the worker is free.
+    /// Which of the background models runs next when their worker is free.
     next_background: Role,
     vision: Vision,
     last_media_time: Option<f64>,
@@ -83,8 +84,13 @@ pub fn start(
     cloud: Rc<RefCell<CloudFeed>>,
 ) -> Result<VideoFrameLoop, JsValue> {
     let inbox = Rc::new(RefCell::new(Inbox::default()));
-    let worker = match WorkerLink::start(vision, inbox.clone()) {
-        Ok(worker) => Some(worker),
+    let workers = match Workers::start(vision, inbox.clone()) {
+        Ok(workers) => {
+            let workers = Rc::new(workers);
+            let given = workers.clone();
+            wasm_bindgen_futures::spawn_local(async move { given.give_module().await });
+            Some(workers)
+        }
         Err(error) => {
             vision
                 .problem
@@ -99,7 +105,7 @@ pub fn start(
         overlay,
         supervisor: Supervisor::default(),
         settings: vision.settings.get_untracked(),
-        worker,
+        workers,
         inbox,
         person_query: None,
         next_background: Role::Classify,
@@ -241,6 +247,60 @@ impl LoopState {
         done
     }
 
+    /// The frame to each idle worker with something to run on it: the person detector when the track
+    /// wants a detection (or an experiment wants every one), the next ready background model otherwise.
+    /// `captured_ms`: when the frame's capture began (page clock).
+    fn hand_to_workers(
+        &mut self,
+        workers: &Workers,
+        captured: &Captured,
+        (size, captured_ms): ((u32, u32), f64),
+        track: Option<&TrackView>,
+        t_s: f64,
+    ) {
+        let vision = self.vision;
+        let threshold = self.settings.threshold;
+        let mut sends = Vec::with_capacity(2);
+        let wanted = (self.supervisor.wants_detection(t_s) || vision.reference_detections.get_untracked())
+            && vision.model_ready(Role::Person);
+        if wanted {
+            self.inbox.borrow_mut().wanted_since_ms.get_or_insert(captured_ms);
+        }
+        if !workers.person.busy() && wanted {
+            self.person_query = Some(PersonQuery {
+                track: track.map(|t| (t.window(), t.lost)),
+            });
+            sends.push((&workers.person, vec![Role::Person]));
+        }
+        // With one worker for every role, the person detector may have taken it for this frame.
+        let taken = workers.shared() && !sends.is_empty();
+        if !workers.scene.busy() && !taken {
+            let first = self.next_background;
+            self.next_background = if first == Role::Classify {
+                Role::Objects
+            } else {
+                Role::Classify
+            };
+            let roles: Vec<Role> = [first, self.next_background]
+                .into_iter()
+                .filter(|r| vision.model_ready(*r))
+                .take(1)
+                .collect();
+            if !roles.is_empty() {
+                sends.push((&workers.scene, roles));
+            }
+        }
+        // The frame's buffer goes (transferred) to the last worker; any other gets its own copy.
+        let last = sends.len().saturating_sub(1);
+        for (n, (worker, roles)) in sends.into_iter().enumerate() {
+            if n == last {
+                worker.send(captured, size, roles, threshold);
+            } else {
+                worker.send(&captured.copy(), size, roles, threshold);
+            }
+        }
+    }
+
     fn track_and_draw(
         &mut self,
         frame: &impl ColorFrame,
@@ -298,27 +358,14 @@ impl LoopState {
         let tracked = now_ms();
         let track = stepped.map(|(view, _)| view);
 
-        if let Some(worker) = self.worker.as_ref().filter(|w| !w.busy()) {
-            let wanted = self.supervisor.wants_detection(t_s) || vision.reference_detections.get_untracked();
-            let roles = if wanted && vision.model_ready(Role::Person) {
-                self.person_query = Some(PersonQuery {
-                    track: track.map(|t| (t.window(), t.lost)),
-                });
-                vec![Role::Person]
-            } else {
-                let first = self.next_background;
-                self.next_background = if first == Role::Classify {
-                    Role::Objects
-                } else {
-                    Role::Classify
-                };
-                [first, self.next_background]
-                    .into_iter()
-                    .filter(|r| vision.model_ready(*r))
-                    .take(1)
-                    .collect()
-            };
-            worker.send(captured, (width, height), roles, settings.threshold);
+        if let Some(workers) = self.workers.clone() {
+            self.hand_to_workers(
+                &workers,
+                captured,
+                (begun.size, begun.started),
+                track.as_ref(),
+                t_s,
+            );
         }
 
         {

@@ -8,6 +8,7 @@ pub mod overlay;
 pub mod signals;
 mod video_frames;
 pub mod worker_link;
+pub mod workers;
 
 use std::cell::RefCell;
 use std::rc::Rc;

@@ -25,8 +25,8 @@ pub struct Vision {
     pub running: RwSignal<bool>,
     pub show_backprojection: RwSignal<bool>,
     pub settings: RwSignal<TrackSettings>,
-    /// An experiment wants the person detector on every frame the worker is free for (its reference:
-    /// `Stats::track_on_person`); the track still takes the detector's answers on its own schedule only.
+    /// An experiment wants the person detector on every frame its worker is free for (its reference:
+    /// `Stats::track_on_person`); the track takes these answers too (one that finds nobody on it restarts it).
     pub reference_detections: RwSignal<bool>,
     /// A problem with the frames or the worker, for people.
     pub problem: RwSignal<Option<String>>,

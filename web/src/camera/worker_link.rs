@@ -1,6 +1,6 @@
-//! The page's end of the inference worker: starts `worker.js` (a module worker running
-//! `cobotsense-worker`), asks it to load the three models, sends it at most one frame at a time and
-//! routes its answers to the signals and the frame loop's inbox.
+//! The page's end of one inference worker: starts `worker.js` (a module worker running
+//! `cobotsense-worker`), hands it the compiled wasm, asks it to load its roles' models, sends it at most
+//! one frame at a time and routes its answers to the signals and the frame loop's inbox.
 
 use crate::clock::now_ms;
 use std::cell::{Cell, RefCell};
@@ -26,14 +26,21 @@ pub fn card_url(role: Role) -> &'static str {
     }
 }
 
-/// People found in frame `id`, waiting for the frame loop.
+/// Between the frame loop and the workers' answers.
 #[derive(Debug, Default)]
 pub struct Inbox {
+    /// The person detector's latest people, waiting for the frame loop.
     pub people: Option<Vec<Detection>>,
+    /// When (page clock, ms) the frame was captured on which the track (or an experiment) began to want a
+    /// detection that has not come back yet.
+    pub wanted_since_ms: Option<f64>,
 }
 
 pub struct WorkerLink {
     worker: Worker,
+    /// The roles this worker runs (it loads their models once it is ready).
+    roles: &'static [Role],
+    vision: Vision,
     /// A frame is in the worker: send no other (the worker never queues up).
     busy: Rc<Cell<bool>>,
     sent_at_ms: Rc<Cell<f64>>,
@@ -48,10 +55,30 @@ fn message(json: &str) -> Object {
     object
 }
 
+/// Marks each of `roles` failed with `message`.
+pub fn fail_roles(vision: Vision, roles: &[Role], message: &str) {
+    for &role in roles {
+        vision.set_model(
+            role,
+            ModelState::Failed {
+                message: message.to_owned(),
+            },
+        );
+    }
+}
+
 impl WorkerLink {
-    pub fn start(vision: Vision, inbox: Rc<RefCell<Inbox>>) -> Result<Self, JsValue> {
+    /// Starts a worker named `name` (as the browser's tools show it) for `roles`; it waits for
+    /// [`WorkerLink::give_module`].
+    pub fn start(
+        name: &str,
+        roles: &'static [Role],
+        vision: Vision,
+        inbox: Rc<RefCell<Inbox>>,
+    ) -> Result<Self, JsValue> {
         let options = WorkerOptions::new();
         options.set_type(WorkerType::Module);
+        options.set_name(name);
         let worker = Worker::new_with_options("worker.js", &options)?;
         let busy = Rc::new(Cell::new(false));
         let sent_at_ms = Rc::new(Cell::new(0.0));
@@ -64,7 +91,7 @@ impl WorkerLink {
                     .and_then(|j| serde_json::from_str::<FromWorker>(&j).ok());
                 match parsed {
                     Some(FromWorker::Ready) => {
-                        for role in Role::ALL {
+                        for &role in roles {
                             let load = ToWorker::Load {
                                 role,
                                 card_url: card_url(role).into(),
@@ -74,6 +101,7 @@ impl WorkerLink {
                             }
                         }
                     }
+                    Some(FromWorker::Failed { message }) => fail_roles(vision, roles, &message),
                     Some(FromWorker::Model { role, state }) => vision.set_model(role, state),
                     Some(FromWorker::Result { outcomes, .. }) => {
                         busy.set(false);
@@ -91,10 +119,15 @@ impl WorkerLink {
                             vision.last_model_run.set(Some((role, ms)));
                             match (role, outcome) {
                                 (Role::Person, Outcome::Detections { detections }) => {
-                                    let latency = now_ms() - sent_at_ms.get();
-                                    vision.stats.update(|s| s.detect_latency_ms = Some(latency));
+                                    let now = now_ms();
+                                    let mut inbox = inbox.borrow_mut();
+                                    let wanted_since = inbox.wanted_since_ms.take();
+                                    vision.stats.update(|s| {
+                                        s.detect_latency_ms = Some(now - sent_at_ms.get());
+                                        s.detect_delay_ms = wanted_since.map(|t| now - t);
+                                    });
                                     vision.people.set(detections.clone());
-                                    inbox.borrow_mut().people = Some(detections);
+                                    inbox.people = Some(detections);
                                 }
                                 (Role::Objects, Outcome::Detections { detections }) => {
                                     vision.objects.set(detections)
@@ -118,18 +151,13 @@ impl WorkerLink {
         worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         let on_error = Closure::<dyn FnMut(web_sys::ErrorEvent)>::new(move |event: web_sys::ErrorEvent| {
             let text = format!("the inference worker failed: {}", event.message());
-            for role in Role::ALL {
-                vision.set_model(
-                    role,
-                    ModelState::Failed {
-                        message: text.clone(),
-                    },
-                );
-            }
+            fail_roles(vision, roles, &text);
         });
         worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
         Ok(Self {
             worker,
+            roles,
+            vision,
             busy,
             sent_at_ms,
             next_id: Cell::new(0),
@@ -140,6 +168,22 @@ impl WorkerLink {
 
     pub fn busy(&self) -> bool {
         self.busy.get()
+    }
+
+    /// The worker's first message: its compiled wasm, which it instantiates (shared with the page's
+    /// other workers: one compile for all). Once running, the worker says it is ready.
+    pub fn give_module(&self, module: &JsValue) {
+        let object = Object::new();
+        Reflect::set(&object, &"module".into(), module).ok();
+        if let Err(error) = self.worker.post_message(&object) {
+            let message = format!("the inference worker did not take its wasm: {error:?}");
+            fail_roles(self.vision, self.roles, &message);
+        }
+    }
+
+    /// Fails this worker's roles with `message` (its wasm could not be had).
+    pub fn fail(&self, message: &str) {
+        fail_roles(self.vision, self.roles, message);
     }
 
     /// Sends a captured frame for `roles`, handing over (transferring, not copying) its JS buffer, which

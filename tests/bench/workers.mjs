@@ -1,0 +1,100 @@
+// The page's inference workers (issue 21): all three models in one worker (`?workers=1`, the page's
+// default below 4 cores) against the person detector in a worker of its own beside the classifier and
+// the object detector (`?workers=2`, the default from 4 cores), in the same headless Chromium build, on Chromium's fake webcam playing the
+// reference clip forward then back (vtest frames 30-129, 640x480, 10 fps). Each layout is measured in
+// turn (A B A B ...), ROUNDS times, for WINDOW_S seconds once the track and every model are running.
+// Prints per layout: model runs per second, the person detector's frame-sent -> boxes-back latency and
+// wanted -> boxes-back delay (medians over every answer), and the page thread's ms per frame; writes
+// tests/artifacts/workers_bench.json.
+//
+// Run through scripts/bench_workers.sh (it builds what this needs).
+import { rmSync, writeFileSync, mkdirSync } from "node:fs";
+import { dirname, join } from "node:path";
+import { fileURLToPath } from "node:url";
+import { fakeCameraArgs, forwardThenBackY4m, openPage, startBridge, testdata } from "../e2e/harness.mjs";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const ROUNDS = Number(process.env.BENCH_ROUNDS ?? 3);
+const WINDOW_S = Number(process.env.BENCH_WINDOW_S ?? 20);
+const LAYOUTS = [
+  { name: "one worker (?workers=1)", query: "?workers=1" },
+  { name: "two workers (?workers=2)", query: "?workers=2" },
+];
+
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  return sorted.length ? (sorted[(sorted.length - 1) >> 1] + sorted[sorted.length >> 1]) / 2 : NaN;
+};
+
+/** One page of `layout` for WINDOW_S seconds: every person answer's latency and delay, runs per role. */
+async function measure(bridge, clip, layout) {
+  const { browser, page, errors } = await openPage(bridge.url + layout.query, { args: fakeCameraArgs(clip) });
+  try {
+    await page.waitForFunction(() => {
+      const s = window.cobotsense?.state();
+      return s && s.track && s.labels.length === 3 && s.model_runs.objects > 0;
+    }, null, { timeout: 120_000, polling: 200 });
+    const state = () => page.evaluate(() => window.cobotsense.state());
+    const first = await state();
+    const started = Date.now();
+    const latencies = [];
+    const delays = [];
+    const threadMs = [];
+    let lastLatency = first.detect_latency_ms;
+    while (Date.now() - started < WINDOW_S * 1e3) {
+      const s = await state();
+      if (s.detect_latency_ms !== null && s.detect_latency_ms !== lastLatency) {
+        latencies.push(s.detect_latency_ms);
+        if (s.detect_delay_ms !== null) delays.push(s.detect_delay_ms);
+        lastLatency = s.detect_latency_ms;
+      }
+      threadMs.push(s.timings_ms.main_thread);
+      await new Promise((r) => setTimeout(r, 50));
+    }
+    const last = await state();
+    const seconds = (Date.now() - started) / 1e3;
+    const runsPerS = Object.fromEntries(["person", "classify", "objects"]
+      .map((role) => [role, ((last.model_runs[role] ?? 0) - (first.model_runs[role] ?? 0)) / seconds]));
+    if (errors.length) throw new Error(`${layout.name}: ${errors.join("\n")}`);
+    return { latencies, delays, runsPerS, threadMs: median(threadMs), modelMs: last.timings_ms };
+  } finally {
+    await browser.close();
+  }
+}
+
+const clip = forwardThenBackY4m(testdata("video/vtest_f030-129_640x480.y4m"));
+const bridge = await startBridge(["--simulate"]);
+const results = LAYOUTS.map((layout) => ({ ...layout, rounds: [] }));
+try {
+  for (let round = 0; round < ROUNDS; round++) {
+    for (const result of results) result.rounds.push(await measure(bridge, clip, result));
+  }
+} finally {
+  bridge.stop();
+  rmSync(clip, { force: true });
+}
+
+console.log(`${ROUNDS} rounds of ${WINDOW_S} s per layout, alternating; medians over every person answer`);
+console.log(["layout", "person/s", "classify/s", "objects/s", "sent->boxes ms", "wanted->boxes ms", "answers",
+  "page ms/frame"].join(" | "));
+for (const result of results) {
+  const all = (key) => result.rounds.flatMap((r) => r[key]);
+  const runs = (role) => median(result.rounds.map((r) => r.runsPerS[role]));
+  result.summary = {
+    runs_per_s: { person: runs("person"), classify: runs("classify"), objects: runs("objects") },
+    sent_to_boxes_ms: median(all("latencies")),
+    wanted_to_boxes_ms: median(all("delays")),
+    answers: all("latencies").length,
+    page_ms_per_frame: median(result.rounds.map((r) => r.threadMs)),
+  };
+  const s = result.summary;
+  console.log([result.name, s.runs_per_s.person.toFixed(2), s.runs_per_s.classify.toFixed(2),
+    s.runs_per_s.objects.toFixed(2), s.sent_to_boxes_ms.toFixed(0), s.wanted_to_boxes_ms.toFixed(0), s.answers,
+    s.page_ms_per_frame.toFixed(2)].join(" | "));
+}
+const [one, two] = results.map((r) => r.summary);
+console.log(`two/one: wanted->boxes ${(two.wanted_to_boxes_ms / one.wanted_to_boxes_ms).toFixed(2)}x, ` +
+  `sent->boxes ${(two.sent_to_boxes_ms / one.sent_to_boxes_ms).toFixed(2)}x, background runs/s ` +
+  `${((two.runs_per_s.classify + two.runs_per_s.objects) / (one.runs_per_s.classify + one.runs_per_s.objects)).toFixed(2)}x`);
+mkdirSync(join(here, "../artifacts"), { recursive: true });
+writeFileSync(join(here, "../artifacts/workers_bench.json"), JSON.stringify(results, null, 1));
