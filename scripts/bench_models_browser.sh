@@ -15,8 +15,5 @@ bash scripts/setup.sh test
 bash scripts/models.sh
 bash scripts/build-web.sh
 cargo build --quiet -p cobotsense-bridge
-if ! cmp -s tests/bench/package-lock.json tests/bench/node_modules/.package-lock.json.installed; then
-  (cd tests/bench && npm ci --silent --no-audit --no-fund --ignore-scripts >/dev/null &&
-    cp package-lock.json node_modules/.package-lock.json.installed)
-fi
+bash scripts/bench_npm.sh
 COBOTSENSE_BIN="$CARGO_TARGET_DIR/debug/cobotsense" COBOTSENSE_DIST="$ROOT/dist" node tests/bench/models_browser.mjs

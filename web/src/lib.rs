@@ -39,10 +39,17 @@ mod video_source;
 #[cfg(target_arch = "wasm32")]
 pub use app::{App, ConnectionBadge};
 
-/// Entry point: mounts the app on `<body>` when the wasm module loads.
+/// Entry point: mounts the app on `<body>` when the wasm module loads, except on a benchmark page
+/// (`<body data-cobotsense-bench>`, which uses `cloud_view::bench::CloudBench` alone).
 #[cfg(target_arch = "wasm32")]
 #[wasm_bindgen::prelude::wasm_bindgen(start)]
 pub fn start() {
     console_error_panic_hook::set_once();
-    leptos::mount::mount_to_body(App);
+    let bench_page = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.body())
+        .is_some_and(|body| body.has_attribute("data-cobotsense-bench"));
+    if !bench_page {
+        leptos::mount::mount_to_body(App);
+    }
 }

@@ -4,10 +4,11 @@
 //! ms, FPS, refresh delay).
 //!
 //! Plain, tested natively: `depth_files`, `feed`, `orbit`, `scene` and `scene_lines` (the reference
-//! lines), `uniforms` (the shader's uniform block). wasm32 only: `renderer`; the panel (`panel`, with
+//! lines), `uniforms` (the shader's uniform block). wasm32 only: `renderer` (with `point_texture`, the
+//! points as the vertex shader reads them); the panel (`panel`, with
 //! `stats`, and `file_drop` reading the dropped files), its per-frame steps (`view_loop`, over
 //! `view_state`, with `table_one` for a Table 1 run) and the `requestAnimationFrame` loop running them
-//! (`animation_loop`).
+//! (`animation_loop`); `bench`, the renderer alone for the benchmark against three.js.
 
 pub mod depth_files;
 pub mod feed;
@@ -19,9 +20,13 @@ pub mod uniforms;
 #[cfg(target_arch = "wasm32")]
 mod animation_loop;
 #[cfg(target_arch = "wasm32")]
+pub mod bench;
+#[cfg(target_arch = "wasm32")]
 mod file_drop;
 #[cfg(target_arch = "wasm32")]
 mod panel;
+#[cfg(target_arch = "wasm32")]
+mod point_texture;
 #[cfg(target_arch = "wasm32")]
 pub mod renderer;
 #[cfg(target_arch = "wasm32")]

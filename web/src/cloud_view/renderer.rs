@@ -1,11 +1,12 @@
 //! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
-//! says which). The points live in a GPU vertex buffer (position + RGBA8, 16 bytes each), rewritten when
-//! a new cloud arrives and grown when it does not fit; each point is an instanced screen-space quad.
-//! Reference lines (grid, axes, the TOF board) share the uniforms (`uniforms.rs`, the shader's uniform
-//! block) and are drawn as a line list.
+//! says which). The points live in a GPU texture the vertex shader reads (`point_texture.rs`: position +
+//! RGBA8, 16 bytes each), rewritten when a new cloud arrives and grown when it does not fit; each point is
+//! a screen-space quad of six vertices of one plain draw. Reference lines (grid, axes, the TOF board) are a
+//! vertex buffer drawn as a line list; both share the uniforms (`uniforms.rs`, the shader's uniform block).
 
 use cobotsense_core::cloud::PointCloud;
 
+use super::point_texture::{self, POINT_BYTES, PointTexture};
 use super::scene::LineVertex;
 use super::uniforms::Uniforms;
 use bytemuck::Zeroable;
@@ -13,6 +14,8 @@ use web_sys::HtmlCanvasElement;
 use wgpu::util::DeviceExt;
 
 const VERTEX_BYTES: u64 = 16;
+/// Vertices per point: its quad as two triangles (`shader.wgsl`'s `vs_main`).
+const QUAD_VERTICES: u32 = 6;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// How points are coloured.
@@ -84,8 +87,10 @@ pub struct Renderer {
     pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
+    layout: wgpu::BindGroupLayout,
+    /// The uniforms and the points' texture (made again when the texture grows).
     bind_group: wgpu::BindGroup,
-    points: Vertices,
+    points: PointTexture,
     lines: Vertices,
     depth_range: [f32; 2],
     depth_view: wgpu::TextureView,
@@ -133,6 +138,29 @@ fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureVi
             view_formats: &[],
         })
         .create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+/// The shaders' bind group: the uniforms and the points' texture.
+fn bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    uniforms: &wgpu::Buffer,
+    points: &PointTexture,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("cloud uniforms and points"),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&points.view),
+            },
+        ],
+    })
 }
 
 impl Renderer {
@@ -189,38 +217,45 @@ impl Renderer {
             source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("cloud uniforms"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
+            label: Some("cloud uniforms and points"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
                 },
-                count: None,
-            }],
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::VERTEX,
+                    ty: point_texture::BINDING_TYPE,
+                    count: None,
+                },
+            ],
         });
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("cloud uniforms"),
             contents: bytemuck::bytes_of(&Uniforms::zeroed()),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("cloud uniforms"),
-            layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            }],
-        });
+        let points = PointTexture::new(&device, 1);
+        let bind_group = bind_group(&device, &layout, &uniforms, &points);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("cloud"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
-        let make_pipeline = |label, entry_point, step_mode, topology| {
+        let line_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: VERTEX_BYTES,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &attributes,
+        })];
+        let make_pipeline = |label, entry_point, buffers: &[Option<wgpu::VertexBufferLayout>], topology| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -228,11 +263,7 @@ impl Renderer {
                     module: &shader,
                     entry_point: Some(entry_point),
                     compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: VERTEX_BYTES,
-                        step_mode,
-                        attributes: &attributes,
-                    })],
+                    buffers,
                 },
                 primitive: wgpu::PrimitiveState {
                     topology,
@@ -259,16 +290,15 @@ impl Renderer {
         let pipeline = make_pipeline(
             "cloud points",
             "vs_main",
-            wgpu::VertexStepMode::Instance,
+            &[],
             wgpu::PrimitiveTopology::TriangleList,
         );
         let line_pipeline = make_pipeline(
             "scene lines",
             "vs_line",
-            wgpu::VertexStepMode::Vertex,
+            &line_buffers,
             wgpu::PrimitiveTopology::LineList,
         );
-        let points = Vertices::new(&device, "cloud points", 1 << 16);
         let lines = Vertices::new(&device, "scene lines", 1 << 10);
         let depth_view = depth_view(&device, config.width, config.height);
         Ok(Self {
@@ -279,6 +309,7 @@ impl Renderer {
             pipeline,
             line_pipeline,
             uniforms,
+            layout,
             bind_group,
             points,
             lines,
@@ -288,17 +319,26 @@ impl Renderer {
         })
     }
 
-    /// Puts `cloud` into the GPU buffer (growing it when needed).
-    pub fn upload(&mut self, cloud: &PointCloud, packed: &mut Vec<u8>) {
+    /// Puts `cloud` into the GPU texture (growing it when needed); returns how many of its points are
+    /// drawn: all, or an even sample where the cloud is larger than the device's textures can hold.
+    pub fn upload(&mut self, cloud: &PointCloud, packed: &mut Vec<u8>) -> usize {
+        let every = point_texture::sampling(&self.device, cloud.len());
+        let shown = cloud.len().div_ceil(every);
         packed.clear();
-        packed.reserve(cloud.len() * VERTEX_BYTES as usize);
-        for (p, c) in cloud.positions.iter().zip(&cloud.colors) {
+        packed.reserve(shown * POINT_BYTES);
+        for (p, c) in cloud.positions.iter().zip(&cloud.colors).step_by(every) {
             pack(packed, p, [c[0], c[1], c[2], 255]);
         }
-        self.points.write(&self.device, &self.queue, packed);
+        if !self.points.fits(shown) {
+            let rows = PointTexture::rows_to_allocate(&self.device, shown);
+            self.points = PointTexture::new(&self.device, rows);
+            self.bind_group = bind_group(&self.device, &self.layout, &self.uniforms, &self.points);
+        }
+        self.points.write(&self.queue, packed);
         if let Some((lo, hi)) = cloud.bounds() {
             self.depth_range = [lo[2], hi[2]];
         }
+        self.points.count as usize
     }
 
     /// Replaces the reference lines (pairs of vertices).
@@ -363,8 +403,7 @@ impl Renderer {
         pass.set_bind_group(0, &self.bind_group, &[]);
         if self.points.count > 0 {
             pass.set_pipeline(&self.pipeline);
-            pass.set_vertex_buffer(0, self.points.slice());
-            pass.draw(0..6, 0..self.points.count);
+            pass.draw(0..self.points.count.saturating_mul(QUAD_VERTICES), 0..1);
         }
         if self.lines.count > 0 {
             pass.set_pipeline(&self.line_pipeline);

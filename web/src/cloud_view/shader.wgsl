@@ -1,4 +1,4 @@
-// Point cloud: one instanced quad (two triangles) per point, `point_size` pixels wide, coloured by the
+// Point cloud: one quad (two triangles) per point, `point_size` pixels wide, coloured by the
 // point's RGB or by its depth (z) on a blue -> green -> red ramp.
 struct Uniforms {
     view_proj: mat4x4<f32>,
@@ -12,22 +12,32 @@ struct Uniforms {
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
+// The points, one texel each (point_texture.rs): x, y, z as f32 bits, then RGBA8 (r in the low byte).
+@group(0) @binding(1) var points: texture_2d<u32>;
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) color: vec4<f32>,
 };
 
+// A point's quad is six vertices (two triangles, no instancing: point_texture.rs says why); vertex k of
+// the six is at corner (QUAD_CORNERS >> 4k) & 3, whose two bits are x and y: (-1,-1) (1,-1) (1,1), then
+// (-1,-1) (1,1) (-1,1).
+const QUAD_CORNERS: u32 = 0x230310u;
+
 @vertex
-fn vs_main(@location(0) position: vec3<f32>, @location(1) color: vec4<f32>, @builtin(vertex_index) corner: u32) -> VertexOut {
-    var offsets = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
-    );
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let point = vertex / 6u;
+    let width = textureDimensions(points).x;
+    let texel = textureLoad(points, vec2<u32>(point % width, point / width), 0);
+    let position = bitcast<vec3<f32>>(texel.xyz);
+    let color = vec3<f32>(f32(texel.w & 0xffu), f32((texel.w >> 8u) & 0xffu), f32((texel.w >> 16u) & 0xffu)) / 255.0;
+    let corner = (QUAD_CORNERS >> (4u * (vertex % 6u))) & 3u;
+    let unit = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0;
     var clip = u.view_proj * vec4<f32>(position, 1.0);
-    let offset = offsets[corner] * u.point_size_px / u.viewport_px * clip.w;
+    let offset = unit * u.point_size_px / u.viewport_px * clip.w;
     clip = vec4<f32>(clip.xy + offset, clip.zw);
-    var rgb = color.rgb;
+    var rgb = color;
     if (u.color_by_depth > 0.5) {
         let t = clamp((position.z - u.depth_range.x) / max(u.depth_range.y - u.depth_range.x, 1e-6), 0.0, 1.0);
         rgb = vec3<f32>(t, 1.0 - abs(2.0 * t - 1.0), 1.0 - t);

@@ -59,7 +59,16 @@ impl ViewState {
     /// Uploads the feed's cloud (not drawn yet), and frames the camera on it when it is the first cloud
     /// or the feed asks for it.
     pub fn show_cloud(&mut self, feed: &mut CloudFeed) {
-        self.renderer.upload(&feed.cloud, &mut self.packed);
+        let drawn = self.renderer.upload(&feed.cloud, &mut self.packed);
+        if drawn < feed.cloud.len() {
+            web_sys::console::warn_1(
+                &format!(
+                    "cobotsense: the cloud has {} points, more than this GPU's textures hold: {drawn} drawn, an even sample",
+                    feed.cloud.len()
+                )
+                .into(),
+            );
+        }
         self.dirty = true;
         if (feed.reframe || !self.framed)
             && let Some((lo, hi)) = feed.cloud.bounds()
