@@ -1,9 +1,11 @@
 //! The cloud's points on the GPU as a texture the vertex shader reads (`shader.wgsl`'s `vs_main`): one
-//! `Rgba32Uint` texel per point, x, y, z as f32 bits and the colour as RGBA8, row after row. Each point's
-//! quad is then six vertices of one plain draw (no instancing): software GPUs (SwiftShader, in CI and on
-//! machines without a GPU) run an instanced draw as one draw per instance, which cost ~19 µs per point
-//! (`scripts/bench_cloud_view.sh`, BENCHMARKS.md). WebGL2 has no storage buffers in vertex shaders; a
-//! texture it has.
+//! `Rgba32Uint` texel per point, x, y, z as f32 bits and the colour as RGBA8, row after row; and the index
+//! buffer that makes each point's quad four vertices (4p + corner) of two triangles, in one plain indexed
+//! draw. No instancing: software GPUs (SwiftShader, in CI and on machines without a GPU) run an instanced
+//! draw as one draw per instance, which cost ~19 µs per point (`scripts/bench_cloud_view.sh`,
+//! BENCHMARKS.md). WebGL2 has no storage buffers in vertex shaders; a texture it has.
+
+use wgpu::util::DeviceExt;
 
 /// Texels per row (WebGL2 guarantees 2048 in each dimension): up to 2048 x 2048 = 4 194 304 points.
 const ROW_TEXELS: u32 = 2048;
@@ -18,9 +20,14 @@ pub const BINDING_TYPE: wgpu::BindingType = wgpu::BindingType::Texture {
     multisampled: false,
 };
 
+/// Indices per point: two triangles over its four corners.
+pub const INDICES_PER_POINT: u32 = 6;
+
 pub struct PointTexture {
     texture: wgpu::Texture,
     pub view: wgpu::TextureView,
+    /// `INDICES_PER_POINT` u32 indices per texel: 4p, 4p+1, 4p+3, 4p, 4p+3, 4p+2.
+    pub indices: wgpu::Buffer,
     /// Points written (the first `count` texels).
     pub count: u32,
 }
@@ -56,9 +63,19 @@ impl PointTexture {
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let points = width * rows.max(1);
+        let indices: Vec<u32> = (0..points)
+            .flat_map(|p| [0, 1, 3, 0, 3, 2].map(|corner| 4 * p + corner))
+            .collect();
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cloud point quads"),
+            contents: bytemuck::cast_slice(&indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
         Self {
             texture,
             view,
+            indices,
             count: 0,
         }
     }

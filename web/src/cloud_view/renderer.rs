@@ -1,12 +1,12 @@
 //! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
 //! says which). The points live in a GPU texture the vertex shader reads (`point_texture.rs`: position +
 //! RGBA8, 16 bytes each), rewritten when a new cloud arrives and grown when it does not fit; each point is
-//! a screen-space quad of six vertices of one plain draw. Reference lines (grid, axes, the TOF board) are a
+//! a screen-space quad, four vertices of one plain indexed draw. Reference lines (grid, axes, the TOF board) are a
 //! vertex buffer drawn as a line list; both share the uniforms (`uniforms.rs`, the shader's uniform block).
 
 use cobotsense_core::cloud::PointCloud;
 
-use super::point_texture::{self, POINT_BYTES, PointTexture};
+use super::point_texture::{self, INDICES_PER_POINT, POINT_BYTES, PointTexture};
 use super::scene::LineVertex;
 use super::uniforms::Uniforms;
 use bytemuck::Zeroable;
@@ -14,8 +14,6 @@ use web_sys::HtmlCanvasElement;
 use wgpu::util::DeviceExt;
 
 const VERTEX_BYTES: u64 = 16;
-/// Vertices per point: its quad as two triangles (`shader.wgsl`'s `vs_main`).
-const QUAD_VERTICES: u32 = 6;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// How points are coloured.
@@ -403,7 +401,8 @@ impl Renderer {
         pass.set_bind_group(0, &self.bind_group, &[]);
         if self.points.count > 0 {
             pass.set_pipeline(&self.pipeline);
-            pass.draw(0..self.points.count.saturating_mul(QUAD_VERTICES), 0..1);
+            pass.set_index_buffer(self.points.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..self.points.count.saturating_mul(INDICES_PER_POINT), 0, 0..1);
         }
         if self.lines.count > 0 {
             pass.set_pipeline(&self.line_pipeline);

@@ -20,20 +20,16 @@ struct VertexOut {
     @location(0) color: vec4<f32>,
 };
 
-// A point's quad is six vertices (two triangles, no instancing: point_texture.rs says why); vertex k of
-// the six is at corner (QUAD_CORNERS >> 4k) & 3, whose two bits are x and y: (-1,-1) (1,-1) (1,1), then
-// (-1,-1) (1,1) (-1,1).
-const QUAD_CORNERS: u32 = 0x230310u;
-
+// A point's quad is four vertices of an indexed draw (two triangles sharing two corners; no instancing:
+// point_texture.rs says why): vertex 4p + c is point p's corner c, whose two bits are x and y.
 @vertex
 fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
-    let point = vertex / 6u;
+    let point = vertex >> 2u;
     let width = textureDimensions(points).x;
     let texel = textureLoad(points, vec2<u32>(point % width, point / width), 0);
     let position = bitcast<vec3<f32>>(texel.xyz);
     let color = vec3<f32>(f32(texel.w & 0xffu), f32((texel.w >> 8u) & 0xffu), f32((texel.w >> 16u) & 0xffu)) / 255.0;
-    let corner = (QUAD_CORNERS >> (4u * (vertex % 6u))) & 3u;
-    let unit = vec2<f32>(f32(corner & 1u), f32(corner >> 1u)) * 2.0 - 1.0;
+    let unit = vec2<f32>(f32(vertex & 1u), f32((vertex >> 1u) & 1u)) * 2.0 - 1.0;
     var clip = u.view_proj * vec4<f32>(position, 1.0);
     let offset = unit * u.point_size_px / u.viewport_px * clip.w;
     clip = vec4<f32>(clip.xy + offset, clip.zw);
