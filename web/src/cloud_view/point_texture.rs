@@ -1,9 +1,9 @@
-//! The cloud's points on the GPU as a texture the vertex shader reads (`shader.wgsl`'s `vs_main`): one
+//! WebGPU's copy of the cloud's points: a texture the vertex shader reads (`shader.wgsl`'s `vs_main`): one
 //! `Rgba32Uint` texel per point, x, y, z as f32 bits and the colour as RGBA8, row after row; and the index
 //! buffer that makes each point's quad four vertices (4p + corner) of two triangles, in one plain indexed
 //! draw. No instancing: software GPUs (SwiftShader, in CI and on machines without a GPU) run an instanced
 //! draw as one draw per instance, which cost ~19 µs per point (`scripts/bench_cloud_view.sh`,
-//! BENCHMARKS.md). WebGL2 has no storage buffers in vertex shaders; a texture it has.
+//! BENCHMARKS.md). WebGL2 draws point sprites from a vertex buffer instead (`renderer.rs`).
 
 use wgpu::util::DeviceExt;
 

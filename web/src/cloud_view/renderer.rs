@@ -1,7 +1,9 @@
 //! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
 //! says which). The points live in a GPU texture the vertex shader reads (`point_texture.rs`: position +
 //! RGBA8, 16 bytes each), rewritten when a new cloud arrives and grown when it does not fit; each point is
-//! a screen-space quad, four vertices of one plain indexed draw. Reference lines (grid, axes, the TOF board) are a
+//! a screen-space quad, four vertices of one plain indexed draw. On WebGL2 the points are a vertex buffer
+//! of the same 16-byte vertices drawn as GL point sprites (`points_gl.vert`: GLSL, as WGSL has no point
+//! size), one vertex per point. Reference lines (grid, axes, the TOF board) are a
 //! vertex buffer drawn as a line list; both share the uniforms (`uniforms.rs`, the shader's uniform block).
 
 use cobotsense_core::cloud::PointCloud;
@@ -88,7 +90,7 @@ pub struct Renderer {
     layout: wgpu::BindGroupLayout,
     /// The uniforms and the points' texture (made again when the texture grows).
     bind_group: wgpu::BindGroup,
-    points: PointTexture,
+    points: Points,
     lines: Vertices,
     depth_range: [f32; 2],
     depth_view: wgpu::TextureView,
@@ -136,6 +138,15 @@ fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureVi
             view_formats: &[],
         })
         .create_view(&wgpu::TextureViewDescriptor::default())
+}
+
+/// Where the points are, by backend.
+enum Points {
+    /// WebGPU (no point size): a texture read by `vs_main`, four vertices per point's quad.
+    Quads(PointTexture),
+    /// WebGL2: a vertex buffer, one GL point sprite per point (`points_gl.vert`), as three.js draws
+    /// them; the bind group's texture is a one-row one, unused.
+    Sprites(Vertices),
 }
 
 /// The shaders' bind group: the uniforms and the points' texture.
@@ -240,25 +251,29 @@ impl Renderer {
             contents: bytemuck::bytes_of(&Uniforms::zeroed()),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let points = PointTexture::new(&device, 1);
-        let bind_group = bind_group(&device, &layout, &uniforms, &points);
+        let texture = PointTexture::new(&device, 1);
+        let bind_group = bind_group(&device, &layout, &uniforms, &texture);
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("cloud"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
+        // The lines' vertices, and the points' on WebGL2: position and RGBA8.
         let line_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: VERTEX_BYTES,
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &attributes,
         })];
-        let make_pipeline = |label, entry_point, buffers: &[Option<wgpu::VertexBufferLayout>], topology| {
+        let make_pipeline = |label,
+                             (module, entry_point): (&wgpu::ShaderModule, &str),
+                             buffers: &[Option<wgpu::VertexBufferLayout>],
+                             topology| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
                 vertex: wgpu::VertexState {
-                    module: &shader,
+                    module,
                     entry_point: Some(entry_point),
                     compilation_options: Default::default(),
                     buffers,
@@ -285,15 +300,35 @@ impl Renderer {
                 cache: None,
             })
         };
-        let pipeline = make_pipeline(
-            "cloud points",
-            "vs_main",
-            &[],
-            wgpu::PrimitiveTopology::TriangleList,
-        );
+        let (pipeline, points) = if backend == "webgl" {
+            let sprites = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("cloud point sprites"),
+                source: wgpu::ShaderSource::Glsl {
+                    shader: include_str!("points_gl.vert").into(),
+                    stage: wgpu::naga::ShaderStage::Vertex,
+                    defines: &[],
+                },
+            });
+            let pipeline = make_pipeline(
+                "cloud points (sprites)",
+                (&sprites, "main"),
+                &line_buffers,
+                wgpu::PrimitiveTopology::PointList,
+            );
+            let vertices = Vertices::new(&device, "cloud points", 1 << 16);
+            (pipeline, Points::Sprites(vertices))
+        } else {
+            let pipeline = make_pipeline(
+                "cloud points",
+                (&shader, "vs_main"),
+                &[],
+                wgpu::PrimitiveTopology::TriangleList,
+            );
+            (pipeline, Points::Quads(texture))
+        };
         let line_pipeline = make_pipeline(
             "scene lines",
-            "vs_line",
+            (&shader, "vs_line"),
             &line_buffers,
             wgpu::PrimitiveTopology::LineList,
         );
@@ -320,23 +355,34 @@ impl Renderer {
     /// Puts `cloud` into the GPU texture (growing it when needed); returns how many of its points are
     /// drawn: all, or an even sample where the cloud is larger than the device's textures can hold.
     pub fn upload(&mut self, cloud: &PointCloud, packed: &mut Vec<u8>) -> usize {
-        let every = point_texture::sampling(&self.device, cloud.len());
+        let every = match self.points {
+            Points::Quads(_) => point_texture::sampling(&self.device, cloud.len()),
+            Points::Sprites(..) => 1,
+        };
         let shown = cloud.len().div_ceil(every);
         packed.clear();
         packed.reserve(shown * POINT_BYTES);
         for (p, c) in cloud.positions.iter().zip(&cloud.colors).step_by(every) {
             pack(packed, p, [c[0], c[1], c[2], 255]);
         }
-        if !self.points.fits(shown) {
-            let rows = PointTexture::rows_to_allocate(&self.device, shown);
-            self.points = PointTexture::new(&self.device, rows);
-            self.bind_group = bind_group(&self.device, &self.layout, &self.uniforms, &self.points);
-        }
-        self.points.write(&self.queue, packed);
         if let Some((lo, hi)) = cloud.bounds() {
             self.depth_range = [lo[2], hi[2]];
         }
-        self.points.count as usize
+        match &mut self.points {
+            Points::Sprites(vertices) => {
+                vertices.write(&self.device, &self.queue, packed);
+                vertices.count as usize
+            }
+            Points::Quads(texture) => {
+                if !texture.fits(shown) {
+                    let rows = PointTexture::rows_to_allocate(&self.device, shown);
+                    *texture = PointTexture::new(&self.device, rows);
+                    self.bind_group = bind_group(&self.device, &self.layout, &self.uniforms, texture);
+                }
+                texture.write(&self.queue, packed);
+                texture.count as usize
+            }
+        }
     }
 
     /// Replaces the reference lines (pairs of vertices).
@@ -399,10 +445,18 @@ impl Renderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.bind_group, &[]);
-        if self.points.count > 0 {
-            pass.set_pipeline(&self.pipeline);
-            pass.set_index_buffer(self.points.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..self.points.count.saturating_mul(INDICES_PER_POINT), 0, 0..1);
+        match &self.points {
+            Points::Quads(texture) if texture.count > 0 => {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_index_buffer(texture.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..texture.count.saturating_mul(INDICES_PER_POINT), 0, 0..1);
+            }
+            Points::Sprites(vertices) if vertices.count > 0 => {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_vertex_buffer(0, vertices.slice());
+                pass.draw(0..vertices.count, 0..1);
+            }
+            _ => {}
         }
         if self.lines.count > 0 {
             pass.set_pipeline(&self.line_pipeline);
