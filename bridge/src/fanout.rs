@@ -42,7 +42,12 @@ pub fn now_ns() -> u64 {
 
 impl Fanout {
     pub fn new(source: Source, recorder: Option<Recorder>) -> Self {
-        let (sender, _) = broadcast::channel(CLIENT_QUEUE);
+        Self::with_queue(source, recorder, CLIENT_QUEUE)
+    }
+
+    /// A fan-out buffering `queue` messages per client (at least one).
+    pub fn with_queue(source: Source, recorder: Option<Recorder>, queue: usize) -> Self {
+        let (sender, _) = broadcast::channel(queue.max(1));
         Self {
             sender,
             source,

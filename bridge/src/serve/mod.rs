@@ -23,7 +23,7 @@ use std::time::Duration;
 
 use crate::assets::AssetKind;
 
-use crate::fanout::Fanout;
+use crate::fanout::{CLIENT_QUEUE, Fanout};
 use crate::record::Replay;
 use args::ServeArgs;
 use connection::Connection;
@@ -90,7 +90,14 @@ impl ServerState {
     /// A new client's feed, subscribed (so nothing published from now on is missed).
     pub fn client_feed(&self) -> ClientFeed {
         let fanout = match &self.replay {
-            Some(_) => Arc::new(Fanout::new(Source::Replay, None)),
+            // The client's own playback: its queue holds the whole recording (already in memory), so a
+            // slow reader waits for its samples instead of losing them (each line gives at most a sample
+            // and a status, then "replay finished").
+            Some(replay) => Arc::new(Fanout::with_queue(
+                Source::Replay,
+                None,
+                CLIENT_QUEUE.max(2 * replay.lines.len() + 16),
+            )),
             None => self.fanout.clone(),
         };
         ClientFeed {
