@@ -140,6 +140,23 @@ fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureVi
         .create_view(&wgpu::TextureViewDescriptor::default())
 }
 
+/// Makes `canvas`'s WebGL2 context before wgpu asks for it (a canvas keeps the options of its first
+/// request): opaque (the browser composites it without blending), without the default framebuffer's
+/// depth and stencil buffers (wgpu draws into its own framebuffer and copies it over) and unsmoothed, as
+/// wgpu would ask.
+fn opaque_webgl2(canvas: &HtmlCanvasElement) {
+    let options = js_sys::Object::new();
+    for (key, value) in [
+        ("alpha", false),
+        ("depth", false),
+        ("stencil", false),
+        ("antialias", false),
+    ] {
+        js_sys::Reflect::set(&options, &key.into(), &value.into()).ok();
+    }
+    canvas.get_context_with_context_options("webgl2", &options).ok();
+}
+
 /// Where the points are, by backend.
 enum Points {
     /// WebGPU (no point size): a texture read by `vs_main`, four vertices per point's quad.
@@ -175,6 +192,9 @@ fn bind_group(
 impl Renderer {
     /// A renderer on `canvas` with WebGPU where the browser has it, else WebGL2.
     pub async fn new(canvas: HtmlCanvasElement) -> Result<Self, String> {
+        if !wgpu::util::is_browser_webgpu_supported().await {
+            return Self::with_backends(canvas, wgpu::Backends::GL).await;
+        }
         let instance = wgpu::util::new_instance_with_webgpu_detection(
             wgpu::InstanceDescriptor::new_without_display_handle(),
         )
@@ -186,6 +206,9 @@ impl Renderer {
     pub async fn with_backends(canvas: HtmlCanvasElement, backends: wgpu::Backends) -> Result<Self, String> {
         let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
         descriptor.backends = backends;
+        if backends == wgpu::Backends::GL {
+            opaque_webgl2(&canvas);
+        }
         Self::with_instance(wgpu::Instance::new(descriptor), canvas).await
     }
 
