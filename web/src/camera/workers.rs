@@ -28,7 +28,7 @@ const PERSON_ROLES: &[Role] = &[Role::Person];
 /// The other worker's roles, run in turn.
 const SCENE_ROLES: &[Role] = &[Role::Classify, Role::Objects];
 /// The fewest cores (`navigator.hardwareConcurrency`) for which the page starts two workers by default.
-pub const TWO_WORKERS_FROM_CORES: f64 = 4.0;
+const TWO_WORKERS_FROM_CORES: f64 = 4.0;
 
 /// How many workers: `?workers=1` / `?workers=2`, else by the browser's core count.
 fn two_workers() -> bool {

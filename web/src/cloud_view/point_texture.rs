@@ -32,10 +32,19 @@ pub struct PointTexture {
     pub count: u32,
 }
 
+/// Texels per row on `device`.
+fn row_texels(device: &wgpu::Device) -> u32 {
+    ROW_TEXELS.min(device.limits().max_texture_dimension_2d)
+}
+
+/// Rows of `width` texels that `points` points need.
+fn rows(points: usize, width: u32) -> u32 {
+    u32::try_from(points.div_ceil(width.max(1) as usize)).unwrap_or(u32::MAX)
+}
+
 /// The most points a texture can hold on `device`.
 pub fn capacity(device: &wgpu::Device) -> usize {
-    let side = device.limits().max_texture_dimension_2d;
-    ROW_TEXELS.min(side) as usize * side as usize
+    row_texels(device) as usize * device.limits().max_texture_dimension_2d as usize
 }
 
 /// Every how-many-th of `points` points is drawn on `device` (1: all; more: the cloud is larger than the
@@ -47,7 +56,7 @@ pub fn sampling(device: &wgpu::Device, points: usize) -> usize {
 impl PointTexture {
     /// An empty texture of at least `rows` rows.
     pub fn new(device: &wgpu::Device, rows: u32) -> Self {
-        let width = ROW_TEXELS.min(device.limits().max_texture_dimension_2d);
+        let width = row_texels(device);
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("cloud points"),
             size: wgpu::Extent3d {
@@ -84,22 +93,16 @@ impl PointTexture {
         self.texture.width()
     }
 
-    /// Rows needed for `points` points.
-    fn rows_for(&self, points: usize) -> u32 {
-        u32::try_from(points.div_ceil(self.width() as usize)).unwrap_or(u32::MAX)
-    }
-
     /// Whether `points` points fit without a bigger texture.
     pub fn fits(&self, points: usize) -> bool {
-        self.rows_for(points) <= self.texture.height()
+        rows(points, self.width()) <= self.texture.height()
     }
 
     /// The rows a texture for `points` points should have: a power of two, so a growing cloud
     /// reallocates rarely, within the device's limit.
     pub fn rows_to_allocate(device: &wgpu::Device, points: usize) -> u32 {
-        let width = ROW_TEXELS.min(device.limits().max_texture_dimension_2d) as usize;
-        let rows = u32::try_from(points.div_ceil(width)).unwrap_or(u32::MAX);
-        rows.max(1)
+        rows(points, row_texels(device))
+            .max(1)
             .checked_next_power_of_two()
             .unwrap_or(u32::MAX)
             .min(device.limits().max_texture_dimension_2d)
@@ -113,7 +116,7 @@ impl PointTexture {
         if points == 0 {
             return;
         }
-        let rows = self.rows_for(points);
+        let rows = rows(points, self.width());
         let row_bytes = self.width() as usize * POINT_BYTES;
         packed.resize(rows as usize * row_bytes, 0);
         queue.write_texture(

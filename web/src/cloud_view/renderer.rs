@@ -192,13 +192,12 @@ fn bind_group(
 impl Renderer {
     /// A renderer on `canvas` with WebGPU where the browser has it, else WebGL2.
     pub async fn new(canvas: HtmlCanvasElement) -> Result<Self, String> {
+        // What `wgpu::util::new_instance_with_webgpu_detection` decides, asked once: the GL-only path
+        // also makes the canvas' context first (`with_backends`).
         if !wgpu::util::is_browser_webgpu_supported().await {
             return Self::with_backends(canvas, wgpu::Backends::GL).await;
         }
-        let instance = wgpu::util::new_instance_with_webgpu_detection(
-            wgpu::InstanceDescriptor::new_without_display_handle(),
-        )
-        .await;
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle());
         Self::with_instance(instance, canvas).await
     }
 
@@ -283,7 +282,7 @@ impl Renderer {
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Unorm8x4];
         // The lines' vertices, and the points' on WebGL2: position and RGBA8.
-        let line_buffers = [Some(wgpu::VertexBufferLayout {
+        let vertex_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: VERTEX_BYTES,
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &attributes,
@@ -335,7 +334,7 @@ impl Renderer {
             let pipeline = make_pipeline(
                 "cloud points (sprites)",
                 (&sprites, "main"),
-                &line_buffers,
+                &vertex_buffers,
                 wgpu::PrimitiveTopology::PointList,
             );
             let vertices = Vertices::new(&device, "cloud points", 1 << 16);
@@ -352,7 +351,7 @@ impl Renderer {
         let line_pipeline = make_pipeline(
             "scene lines",
             (&shader, "vs_line"),
-            &line_buffers,
+            &vertex_buffers,
             wgpu::PrimitiveTopology::LineList,
         );
         let lines = Vertices::new(&device, "scene lines", 1 << 10);
@@ -375,8 +374,9 @@ impl Renderer {
         })
     }
 
-    /// Puts `cloud` into the GPU texture (growing it when needed); returns how many of its points are
-    /// drawn: all, or an even sample where the cloud is larger than the device's textures can hold.
+    /// Puts `cloud` on the GPU (WebGPU's texture or WebGL2's vertex buffer, grown when needed); returns
+    /// how many of its points are drawn: all, or on WebGPU an even sample where the cloud is larger than
+    /// the device's textures can hold.
     pub fn upload(&mut self, cloud: &PointCloud, packed: &mut Vec<u8>) -> usize {
         let every = match self.points {
             Points::Quads(_) => point_texture::sampling(&self.device, cloud.len()),
