@@ -13,6 +13,7 @@ import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { CHROMIUM_ARGS, openPage, startBridge } from "../e2e/harness.mjs";
+import { medianAndP95 as stats } from "../e2e/figures.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = process.env.COBOTSENSE_DIST ?? resolve(here, "../../dist");
@@ -37,10 +38,6 @@ try {
   await page.waitForFunction(() => window.benchResult, null, { timeout: 1_200_000, polling: 1000 });
   const result = await page.evaluate(() => window.benchResult);
   if (result.error) throw new Error(`benchmark page: ${result.error}\n${errors.join("\n")}`);
-  const stats = (ms) => {
-    const sorted = [...ms].sort((a, b) => a - b);
-    return { median: sorted[Math.floor(sorted.length / 2)], p95: sorted[Math.ceil(sorted.length * 0.95) - 1] };
-  };
   console.log(`${result.user_agent}\n${result.size.join("x")} canvas, points ${result.point_px} px, ${result.warmup} ` +
     "warm-up frames; frame time = interval between animation frames, median (p95) over the frames drawn");
   const cell = (c) => c ? `${c.stats.median.toFixed(1)} (${c.stats.p95.toFixed(1)}) ms, ${c.frame_ms.length} fr` : "-";

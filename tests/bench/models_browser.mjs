@@ -12,6 +12,7 @@ import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { CHROMIUM_ARGS, openPage, startBridge } from "../e2e/harness.mjs";
+import { medianAndP95 as stats } from "../e2e/figures.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = process.env.COBOTSENSE_DIST ?? resolve(here, "../../dist");
@@ -44,10 +45,6 @@ try {
   await page.waitForFunction(() => window.benchResult, null, { timeout: 600_000, polling: 500 });
   const result = await page.evaluate(() => window.benchResult);
   if (result.error) throw new Error(`benchmark page: ${result.error}\n${errors.join("\n")}`);
-  const stats = (ms) => {
-    const sorted = [...ms].sort((a, b) => a - b);
-    return { median: sorted[Math.floor(sorted.length / 2)], p95: sorted[Math.ceil(sorted.length * 0.95) - 1] };
-  };
   console.log(`${result.user_agent}\n${result.frame.join("x")} frame, ${result.warmup} warm-ups, medians of ${result.runs} runs (p95)`);
   console.log(`${"model alone".padEnd(46)} ${"ours (tract, worker)".padStart(22)} ${"onnxruntime-web".padStart(18)} ${"ours/ort-web".padStart(12)}`);
   for (const model of result.models) {

@@ -12,6 +12,7 @@ import { rmSync, writeFileSync, mkdirSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { fakeCameraArgs, forwardThenBackY4m, openPage, startBridge, testdata } from "../e2e/harness.mjs";
+import { median, PersonAnswers } from "../e2e/figures.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const ROUNDS = Number(process.env.BENCH_ROUNDS ?? 3);
@@ -20,11 +21,6 @@ const LAYOUTS = [
   { name: "one worker (?workers=1)", query: "?workers=1" },
   { name: "two workers (?workers=2)", query: "?workers=2" },
 ];
-
-const median = (values) => {
-  const sorted = [...values].sort((a, b) => a - b);
-  return sorted.length ? (sorted[(sorted.length - 1) >> 1] + sorted[sorted.length >> 1]) / 2 : NaN;
-};
 
 /** One page of `layout` for WINDOW_S seconds: every person answer's latency and delay, runs per role. */
 async function measure(bridge, clip, layout) {
@@ -37,17 +33,11 @@ async function measure(bridge, clip, layout) {
     const state = () => page.evaluate(() => window.cobotsense.state());
     const first = await state();
     const started = Date.now();
-    const latencies = [];
-    const delays = [];
+    const answers = new PersonAnswers(first.detect_latency_ms);
     const threadMs = [];
-    let lastLatency = first.detect_latency_ms;
     while (Date.now() - started < WINDOW_S * 1e3) {
       const s = await state();
-      if (s.detect_latency_ms !== null && s.detect_latency_ms !== lastLatency) {
-        latencies.push(s.detect_latency_ms);
-        if (s.detect_delay_ms !== null) delays.push(s.detect_delay_ms);
-        lastLatency = s.detect_latency_ms;
-      }
+      answers.see(s);
       threadMs.push(s.timings_ms.main_thread);
       await new Promise((r) => setTimeout(r, 50));
     }
@@ -56,7 +46,7 @@ async function measure(bridge, clip, layout) {
     const runsPerS = Object.fromEntries(["person", "classify", "objects"]
       .map((role) => [role, ((last.model_runs[role] ?? 0) - (first.model_runs[role] ?? 0)) / seconds]));
     if (errors.length) throw new Error(`${layout.name}: ${errors.join("\n")}`);
-    return { latencies, delays, runsPerS, threadMs: median(threadMs), modelMs: last.timings_ms };
+    return { latencies: answers.latencies, delays: answers.delays, runsPerS, threadMs: median(threadMs), modelMs: last.timings_ms };
   } finally {
     await browser.close();
   }

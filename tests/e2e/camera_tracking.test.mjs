@@ -14,15 +14,12 @@ import { readFileSync, writeFileSync, mkdtempSync, readdirSync, symlinkSync } fr
 import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
 import { startBridge, openPage, fakeCameraArgs, testdata } from "./harness.mjs";
+import { median, PersonAnswers } from "./figures.mjs";
 
 const CLIP = testdata("video/vtest_f030-129_640x480.y4m");
 const REFERENCE = readFileSync(testdata("camshift/vtest_f030_camshift_cv4.csv"), "utf8")
   .trim().split("\n").slice(1).map((line) => line.split(",").map(Number));
 
-const median = (values) => {
-  const sorted = [...values].sort((a, b) => a - b);
-  return sorted.length ? (sorted[(sorted.length - 1) >> 1] + sorted[sorted.length >> 1]) / 2 : null;
-};
 const summary = (values) => ({
   median: median(values),
   max: Math.max(...values),
@@ -50,19 +47,12 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
     const samples = [];
     const until = Date.now() + 12_000;
     let lastFrame = -1;
-    // Each person detection's frame-sent -> boxes-back and wanted -> boxes-back times (a new value is a
-    // new answer).
-    const latencies = [];
-    const delays = [];
-    let lastLatency = null;
+    // Each person detection's frame-sent -> boxes-back and wanted -> boxes-back times.
+    const answers = new PersonAnswers();
     const started = { at: Date.now(), runs: (await page.evaluate(() => window.cobotsense.state())).model_runs };
     while (Date.now() < until) {
       const s = await page.evaluate(() => window.cobotsense.state());
-      if (s.detect_latency_ms !== null && s.detect_latency_ms !== lastLatency) {
-        latencies.push(s.detect_latency_ms);
-        if (s.detect_delay_ms !== null) delays.push(s.detect_delay_ms);
-        lastLatency = s.detect_latency_ms;
-      }
+      answers.see(s);
       if (s.frame !== lastFrame && s.media_time !== null) {
         samples.push({ t: s.media_time, track: s.track, people: s.people.map((p) => p.box_xyxy_px) });
         lastFrame = s.frame;
@@ -136,9 +126,9 @@ test("the fake camera's person is detected and tracked on >= 90% of frames", asy
       },
       frame_to_overlay_ms: state.overlay_latency_ms,
       // Frame sent to the person detector -> its boxes back on the page, every answer in the window.
-      frame_to_detection_ms: summary(latencies),
+      frame_to_detection_ms: summary(answers.latencies),
       // The first frame a detection was wanted on -> its boxes back (with the wait for a free worker).
-      wanted_to_detection_ms: summary(delays),
+      wanted_to_detection_ms: summary(answers.delays),
     };
     writeFileSync("artifacts/camera_perf.json", JSON.stringify(perf, null, 1));
     console.log("camera perf", JSON.stringify(perf));
