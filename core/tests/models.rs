@@ -149,7 +149,9 @@ fn a_profile_accounts_for_every_node_of_the_plan() {
     let kinds = &profile.kinds;
     let nodes: usize = kinds.iter().map(|k| k.nodes).sum();
     assert!(
-        kinds.iter().any(|k| k.kind == "DepthWiseConv" && k.nodes == 16),
+        kinds
+            .iter()
+            .any(|k| k.kind == cobotsense_core::models::depthwise::OP_NAME && k.nodes == 16),
         "{kinds:?}"
     );
     for kind in kinds {

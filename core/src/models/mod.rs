@@ -8,6 +8,8 @@ pub mod card;
 #[cfg(feature = "models")]
 pub mod classify;
 #[cfg(feature = "models")]
+pub mod depthwise;
+#[cfg(feature = "models")]
 pub mod detect;
 mod error;
 pub mod labels;

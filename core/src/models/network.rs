@@ -84,7 +84,14 @@ impl Network {
             chosen.push(model.output_outlets().map_err(ModelError::onnx)?[position]);
         }
         model.select_output_outlets(&chosen).map_err(ModelError::onnx)?;
-        let typed = model.into_optimized().map_err(ModelError::onnx)?;
+        let mut typed = model
+            .into_typed()
+            .and_then(TypedModel::into_decluttered)
+            .map_err(ModelError::onnx)?;
+        if super::depthwise::ours() {
+            super::depthwise::rewrite(&mut typed).map_err(ModelError::onnx)?;
+        }
+        typed.optimize().map_err(ModelError::onnx)?;
         let output_shapes = (0..outputs.len())
             .map(|i| {
                 let fact = typed.output_fact(i).map_err(ModelError::onnx)?;

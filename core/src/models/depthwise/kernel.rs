@@ -1,0 +1,484 @@
+//! The arithmetic of a 2-D depthwise convolution (one filter per channel) with the bias and a clip fused,
+//! on plain slices: no tract here, so the property tests check it against a direct sum.
+//!
+//! Channels first (`[C, H, W]` planes, the models' layers after their first): each channel's zero-padded
+//! plane is split into `stride x stride` phase planes (`phase[pr][pc][r][c] = padded[r*s + pr][c*s + pc]`),
+//! so that at any stride every tap reads a run of one phase plane that moves one element per output.
+//! The plane is then swept as one flat run of `(out_h - 1) * phase_w + out_w` outputs in blocks of
+//! [`BLOCK`] (accumulators that stay in registers, all taps per block), the columns past `out_w` of
+//! each row computed and dropped. For the small planes of the late layers (7x7 with a 5x5 kernel) this
+//! keeps the vector lanes full where a row-by-row sweep would run 7-wide rows with border cases.
+//!
+//! Channels last (`[H, W, C]`, the first depthwise layer of the models here): each output point is
+//! a vector over the channels, and only the taps inside the input are summed (no padding copy).
+//!
+//! Natively on x86-64 with AVX2 and FMA (asked of the CPU at run time) the same code is compiled with
+//! those features and fused multiply-adds; elsewhere (wasm32 + SIMD128 included) with a multiply and
+//! an add. Either differs from tract's own depthwise (multiply, then add, in another order) by float
+//! rounding only.
+
+/// Where the channel axis is, relative to the image's rows and columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Layout {
+    /// `[C, H, W]` per image: each channel a plane.
+    ChannelsFirst,
+    /// `[H, W, C]` per image: each point a vector of channels.
+    ChannelsLast,
+}
+
+/// The shape of one depthwise convolution: sizes, strides and zero padding, per image of the batch.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Geometry {
+    pub layout: Layout,
+    pub channels: usize,
+    /// Input rows and columns.
+    pub input_hw: [usize; 2],
+    pub kernel_hw: [usize; 2],
+    pub stride_hw: [usize; 2],
+    /// Zero rows above and columns left of the input.
+    pub pad_before_hw: [usize; 2],
+    /// Output rows and columns.
+    pub output_hw: [usize; 2],
+}
+
+/// Why sizes do not make a depthwise convolution.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum GeometryError {
+    #[error("a depthwise convolution needs at least one channel, kernel tap, stride step and input point")]
+    Empty,
+    #[error("the {kernel}-tap kernel is larger than the padded input ({padded})")]
+    KernelLargerThanInput { kernel: usize, padded: usize },
+}
+
+impl Geometry {
+    /// The geometry of a convolution of `input_hw` with `kernel_hw` at `stride_hw`, padded with
+    /// `pad_before_hw` and `pad_after_hw` zeros; the output size follows.
+    pub fn new(
+        layout: Layout,
+        channels: usize,
+        input_hw: [usize; 2],
+        kernel_hw: [usize; 2],
+        stride_hw: [usize; 2],
+        pad_before_hw: [usize; 2],
+        pad_after_hw: [usize; 2],
+    ) -> Result<Self, GeometryError> {
+        let sizes = [channels, input_hw[0], input_hw[1], kernel_hw[0], kernel_hw[1]];
+        if sizes.contains(&0) || stride_hw.contains(&0) {
+            return Err(GeometryError::Empty);
+        }
+        let mut output_hw = [0; 2];
+        for axis in 0..2 {
+            let padded = input_hw[axis] + pad_before_hw[axis] + pad_after_hw[axis];
+            if kernel_hw[axis] > padded {
+                return Err(GeometryError::KernelLargerThanInput {
+                    kernel: kernel_hw[axis],
+                    padded,
+                });
+            }
+            output_hw[axis] = (padded - kernel_hw[axis]) / stride_hw[axis] + 1;
+        }
+        Ok(Self {
+            layout,
+            channels,
+            input_hw,
+            kernel_hw,
+            stride_hw,
+            pad_before_hw,
+            output_hw,
+        })
+    }
+
+    /// Values in one image of the input.
+    pub fn input_len(&self) -> usize {
+        self.channels * self.input_hw[0] * self.input_hw[1]
+    }
+
+    /// Values in one image of the output.
+    pub fn output_len(&self) -> usize {
+        self.channels * self.output_hw[0] * self.output_hw[1]
+    }
+
+    fn taps(&self) -> usize {
+        self.kernel_hw[0] * self.kernel_hw[1]
+    }
+}
+
+/// Outputs summed per block in the channels-first sweep: four AVX vectors, eight SIMD128 ones.
+pub const BLOCK: usize = 32;
+/// Channels per block in the channels-last sweep.
+const CHANNEL_BLOCK: usize = 32;
+
+/// What the output is clipped to after the bias: `min(max(x, lo), hi)` (ReLU6 is `[0, 6]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clip {
+    pub lo: f32,
+    pub hi: f32,
+}
+
+impl Clip {
+    /// No clip at all.
+    pub const NONE: Self = Self {
+        lo: f32::NEG_INFINITY,
+        hi: f32::INFINITY,
+    };
+
+    /// This clip followed by `max(x, value)`.
+    pub fn then_max(self, value: f32) -> Self {
+        Self {
+            lo: self.lo.max(value),
+            hi: self.hi.max(value),
+        }
+    }
+
+    /// This clip followed by `min(x, value)`.
+    pub fn then_min(self, value: f32) -> Self {
+        Self {
+            lo: self.lo,
+            hi: self.hi.min(value),
+        }
+    }
+
+    #[inline(always)]
+    fn apply(self, x: f32) -> f32 {
+        x.max(self.lo).min(self.hi)
+    }
+}
+
+/// Why weights do not fit a geometry.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum WeightsError {
+    #[error("{found} kernel weights for {channels} channels of {taps} taps")]
+    Kernel {
+        found: usize,
+        channels: usize,
+        taps: usize,
+    },
+    #[error("{found} biases for {channels} channels")]
+    Bias { found: usize, channels: usize },
+}
+
+/// One depthwise convolution ready to run: its geometry, weights in the order its sweep reads them,
+/// bias and clip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Depthwise {
+    geometry: Geometry,
+    /// Channels first: `[C][kh * kw]`; channels last: `[kh * kw][C]`.
+    weights: Vec<f32>,
+    bias: Vec<f32>,
+    clip: Clip,
+}
+
+impl Depthwise {
+    /// `kernel` is `[C][kh][kw]` (ONNX's `[C, 1, kh, kw]`), `bias` one per channel.
+    pub fn new(geometry: Geometry, kernel: &[f32], bias: &[f32], clip: Clip) -> Result<Self, WeightsError> {
+        let (channels, taps) = (geometry.channels, geometry.taps());
+        if kernel.len() != channels * taps {
+            return Err(WeightsError::Kernel {
+                found: kernel.len(),
+                channels,
+                taps,
+            });
+        }
+        if bias.len() != channels {
+            return Err(WeightsError::Bias {
+                found: bias.len(),
+                channels,
+            });
+        }
+        let weights = match geometry.layout {
+            Layout::ChannelsFirst => kernel.to_vec(),
+            Layout::ChannelsLast => (0..taps)
+                .flat_map(|tap| (0..channels).map(move |c| kernel[c * taps + tap]))
+                .collect(),
+        };
+        Ok(Self {
+            geometry,
+            weights,
+            bias: bias.to_vec(),
+            clip,
+        })
+    }
+
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    pub fn clip(&self) -> Clip {
+        self.clip
+    }
+
+    /// Convolves each image of `input` (a whole number of [`Geometry::input_len`]) into `output`
+    /// (as many [`Geometry::output_len`]). `None` when the lengths do not match.
+    pub fn run(&self, input: &[f32], output: &mut [f32]) -> Option<()> {
+        let (input_len, output_len) = (self.geometry.input_len(), self.geometry.output_len());
+        let images = input.len() / input_len;
+        if input.len() != images * input_len || output.len() != images * output_len {
+            return None;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA, asked just above.
+            unsafe { self.run_avx2_fma(input, output) };
+            return Some(());
+        }
+        self.run_images::<false>(input, output);
+        Some(())
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn run_avx2_fma(&self, input: &[f32], output: &mut [f32]) {
+        self.run_images::<true>(input, output);
+    }
+
+    #[inline(always)]
+    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [f32]) {
+        let inputs = input.chunks_exact(self.geometry.input_len());
+        let outputs = output.chunks_exact_mut(self.geometry.output_len());
+        match self.geometry.layout {
+            Layout::ChannelsFirst => {
+                let mut phases = PhasePlanes::new(&self.geometry);
+                for (image, out) in inputs.zip(outputs) {
+                    self.channels_first::<FMA>(image, out, &mut phases);
+                }
+            }
+            Layout::ChannelsLast => {
+                for (image, out) in inputs.zip(outputs) {
+                    self.channels_last::<FMA>(image, out);
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn channels_first<const FMA: bool>(&self, image: &[f32], out: &mut [f32], phases: &mut PhasePlanes) {
+        let g = &self.geometry;
+        let [h, w] = g.input_hw;
+        let [out_h, out_w] = g.output_hw;
+        let taps = g.taps();
+        let phase_w = phases.width;
+        let run = phases.run;
+        for (c, (plane, out_plane)) in image
+            .chunks_exact(h * w)
+            .zip(out.chunks_exact_mut(out_h * out_w))
+            .enumerate()
+        {
+            phases.fill(g, plane);
+            let kernel = &self.weights[c * taps..(c + 1) * taps];
+            let bias = self.bias[c];
+            for start in (0..run).step_by(BLOCK) {
+                let mut acc = [bias; BLOCK];
+                for (&weight, &offset) in kernel.iter().zip(&phases.tap_offsets) {
+                    let src = &phases.values[offset + start..offset + start + BLOCK];
+                    for (a, &x) in acc.iter_mut().zip(src) {
+                        *a = madd::<FMA>(weight, x, *a);
+                    }
+                }
+                phases.sums[start..start + BLOCK].copy_from_slice(&acc);
+            }
+            for (row, out_row) in out_plane.chunks_exact_mut(out_w).enumerate() {
+                let sums = &phases.sums[row * phase_w..row * phase_w + out_w];
+                for (o, &s) in out_row.iter_mut().zip(sums) {
+                    *o = self.clip.apply(s);
+                }
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn channels_last<const FMA: bool>(&self, image: &[f32], out: &mut [f32]) {
+        let g = &self.geometry;
+        let channels = g.channels;
+        let [h, w] = g.input_hw;
+        let [kh, kw] = g.kernel_hw;
+        let [sh, sw] = g.stride_hw;
+        let [pt, pl] = g.pad_before_hw;
+        let [_, out_w] = g.output_hw;
+        for (point, out_point) in out.chunks_exact_mut(channels).enumerate() {
+            let (y, x) = (point / out_w, point % out_w);
+            let rows = inside(y * sh, pt, h, kh);
+            let cols = inside(x * sw, pl, w, kw);
+            let taps = Taps {
+                rows,
+                cols,
+                origin: [y * sh, x * sw],
+            };
+            let mut c = 0;
+            while c + CHANNEL_BLOCK <= channels {
+                self.channel_block::<FMA, CHANNEL_BLOCK>(image, &taps, c, out_point);
+                c += CHANNEL_BLOCK;
+            }
+            while c + 8 <= channels {
+                self.channel_block::<FMA, 8>(image, &taps, c, out_point);
+                c += 8;
+            }
+            while c < channels {
+                self.channel_block::<FMA, 1>(image, &taps, c, out_point);
+                c += 1;
+            }
+        }
+    }
+
+    /// Channels `c..c + N` of one output point, channels last: the bias plus the taps inside the input.
+    #[inline(always)]
+    fn channel_block<const FMA: bool, const N: usize>(
+        &self,
+        image: &[f32],
+        taps: &Taps,
+        c: usize,
+        out_point: &mut [f32],
+    ) {
+        let g = &self.geometry;
+        let channels = g.channels;
+        let [_, w] = g.input_hw;
+        let [_, kw] = g.kernel_hw;
+        let [pt, pl] = g.pad_before_hw;
+        let mut acc = [0.0f32; N];
+        acc.copy_from_slice(&self.bias[c..c + N]);
+        for a in taps.rows.clone() {
+            let iy = taps.origin[0] + a - pt;
+            for b in taps.cols.clone() {
+                let ix = taps.origin[1] + b - pl;
+                let at = (iy * w + ix) * channels + c;
+                let tap = (a * kw + b) * channels + c;
+                block::<FMA, N>(&mut acc, &self.weights[tap..tap + N], &image[at..at + N]);
+            }
+        }
+        for (o, &s) in out_point[c..c + N].iter_mut().zip(&acc) {
+            *o = self.clip.apply(s);
+        }
+    }
+}
+
+/// The taps of one output point that fall inside the input: kernel rows and columns, and the point's
+/// place in the padded input.
+struct Taps {
+    rows: std::ops::Range<usize>,
+    cols: std::ops::Range<usize>,
+    origin: [usize; 2],
+}
+
+/// The kernel rows (or columns) `0..k` whose tap at `origin + t - pad` falls inside `0..len`.
+#[inline(always)]
+fn inside(origin: usize, pad: usize, len: usize, k: usize) -> std::ops::Range<usize> {
+    let first = pad.saturating_sub(origin);
+    let last = (len + pad).saturating_sub(origin).min(k);
+    first..last.max(first)
+}
+
+/// `N` lanes of `acc += k * x`, written with fixed-size arrays so the compiler keeps them in registers.
+#[inline(always)]
+fn block<const FMA: bool, const N: usize>(acc: &mut [f32; N], ks: &[f32], xs: &[f32]) {
+    let (ks, xs) = (&ks[..N], &xs[..N]);
+    for i in 0..N {
+        acc[i] = madd::<FMA>(ks[i], xs[i], acc[i]);
+    }
+}
+
+/// `k * x + acc`: one fused multiply-add where the caller's code is compiled for FMA.
+#[inline(always)]
+fn madd<const FMA: bool>(k: f32, x: f32, acc: f32) -> f32 {
+    if FMA { k.mul_add(x, acc) } else { k * x + acc }
+}
+
+/// The scratch of the channels-first sweep: one channel's phase planes, the offsets of each tap into
+/// them, and the flat run of sums.
+struct PhasePlanes {
+    /// Phase planes one after the other, then [`BLOCK`] zeros so the last block may read past the run.
+    values: Vec<f32>,
+    /// Per tap (row-major over the kernel): where its run starts in `values`.
+    tap_offsets: Vec<usize>,
+    /// Rows and columns of one phase plane.
+    height: usize,
+    width: usize,
+    /// Phases along rows and columns (the stride, or the kernel size where it is smaller).
+    phases_hw: [usize; 2],
+    /// Sums computed per channel: `(out_h - 1) * width + out_w`.
+    run: usize,
+    sums: Vec<f32>,
+}
+
+impl PhasePlanes {
+    fn new(g: &Geometry) -> Self {
+        let [kh, kw] = g.kernel_hw;
+        let [sh, sw] = g.stride_hw;
+        let [out_h, out_w] = g.output_hw;
+        let height = out_h + (kh - 1) / sh;
+        let width = out_w + (kw - 1) / sw;
+        let phases_hw = [sh.min(kh), sw.min(kw)];
+        let plane = height * width;
+        let tap_offsets = (0..kh)
+            .flat_map(|a| {
+                (0..kw).map(move |b| {
+                    let phase = (a % sh) * phases_hw[1] + b % sw;
+                    phase * plane + (a / sh) * width + b / sw
+                })
+            })
+            .collect();
+        let run = (out_h - 1) * width + out_w;
+        Self {
+            // Zeros once: the padding's places are never written, the input's are rewritten per channel.
+            values: vec![0.0; phases_hw[0] * phases_hw[1] * plane + BLOCK],
+            tap_offsets,
+            height,
+            width,
+            phases_hw,
+            run,
+            sums: vec![0.0; run.div_ceil(BLOCK) * BLOCK],
+        }
+    }
+
+    /// Copies one channel's `plane` into the phase planes (`phase[pr][pc][r][c] = padded[r*sh + pr][c*sw + pc]`).
+    #[inline(always)]
+    fn fill(&mut self, g: &Geometry, plane: &[f32]) {
+        let [h, w] = g.input_hw;
+        let [sh, sw] = g.stride_hw;
+        let [pt, pl] = g.pad_before_hw;
+        let size = self.height * self.width;
+        for pr in 0..self.phases_hw[0] {
+            for pc in 0..self.phases_hw[1] {
+                let phase = (pr * self.phases_hw[1] + pc) * size;
+                // Columns c whose padded column c*sw + pc - pl lies in 0..w.
+                let first = pl.saturating_sub(pc).div_ceil(sw);
+                let last = (w + pl).saturating_sub(pc).div_ceil(sw).min(self.width);
+                if first >= last {
+                    continue;
+                }
+                for r in 0..self.height {
+                    let padded_row = r * sh + pr;
+                    if padded_row < pt || padded_row - pt >= h {
+                        continue;
+                    }
+                    let row = (padded_row - pt) * w;
+                    let src = &plane[row + first * sw + pc - pl..row + w];
+                    let dst = &mut self.values[phase + r * self.width + first..phase + r * self.width + last];
+                    gather(dst, src, sw);
+                }
+            }
+        }
+    }
+}
+
+/// `dst[i] = src[i * step]` for every `i` of `dst` (`src` holds them all): a copy at step 1, and at
+/// step 2 a loop the compiler turns into vector loads and shuffles.
+#[inline(always)]
+fn gather(dst: &mut [f32], src: &[f32], step: usize) {
+    match step {
+        1 => dst.copy_from_slice(&src[..dst.len()]),
+        2 => {
+            let pairs = src.chunks_exact(2);
+            let whole = dst.len().min(pairs.len());
+            for (d, pair) in dst[..whole].iter_mut().zip(pairs) {
+                *d = pair[0];
+            }
+            if let Some(d) = dst.get_mut(whole) {
+                *d = src[2 * whole];
+            }
+        }
+        _ => {
+            for (d, &s) in dst.iter_mut().zip(src.iter().step_by(step)) {
+                *d = s;
+            }
+        }
+    }
+}
