@@ -12,10 +12,14 @@ pub mod depthwise;
 #[cfg(feature = "models")]
 pub mod detect;
 mod error;
+#[cfg(feature = "models")]
+mod fusion;
 pub mod labels;
 #[cfg(feature = "models")]
 pub mod network;
 pub mod output;
+#[cfg(all(feature = "models", target_arch = "x86_64"))]
+pub mod pointwise;
 pub mod resize;
 pub mod ssd;
 pub mod tensor;

@@ -91,6 +91,10 @@ impl Network {
         if super::depthwise::ours() {
             super::depthwise::rewrite(&mut typed).map_err(ModelError::onnx)?;
         }
+        #[cfg(target_arch = "x86_64")]
+        if super::pointwise::ours() {
+            super::pointwise::rewrite(&mut typed).map_err(ModelError::onnx)?;
+        }
         typed.optimize().map_err(ModelError::onnx)?;
         let output_shapes = (0..outputs.len())
             .map(|i| {

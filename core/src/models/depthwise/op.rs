@@ -7,6 +7,7 @@ use tract_onnx::prelude::*;
 use tract_onnx::tract_core::internal::*;
 
 use super::kernel::Depthwise;
+use crate::models::fusion::eval_f32;
 
 /// Name of the operator in a plan's profile (`cargo bench --bench models`).
 pub const OP_NAME: &str = "CobotsenseDepthwise";
@@ -45,20 +46,9 @@ impl EvalOp for DepthwiseOp {
     op_out_of_plan!();
 
     fn eval(&self, _context: &EvalContext, inputs: TVec<TValue>) -> TractResult<TVec<TValue>> {
-        let [input] = inputs.as_slice() else {
-            bail!("{OP_NAME} takes one input, got {}", inputs.len());
-        };
-        let input = input.try_as_plain_ram()?.as_slice::<f32>()?;
-        let mut output = vec![0.0f32; self.output_shape.iter().product()];
-        if self.kernel.run(input, &mut output).is_none() {
-            bail!(
-                "{OP_NAME}: {} input values do not fit {:?}",
-                input.len(),
-                self.kernel.geometry()
-            );
-        }
-        let output = tract_ndarray::ArrayD::from_shape_vec(self.output_shape.as_slice(), output)?;
-        Ok(tvec!(output.into_tvalue()))
+        eval_f32(OP_NAME, &inputs, &self.output_shape, |input, output| {
+            self.kernel.run(input, output)
+        })
     }
 }
 

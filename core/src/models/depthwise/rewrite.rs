@@ -5,12 +5,11 @@
 use std::sync::Arc;
 
 use tract_onnx::prelude::*;
-use tract_onnx::tract_core::ops::binary::TypedBinOp;
 use tract_onnx::tract_core::ops::cnn::{Conv, KernelFormat};
-use tract_onnx::tract_core::ops::math::{Max, Min};
 
-use super::kernel::{Clip, Depthwise, Geometry, Layout};
+use super::kernel::{Depthwise, Geometry, Layout};
 use super::op::DepthwiseOp;
+use crate::models::fusion::{constant, following_clip};
 
 /// Replaces what it can; returns how many convolutions it replaced.
 pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
@@ -112,64 +111,4 @@ fn depthwise_at(model: &TypedModel, id: usize) -> TractResult<Option<Found>> {
         output_shape,
         last,
     }))
-}
-
-/// The values of a constant f32 input, or `None` when it is not one.
-fn constant(model: &TypedModel, outlet: OutletId) -> TractResult<Option<Vec<f32>>> {
-    let fact = model.outlet_fact(outlet)?;
-    let Some(tensor) = &fact.konst else {
-        return Ok(None);
-    };
-    if tensor.datum_type() != f32::datum_type() {
-        return Ok(None);
-    }
-    Ok(Some(tensor.try_as_plain_ram()?.as_slice::<f32>()?.to_vec()))
-}
-
-/// The clip made by the `Max` / `Min` nodes by a single constant that follow node `id` one after
-/// another (each the only reader of the one before, none a model output, none changing the shape),
-/// and the last of them (`id` itself where none follows).
-fn following_clip(model: &TypedModel, id: usize, shape: &[usize]) -> TractResult<(Clip, usize)> {
-    let mut clip = Clip::NONE;
-    let mut last = id;
-    loop {
-        let outlet = OutletId::new(last, 0);
-        if model.output_outlets()?.contains(&outlet) {
-            break;
-        }
-        let [reader] = model.outlet_successors(outlet) else {
-            break;
-        };
-        let next = model.node(reader.node);
-        let Some(TypedBinOp(bin, _)) = next.op_as::<TypedBinOp>() else {
-            break;
-        };
-        let other = next.inputs[1 - reader.slot.min(1)];
-        let same_shape = next.outputs[0].fact.shape.as_concrete() == Some(shape);
-        let Some(value) = scalar(model, other)? else {
-            break;
-        };
-        if !same_shape || next.inputs.len() != 2 {
-            break;
-        }
-        clip = if bin.is::<Max>() {
-            clip.then_max(value)
-        } else if bin.is::<Min>() {
-            clip.then_min(value)
-        } else {
-            break;
-        };
-        last = next.id;
-    }
-    Ok((clip, last))
-}
-
-/// The value of a constant holding one f32, or `None`.
-fn scalar(model: &TypedModel, outlet: OutletId) -> TractResult<Option<f32>> {
-    Ok(
-        constant(model, outlet)?.and_then(|values| match values.as_slice() {
-            [value] => Some(*value),
-            _ => None,
-        }),
-    )
 }

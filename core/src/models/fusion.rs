@@ -1,0 +1,129 @@
+//! What the model rewrites (`depthwise`, `pointwise`) share: reading constants, finding the bias and
+//! clip that follow a node so they can be folded into our op, and running an f32 op in a plan.
+
+use tract_onnx::prelude::*;
+use tract_onnx::tract_core::internal::bail;
+use tract_onnx::tract_core::ops::binary::TypedBinOp;
+#[cfg(target_arch = "x86_64")]
+use tract_onnx::tract_core::ops::math::Add;
+use tract_onnx::tract_core::ops::math::{Max, Min};
+
+use super::depthwise::Clip;
+
+/// The values of a constant f32 input, or `None` when it is not one.
+pub(crate) fn constant(model: &TypedModel, outlet: OutletId) -> TractResult<Option<Vec<f32>>> {
+    let fact = model.outlet_fact(outlet)?;
+    let Some(tensor) = &fact.konst else {
+        return Ok(None);
+    };
+    if tensor.datum_type() != f32::datum_type() {
+        return Ok(None);
+    }
+    Ok(Some(tensor.try_as_plain_ram()?.as_slice::<f32>()?.to_vec()))
+}
+
+/// The clip made by the `Max` / `Min` nodes by a single constant that follow node `id` one after
+/// another (each the only reader of the one before, none a model output, none changing the shape),
+/// and the last of them (`id` itself where none follows).
+pub(crate) fn following_clip(model: &TypedModel, id: usize, shape: &[usize]) -> TractResult<(Clip, usize)> {
+    let mut clip = Clip::NONE;
+    let mut last = id;
+    while let Some((next, slot)) = single_reader(model, last)? {
+        let Some(TypedBinOp(bin, _)) = next.op_as::<TypedBinOp>() else {
+            break;
+        };
+        let other = next.inputs[1 - slot.min(1)];
+        let same_shape = next.outputs[0].fact.shape.as_concrete() == Some(shape);
+        let Some(value) = scalar(model, other)? else {
+            break;
+        };
+        if !same_shape || next.inputs.len() != 2 {
+            break;
+        }
+        clip = if bin.is::<Max>() {
+            clip.then_max(value)
+        } else if bin.is::<Min>() {
+            clip.then_min(value)
+        } else {
+            break;
+        };
+        last = next.id;
+    }
+    Ok((clip, last))
+}
+
+/// The value of a constant holding one f32, or `None`.
+fn scalar(model: &TypedModel, outlet: OutletId) -> TractResult<Option<f32>> {
+    Ok(
+        constant(model, outlet)?.and_then(|values| match values.as_slice() {
+            [value] => Some(*value),
+            _ => None,
+        }),
+    )
+}
+
+/// The only reader of node `id`'s output, when it is one node, and that output is not a model output.
+fn single_reader(model: &TypedModel, id: usize) -> TractResult<Option<(&TypedNode, usize)>> {
+    let outlet = OutletId::new(id, 0);
+    if model.output_outlets()?.contains(&outlet) {
+        return Ok(None);
+    }
+    let [reader] = model.outlet_successors(outlet) else {
+        return Ok(None);
+    };
+    Ok(Some((model.node(reader.node), reader.slot)))
+}
+
+/// The per-channel bias added to node `id`'s `[channels, ..]` output by the `Add` of a constant that
+/// reads it (alone), and that node; `None` where no such `Add` follows. (x86-64 only, like its user
+/// `pointwise`.)
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn following_bias(
+    model: &TypedModel,
+    id: usize,
+    channels: usize,
+    shape: &[usize],
+) -> TractResult<Option<(Vec<f32>, usize)>> {
+    let Some((next, slot)) = single_reader(model, id)? else {
+        return Ok(None);
+    };
+    let Some(TypedBinOp(bin, _)) = next.op_as::<TypedBinOp>() else {
+        return Ok(None);
+    };
+    if !bin.is::<Add>() || next.inputs.len() != 2 || next.outputs[0].fact.shape.as_concrete() != Some(shape) {
+        return Ok(None);
+    }
+    let other = next.inputs[1 - slot.min(1)];
+    let bias_shape = model
+        .outlet_fact(other)?
+        .shape
+        .as_concrete()
+        .map(<[usize]>::to_vec);
+    let per_channel = bias_shape.is_some_and(|dims| {
+        dims.first() == Some(&channels) && dims.iter().skip(1).all(|&d| d == 1) && dims.len() == shape.len()
+    });
+    if !per_channel {
+        return Ok(None);
+    }
+    Ok(constant(model, other)?.map(|bias| (bias, next.id)))
+}
+
+/// Runs an op of one f32 input into a fresh f32 tensor of `output_shape`: `run` fills it, `None` from
+/// it is an error naming `op`.
+pub(crate) fn eval_f32(
+    op: &str,
+    inputs: &TVec<TValue>,
+    output_shape: &[usize],
+    run: impl FnOnce(&[f32], &mut [f32]) -> Option<()>,
+) -> TractResult<TVec<TValue>> {
+    let [input] = inputs.as_slice() else {
+        bail!("{op} takes one input, got {}", inputs.len());
+    };
+    let input = input.try_as_plain_ram()?.as_slice::<f32>()?;
+    let mut output = vec![0.0f32; output_shape.iter().product()];
+    if run(input, &mut output).is_none() {
+        bail!("{op}: {} input values do not fit its shape", input.len());
+    }
+    let output = tract_ndarray::ArrayD::from_shape_vec(output_shape, output)?;
+    Ok(tvec!(output.into_tvalue()))
+}

@@ -1,0 +1,33 @@
+//! Our 1x1 convolution in tract's plans, natively on x86-64 with AVX2 and FMA.
+//!
+//! Why: natively the 1x1 convolutions (tract's `EinSum` -> `OptMatMul`, with an `OptMatMulPack` of the
+//! activations before each) were 55-65 % of a run after our depthwise op, the small-`k` ones (16-32
+//! input channels on 150x150 planes) at a quarter of the CPU's multiply-add rate.
+//!
+//! How: after tract's declutter, [`rewrite`] puts a [`PointwiseOp`] in place of each f32 `EinSum`
+//! `[i, h, w] x [o, i] -> [o, h, w]` with constant weights, with the per-channel `Add` (bias) and the
+//! `Max` / `Min` by constants after it; [`kernel`] reads the planes where they lie (no packing per
+//! run). Elsewhere (wasm32, CPUs without AVX2/FMA) tract's products stay. [`use_ours`]`(false)` keeps
+//! tract's (comparisons; for models loaded after the call).
+
+pub mod kernel;
+mod op;
+mod rewrite;
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+pub use kernel::{Pointwise, PointwiseError};
+pub use op::OP_NAME;
+pub(crate) use rewrite::rewrite;
+
+static USE_OURS: AtomicBool = AtomicBool::new(true);
+
+/// Whether models loaded from now on run their 1x1 convolutions with ours (the default, where the CPU
+/// can) or tract's.
+pub fn use_ours(ours: bool) {
+    USE_OURS.store(ours, Ordering::Relaxed);
+}
+
+pub(crate) fn ours() -> bool {
+    USE_OURS.load(Ordering::Relaxed) && Pointwise::supported()
+}

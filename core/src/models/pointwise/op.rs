@@ -1,0 +1,70 @@
+//! The tract operator that runs a [`Pointwise`] in a plan: one input (`[inputs, h, w]`), weights, bias
+//! and clip held by the op.
+
+use std::sync::Arc;
+
+use tract_onnx::prelude::*;
+use tract_onnx::tract_core::internal::*;
+
+use super::kernel::Pointwise;
+use crate::models::fusion::eval_f32;
+
+/// Name of the operator in a plan's profile (`cargo bench --bench models`).
+pub const OP_NAME: &str = "CobotsensePointwise";
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointwiseOp {
+    pub(super) kernel: Arc<Pointwise>,
+    pub(super) output_shape: TVec<usize>,
+}
+
+// The weights are finite numbers from a model file: equality is what `PartialEq` says.
+impl Eq for PointwiseOp {}
+
+impl Op for PointwiseOp {
+    fn name(&self) -> StaticName {
+        OP_NAME.into()
+    }
+
+    fn info(&self) -> TractResult<Vec<String>> {
+        let clip = self.kernel.clip();
+        Ok(vec![format!(
+            "{} -> {} channels, output {:?}, clip: [{}, {}]",
+            self.kernel.inputs(),
+            self.kernel.outputs(),
+            self.output_shape,
+            clip.lo,
+            clip.hi
+        )])
+    }
+
+    fn validation(&self) -> Validation {
+        Validation::Rounding
+    }
+
+    op_as_typed_op!();
+}
+
+impl EvalOp for PointwiseOp {
+    op_out_of_plan!();
+
+    fn eval(&self, _context: &EvalContext, inputs: TVec<TValue>) -> TractResult<TVec<TValue>> {
+        eval_f32(OP_NAME, &inputs, &self.output_shape, |input, output| {
+            self.kernel.run(input, output)
+        })
+    }
+}
+
+impl TypedOp for PointwiseOp {
+    fn output_facts(&self, inputs: &[&TypedFact]) -> TractResult<TVec<TypedFact>> {
+        ensure!(inputs.len() == 1 && inputs[0].datum_type == f32::datum_type());
+        Ok(tvec!(f32::fact(&self.output_shape)))
+    }
+
+    fn cost(&self, _inputs: &[&TypedFact]) -> TractResult<TVec<(Cost, TDim)>> {
+        let macs = self.output_shape.iter().product::<usize>() * self.kernel.inputs();
+        Ok(tvec!((Cost::FMA(f32::datum_type()), macs.into())))
+    }
+
+    as_op!();
+}
