@@ -12,6 +12,10 @@
 use cobotsense_core::models::depthwise::{Clip, Depthwise, Geometry, GeometryError, Layout};
 use proptest::prelude::*;
 
+#[path = "common/values.rs"]
+mod values;
+use values::values;
+
 struct Case {
     geometry: Geometry,
     images: usize,
@@ -76,20 +80,6 @@ fn check(case: &Case) {
             case.geometry
         );
     }
-}
-
-fn values(n: usize, seed: u64) -> Vec<f32> {
-    let mut state = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (0..n)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 40) as f32 / (1u64 << 24) as f32) * 4.0 - 2.0
-        })
-        .collect()
 }
 
 #[allow(clippy::too_many_arguments)]

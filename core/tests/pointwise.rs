@@ -12,19 +12,9 @@ use cobotsense_core::models::depthwise::Clip;
 use cobotsense_core::models::pointwise::{Pointwise, PointwiseError};
 use proptest::prelude::*;
 
-fn values(n: usize, seed: u64) -> Vec<f32> {
-    let mut state = seed
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (0..n)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 40) as f32 / (1u64 << 24) as f32) * 4.0 - 2.0
-        })
-        .collect()
-}
+#[path = "common/values.rs"]
+mod values;
+use values::values;
 
 fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64) {
     assert!(

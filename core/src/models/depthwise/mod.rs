@@ -1,4 +1,5 @@
-//! Our depthwise convolution in tract's plans, natively and in wasm32.
+//! Our depthwise convolution in tract's plans, natively (the kernel builds everywhere; in wasm32 tract's op
+//! stays, see [`ours`]).
 //!
 //! Why: natively tract spent 25-45 % of a MobileNetV2 / EfficientNet run in its depthwise op (BENCHMARKS.md),
 //! most of it on the border zones of small planes (a 7x7 plane with a 5x5 kernel is nearly all border)
@@ -27,6 +28,9 @@ pub fn use_ours(ours: bool) {
     USE_OURS.store(ours, Ordering::Relaxed);
 }
 
+/// Whether [`rewrite`] runs: natively, unless [`use_ours`]`(false)`. Not in wasm32: there tract plans the
+/// models' depthwise layers channels-last, where this op (no FMA, 32-channel blocks over V8's 16 SIMD
+/// registers) made the browser's models 1.2-1.4x slower (BENCHMARKS.md); tract's op stays there.
 pub(crate) fn ours() -> bool {
-    USE_OURS.load(Ordering::Relaxed)
+    USE_OURS.load(Ordering::Relaxed) && cfg!(not(target_arch = "wasm32"))
 }
