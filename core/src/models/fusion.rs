@@ -8,7 +8,9 @@ use tract_onnx::tract_core::ops::binary::TypedBinOp;
 use tract_onnx::tract_core::ops::math::Add;
 use tract_onnx::tract_core::ops::math::{Max, Min};
 
-use super::depthwise::Clip;
+use tract_onnx::tract_core::ops::cnn::{Conv, KernelFormat};
+
+use super::depthwise::{Clip, Geometry, Layout};
 
 /// The values of a constant f32 input, or `None` when it is not one.
 pub(crate) fn constant(model: &TypedModel, outlet: OutletId) -> TractResult<Option<Vec<f32>>> {
@@ -126,4 +128,78 @@ pub(crate) fn eval_f32(
     }
     let output = tract_ndarray::ArrayD::from_shape_vec(output_shape, output)?;
     Ok(tvec!(output.into_tvalue()))
+}
+
+/// What our convolution ops need of a tract `Conv`: its geometry (`channels` the input's), the kernel
+/// `[out][in / group][kh][kw]`, one bias per output channel, and the output shape.
+pub(crate) struct ConvParts {
+    pub geometry: Geometry,
+    pub kernel: Vec<f32>,
+    pub bias: Vec<f32>,
+    pub output_shape: TVec<usize>,
+}
+
+/// The parts of an f32, 2-D, undilated `Conv` with an OIHW kernel and constant weights and bias, on an
+/// input of known shape; `None` for any other.
+pub(crate) fn conv_parts(
+    model: &TypedModel,
+    node: &TypedNode,
+    conv: &Conv,
+) -> TractResult<Option<ConvParts>> {
+    let spec = &conv.pool_spec;
+    if conv.q_params.is_some()
+        || conv.kernel_fmt != KernelFormat::OIHW
+        || spec.kernel_shape.len() != 2
+        || spec.dilations().iter().any(|&d| d != 1)
+        || node.inputs.len() != 3
+    {
+        return Ok(None);
+    }
+    let input = model.outlet_fact(node.inputs[0])?;
+    let (Some(shape), true) = (input.shape.as_concrete(), input.datum_type == f32::datum_type()) else {
+        return Ok(None);
+    };
+    let format = spec.data_format;
+    if shape.len() != 3 + usize::from(format.has_n()) {
+        return Ok(None);
+    }
+    let (layout, hw) = if format.c_is_last() {
+        (Layout::ChannelsLast, &shape[shape.len() - 3..shape.len() - 1])
+    } else {
+        (Layout::ChannelsFirst, &shape[shape.len() - 2..])
+    };
+    let padding = spec.computed_padding(hw);
+    let pad = |f: fn(&_) -> usize| [f(&padding[0]), f(&padding[1])];
+    let Ok(geometry) = Geometry::new(
+        layout,
+        spec.input_channels,
+        [hw[0], hw[1]],
+        [spec.kernel_shape[0], spec.kernel_shape[1]],
+        [spec.stride(0), spec.stride(1)],
+        pad(|p| p.pad_before),
+        pad(|p| p.pad_after),
+    ) else {
+        return Ok(None);
+    };
+    if geometry.output_hw != pad(|p| p.convoluted) {
+        return Ok(None);
+    }
+    let (Some(kernel), Some(bias)) = (constant(model, node.inputs[1])?, constant(model, node.inputs[2])?)
+    else {
+        return Ok(None);
+    };
+    let outputs = spec.output_channels;
+    let bias = match bias.len() {
+        1 => vec![bias[0]; outputs],
+        _ => bias,
+    };
+    let Some(output_shape) = node.outputs[0].fact.shape.as_concrete() else {
+        return Ok(None);
+    };
+    Ok(Some(ConvParts {
+        geometry,
+        kernel,
+        bias,
+        output_shape: output_shape.into(),
+    }))
 }

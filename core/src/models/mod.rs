@@ -14,6 +14,8 @@ pub mod detect;
 mod error;
 #[cfg(feature = "models")]
 mod fusion;
+#[cfg(feature = "models")]
+pub mod image_conv;
 pub mod labels;
 #[cfg(feature = "models")]
 pub mod network;

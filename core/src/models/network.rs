@@ -91,6 +91,9 @@ impl Network {
         if super::depthwise::ours() {
             super::depthwise::rewrite(&mut typed).map_err(ModelError::onnx)?;
         }
+        if super::image_conv::ours() {
+            super::image_conv::rewrite(&mut typed).map_err(ModelError::onnx)?;
+        }
         #[cfg(target_arch = "x86_64")]
         if super::pointwise::ours() {
             super::pointwise::rewrite(&mut typed).map_err(ModelError::onnx)?;

@@ -289,20 +289,9 @@ impl Depthwise {
     fn channels_last<const FMA: bool>(&self, image: &[f32], out: &mut [f32]) {
         let g = &self.geometry;
         let channels = g.channels;
-        let [h, w] = g.input_hw;
-        let [kh, kw] = g.kernel_hw;
-        let [sh, sw] = g.stride_hw;
-        let [pt, pl] = g.pad_before_hw;
         let [_, out_w] = g.output_hw;
         for (point, out_point) in out.chunks_exact_mut(channels).enumerate() {
-            let (y, x) = (point / out_w, point % out_w);
-            let rows = inside(y * sh, pt, h, kh);
-            let cols = inside(x * sw, pl, w, kw);
-            let taps = Taps {
-                rows,
-                cols,
-                origin: [y * sh, x * sw],
-            };
+            let taps = Taps::of(g, point / out_w, point % out_w);
             let mut c = 0;
             while c + CHANNEL_BLOCK <= channels {
                 self.channel_block::<FMA, CHANNEL_BLOCK>(image, &taps, c, out_point);
@@ -352,10 +341,23 @@ impl Depthwise {
 
 /// The taps of one output point that fall inside the input: kernel rows and columns, and the point's
 /// place in the padded input.
-struct Taps {
-    rows: std::ops::Range<usize>,
-    cols: std::ops::Range<usize>,
-    origin: [usize; 2],
+pub(crate) struct Taps {
+    pub rows: std::ops::Range<usize>,
+    pub cols: std::ops::Range<usize>,
+    pub origin: [usize; 2],
+}
+
+impl Taps {
+    /// The taps of output point `(y, x)` of `g`.
+    #[inline(always)]
+    pub fn of(g: &Geometry, y: usize, x: usize) -> Self {
+        let origin = [y * g.stride_hw[0], x * g.stride_hw[1]];
+        Self {
+            rows: inside(origin[0], g.pad_before_hw[0], g.input_hw[0], g.kernel_hw[0]),
+            cols: inside(origin[1], g.pad_before_hw[1], g.input_hw[1], g.kernel_hw[1]),
+            origin,
+        }
+    }
 }
 
 /// The kernel rows (or columns) `0..k` whose tap at `origin + t - pad` falls inside `0..len`.
@@ -377,7 +379,7 @@ fn block<const FMA: bool, const N: usize>(acc: &mut [f32; N], ks: &[f32], xs: &[
 
 /// `k * x + acc`: one fused multiply-add where the caller's code is compiled for FMA.
 #[inline(always)]
-fn madd<const FMA: bool>(k: f32, x: f32, acc: f32) -> f32 {
+pub(crate) fn madd<const FMA: bool>(k: f32, x: f32, acc: f32) -> f32 {
     if FMA { k.mul_add(x, acc) } else { k * x + acc }
 }
 

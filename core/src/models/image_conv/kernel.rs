@@ -1,0 +1,175 @@
+//! The arithmetic of a convolution over an image of few channels, channels last (`[H, W, C_in]` in,
+//! `[H', W', C_out]` out): the models' first layer, a 3x3 stride-2 convolution of the RGB image to 32
+//! channels. Each output point is a vector over the output channels; every input value inside the
+//! kernel's window is broadcast once and multiplies a row of weights (`[tap][C_in][C_out]`, reordered when
+//! the op is made). Bias and clip fused; AVX2 + FMA at run time natively, as in `depthwise::kernel`.
+
+use crate::models::depthwise::kernel::{Taps, madd};
+use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
+
+/// Output channels per block (four AVX vectors).
+const BLOCK: usize = 32;
+
+/// One convolution ready to run: geometry (`channels` the input's), weights, bias and clip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImageConv {
+    geometry: Geometry,
+    outputs: usize,
+    /// `[kh * kw][C_in][C_out]`.
+    weights: Vec<f32>,
+    bias: Vec<f32>,
+    clip: Clip,
+}
+
+impl ImageConv {
+    /// `kernel` is ONNX's `[C_out, C_in, kh, kw]`, `bias` one per output channel; the geometry must be
+    /// channels last.
+    pub fn new(
+        geometry: Geometry,
+        outputs: usize,
+        kernel: &[f32],
+        bias: &[f32],
+        clip: Clip,
+    ) -> Result<Self, WeightsError> {
+        let inputs = geometry.channels;
+        let taps = geometry.kernel_hw[0] * geometry.kernel_hw[1];
+        if kernel.len() != outputs * inputs * taps || geometry.layout != Layout::ChannelsLast || outputs == 0
+        {
+            return Err(WeightsError::Kernel {
+                found: kernel.len(),
+                channels: outputs * inputs,
+                taps,
+            });
+        }
+        if bias.len() != outputs {
+            return Err(WeightsError::Bias {
+                found: bias.len(),
+                channels: outputs,
+            });
+        }
+        let weights = (0..taps)
+            .flat_map(|tap| {
+                (0..inputs)
+                    .flat_map(move |i| (0..outputs).map(move |o| kernel[(o * inputs + i) * taps + tap]))
+            })
+            .collect();
+        Ok(Self {
+            geometry,
+            outputs,
+            weights,
+            bias: bias.to_vec(),
+            clip,
+        })
+    }
+
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    pub fn outputs(&self) -> usize {
+        self.outputs
+    }
+
+    pub fn clip(&self) -> Clip {
+        self.clip
+    }
+
+    /// Values in one image of the output.
+    pub fn output_len(&self) -> usize {
+        self.geometry.output_hw[0] * self.geometry.output_hw[1] * self.outputs
+    }
+
+    /// Convolves each image of `input` (a whole number of [`Geometry::input_len`]) into `output` (as
+    /// many [`ImageConv::output_len`]). `None` when the lengths do not match.
+    pub fn run(&self, input: &[f32], output: &mut [f32]) -> Option<()> {
+        let (input_len, output_len) = (self.geometry.input_len(), self.output_len());
+        let images = input.len() / input_len;
+        if input.len() != images * input_len || output.len() != images * output_len {
+            return None;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has AVX2 and FMA, asked just above.
+            unsafe { self.run_avx2_fma(input, output) };
+            return Some(());
+        }
+        self.run_images::<false>(input, output);
+        Some(())
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn run_avx2_fma(&self, input: &[f32], output: &mut [f32]) {
+        self.run_images::<true>(input, output);
+    }
+
+    #[inline(always)]
+    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [f32]) {
+        let g = &self.geometry;
+        let out_w = g.output_hw[1];
+        for (image, out) in input
+            .chunks_exact(g.input_len())
+            .zip(output.chunks_exact_mut(self.output_len()))
+        {
+            for (point, out_point) in out.chunks_exact_mut(self.outputs).enumerate() {
+                let taps = Taps::of(g, point / out_w, point % out_w);
+                let mut o = 0;
+                while o + BLOCK <= self.outputs {
+                    self.block::<FMA, BLOCK>(image, &taps, o, out_point);
+                    o += BLOCK;
+                }
+                while o + 8 <= self.outputs {
+                    self.block::<FMA, 8>(image, &taps, o, out_point);
+                    o += 8;
+                }
+                while o < self.outputs {
+                    self.block::<FMA, 1>(image, &taps, o, out_point);
+                    o += 1;
+                }
+            }
+        }
+    }
+
+    /// Output channels `o..o + N` of one output point.
+    #[inline(always)]
+    fn block<const FMA: bool, const N: usize>(
+        &self,
+        image: &[f32],
+        taps: &Taps,
+        o: usize,
+        out_point: &mut [f32],
+    ) {
+        let g = &self.geometry;
+        let (inputs, outputs) = (g.channels, self.outputs);
+        let [_, w] = g.input_hw;
+        let [_, kw] = g.kernel_hw;
+        let [pt, pl] = g.pad_before_hw;
+        let mut acc = [0.0f32; N];
+        acc.copy_from_slice(&self.bias[o..o + N]);
+        for a in taps.rows.clone() {
+            let iy = taps.origin[0] + a - pt;
+            for b in taps.cols.clone() {
+                let ix = taps.origin[1] + b - pl;
+                let at = (iy * w + ix) * inputs;
+                let values = &image[at..at + inputs];
+                let tap = (a * kw + b) * inputs;
+                for (i, &x) in values.iter().enumerate() {
+                    let row = (tap + i) * outputs + o;
+                    axpy::<FMA, N>(&mut acc, &self.weights[row..row + N], x);
+                }
+            }
+        }
+        for (out, &sum) in out_point[o..o + N].iter_mut().zip(&acc) {
+            *out = sum.max(self.clip.lo).min(self.clip.hi);
+        }
+    }
+}
+
+/// `acc += weights * x` over `N` lanes, fixed-size so the compiler keeps `acc` in vector registers.
+#[inline(always)]
+fn axpy<const FMA: bool, const N: usize>(acc: &mut [f32; N], weights: &[f32], x: f32) {
+    let weights = &weights[..N];
+    for i in 0..N {
+        acc[i] = madd::<FMA>(weights[i], x, acc[i]);
+    }
+}
