@@ -1,6 +1,8 @@
 //! What the model rewrites (`depthwise`, `pointwise`) share: reading constants, finding the bias and
 //! clip that follow a node so they can be folded into our op, and running an f32 op in a plan.
 
+use std::mem::MaybeUninit;
+
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::internal::bail;
 use tract_onnx::tract_core::ops::binary::TypedBinOp;
@@ -116,17 +118,25 @@ pub(crate) fn eval_f32(
     op: &str,
     inputs: &TVec<TValue>,
     output_shape: &[usize],
-    run: impl FnOnce(&[f32], &mut [f32]) -> Option<()>,
+    run: impl FnOnce(&[f32], &mut [MaybeUninit<f32>]) -> Option<()>,
 ) -> TractResult<TVec<TValue>> {
     let [input] = inputs.as_slice() else {
         bail!("{op} takes one input, got {}", inputs.len());
     };
     let input = input.try_as_plain_ram()?.as_slice::<f32>()?;
-    let mut output = vec![0.0f32; output_shape.iter().product()];
-    if run(input, &mut output).is_none() {
+    // Not zeroed first (writing megabytes of zeros before every large layer cost more than the layer),
+    // and in tract's own aligned storage (a `Vec` handed to tract is copied when it is not).
+    // SAFETY: `uninitialized` asks that the values be written before they are read: `run` writes every
+    // one through the `MaybeUninit` view below and reads none, and on `None` the tensor is dropped unread.
+    let mut output = unsafe { Tensor::uninitialized::<f32>(output_shape)? };
+    let len = output.len();
+    let values = output.as_ptr_mut::<f32>()?.cast::<MaybeUninit<f32>>();
+    // SAFETY: the tensor owns `len` f32 values at `values`, aligned, borrowed nowhere else while the
+    // slice lives; seen as `MaybeUninit`, which is what they are.
+    let values = unsafe { std::slice::from_raw_parts_mut(values, len) };
+    if run(input, values).is_none() {
         bail!("{op}: {} input values do not fit its shape", input.len());
     }
-    let output = tract_ndarray::ArrayD::from_shape_vec(output_shape, output)?;
     Ok(tvec!(output.into_tvalue()))
 }
 

@@ -17,6 +17,8 @@
 //! an add. Either differs from tract's own depthwise (multiply, then add, in another order) by float
 //! rounding only.
 
+use std::mem::MaybeUninit;
+
 /// Where the channel axis is, relative to the image's rows and columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Layout {
@@ -210,6 +212,12 @@ impl Depthwise {
     /// Convolves each image of `input` (a whole number of [`Geometry::input_len`]) into `output`
     /// (as many [`Geometry::output_len`]). `None` when the lengths do not match.
     pub fn run(&self, input: &[f32], output: &mut [f32]) -> Option<()> {
+        self.run_into(input, as_uninit(output))
+    }
+
+    /// [`Depthwise::run`] into memory not yet written: when it answers `Some`, every value of `output`
+    /// has been written.
+    pub fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
         let (input_len, output_len) = (self.geometry.input_len(), self.geometry.output_len());
         let images = input.len() / input_len;
         if input.len() != images * input_len || output.len() != images * output_len {
@@ -227,12 +235,12 @@ impl Depthwise {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn run_avx2_fma(&self, input: &[f32], output: &mut [f32]) {
+    fn run_avx2_fma(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
         self.run_images::<true>(input, output);
     }
 
     #[inline(always)]
-    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [f32]) {
+    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
         let inputs = input.chunks_exact(self.geometry.input_len());
         let outputs = output.chunks_exact_mut(self.geometry.output_len());
         match self.geometry.layout {
@@ -251,7 +259,12 @@ impl Depthwise {
     }
 
     #[inline(always)]
-    fn channels_first<const FMA: bool>(&self, image: &[f32], out: &mut [f32], phases: &mut PhasePlanes) {
+    fn channels_first<const FMA: bool>(
+        &self,
+        image: &[f32],
+        out: &mut [MaybeUninit<f32>],
+        phases: &mut PhasePlanes,
+    ) {
         let g = &self.geometry;
         let [h, w] = g.input_hw;
         let [out_h, out_w] = g.output_hw;
@@ -279,14 +292,14 @@ impl Depthwise {
             for (row, out_row) in out_plane.chunks_exact_mut(out_w).enumerate() {
                 let sums = &phases.sums[row * phase_w..row * phase_w + out_w];
                 for (o, &s) in out_row.iter_mut().zip(sums) {
-                    *o = self.clip.apply(s);
+                    o.write(self.clip.apply(s));
                 }
             }
         }
     }
 
     #[inline(always)]
-    fn channels_last<const FMA: bool>(&self, image: &[f32], out: &mut [f32]) {
+    fn channels_last<const FMA: bool>(&self, image: &[f32], out: &mut [MaybeUninit<f32>]) {
         let g = &self.geometry;
         let channels = g.channels;
         let [_, out_w] = g.output_hw;
@@ -315,7 +328,7 @@ impl Depthwise {
         image: &[f32],
         taps: &Taps,
         c: usize,
-        out_point: &mut [f32],
+        out_point: &mut [MaybeUninit<f32>],
     ) {
         let g = &self.geometry;
         let channels = g.channels;
@@ -334,7 +347,7 @@ impl Depthwise {
             }
         }
         for (o, &s) in out_point[c..c + N].iter_mut().zip(&acc) {
-            *o = self.clip.apply(s);
+            o.write(self.clip.apply(s));
         }
     }
 }
@@ -358,6 +371,13 @@ impl Taps {
             origin,
         }
     }
+}
+
+/// `values` seen as memory to write: the kernels write through it, initialised values only.
+pub(crate) fn as_uninit(values: &mut [f32]) -> &mut [MaybeUninit<f32>] {
+    // SAFETY: `MaybeUninit<f32>` has `f32`'s size and alignment, and every value is initialised; the
+    // kernels only ever write initialised values through the view, so `values` stays initialised.
+    unsafe { &mut *(std::ptr::from_mut::<[f32]>(values) as *mut [MaybeUninit<f32>]) }
 }
 
 /// The kernel rows (or columns) `0..k` whose tap at `origin + t - pad` falls inside `0..len`.

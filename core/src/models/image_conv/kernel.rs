@@ -4,7 +4,9 @@
 //! kernel's window is broadcast once and multiplies a row of weights (`[tap][C_in][C_out]`, reordered when
 //! the op is made). Bias and clip fused; AVX2 + FMA at run time natively, as in `depthwise::kernel`.
 
-use crate::models::depthwise::kernel::{Taps, madd};
+use std::mem::MaybeUninit;
+
+use crate::models::depthwise::kernel::{Taps, as_uninit, madd};
 use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
 
 /// Output channels per block (four AVX vectors).
@@ -82,6 +84,12 @@ impl ImageConv {
     /// Convolves each image of `input` (a whole number of [`Geometry::input_len`]) into `output` (as
     /// many [`ImageConv::output_len`]). `None` when the lengths do not match.
     pub fn run(&self, input: &[f32], output: &mut [f32]) -> Option<()> {
+        self.run_into(input, as_uninit(output))
+    }
+
+    /// [`ImageConv::run`] into memory not yet written: when it answers `Some`, every value of `output`
+    /// has been written.
+    pub fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
         let (input_len, output_len) = (self.geometry.input_len(), self.output_len());
         let images = input.len() / input_len;
         if input.len() != images * input_len || output.len() != images * output_len {
@@ -99,12 +107,12 @@ impl ImageConv {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn run_avx2_fma(&self, input: &[f32], output: &mut [f32]) {
+    fn run_avx2_fma(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
         self.run_images::<true>(input, output);
     }
 
     #[inline(always)]
-    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [f32]) {
+    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
         let g = &self.geometry;
         let out_w = g.output_hw[1];
         for (image, out) in input
@@ -137,7 +145,7 @@ impl ImageConv {
         image: &[f32],
         taps: &Taps,
         o: usize,
-        out_point: &mut [f32],
+        out_point: &mut [MaybeUninit<f32>],
     ) {
         let g = &self.geometry;
         let (inputs, outputs) = (g.channels, self.outputs);
@@ -160,7 +168,7 @@ impl ImageConv {
             }
         }
         for (out, &sum) in out_point[o..o + N].iter_mut().zip(&acc) {
-            *out = sum.max(self.clip.lo).min(self.clip.hi);
+            out.write(sum.max(self.clip.lo).min(self.clip.hi));
         }
     }
 }

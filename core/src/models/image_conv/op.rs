@@ -52,7 +52,7 @@ impl EvalOp for ImageConvOp {
 
     fn eval(&self, _context: &EvalContext, inputs: TVec<TValue>) -> TractResult<TVec<TValue>> {
         eval_f32(OP_NAME, &inputs, &self.output_shape, |input, output| {
-            self.kernel.run(input, output)
+            self.kernel.run_into(input, output)
         })
     }
 }

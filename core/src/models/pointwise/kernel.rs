@@ -9,8 +9,10 @@
 //! weights sweeps it.
 
 use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
 
 use crate::models::depthwise::Clip;
+use crate::models::depthwise::kernel::as_uninit;
 
 /// Output channels per tile.
 pub const TILE_ROWS: usize = 6;
@@ -113,6 +115,12 @@ impl Pointwise {
     /// Convolves `x` (`[inputs][pixels]`) into `out` (`[outputs][pixels]`). `None` when the lengths do
     /// not fit or the CPU lacks AVX2 or FMA ([`Pointwise::supported`]).
     pub fn run(&self, x: &[f32], out: &mut [f32]) -> Option<()> {
+        self.run_into(x, as_uninit(out))
+    }
+
+    /// [`Pointwise::run`] into memory not yet written: when it answers `Some`, every value of `out` has
+    /// been written.
+    pub fn run_into(&self, x: &[f32], out: &mut [MaybeUninit<f32>]) -> Option<()> {
         let pixels = x.len() / self.inputs;
         if x.len() != pixels * self.inputs || out.len() != pixels * self.outputs || !Self::supported() {
             return None;
@@ -123,7 +131,7 @@ impl Pointwise {
     }
 
     #[target_feature(enable = "avx2,fma")]
-    fn run_avx2_fma(&self, x: &[f32], out: &mut [f32], pixels: usize) {
+    fn run_avx2_fma(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
         let tiles = self.outputs.div_ceil(TILE_ROWS);
         let panel = self.inputs * TILE_COLS;
         // Pixels in chunks whose panels fit the L2 cache; per chunk every tile of weights sweeps them,
@@ -175,7 +183,15 @@ impl Pointwise {
 
     /// Writes a tile's sums plus bias, clipped, to pixels `p .. p + cols` of its output channels.
     #[target_feature(enable = "avx2,fma")]
-    fn store(&self, acc: &Tile, out: &mut [f32], pixels: usize, tile: usize, p: usize, cols: usize) {
+    fn store(
+        &self,
+        acc: &Tile,
+        out: &mut [MaybeUninit<f32>],
+        pixels: usize,
+        tile: usize,
+        p: usize,
+        cols: usize,
+    ) {
         let (lo, hi) = (_mm256_set1_ps(self.clip.lo), _mm256_set1_ps(self.clip.hi));
         let first = tile * TILE_ROWS;
         let rows = TILE_ROWS.min(self.outputs - first);
@@ -189,7 +205,9 @@ impl Pointwise {
                 unsafe { _mm256_storeu_ps(dst.as_mut_ptr(), value) };
             }
             let start = (first + r) * pixels + p;
-            out[start..start + cols].copy_from_slice(&values[..cols]);
+            for (o, &v) in out[start..start + cols].iter_mut().zip(&values[..cols]) {
+                o.write(v);
+            }
         }
     }
 }

@@ -50,7 +50,7 @@ impl EvalOp for PointwiseOp {
 
     fn eval(&self, _context: &EvalContext, inputs: TVec<TValue>) -> TractResult<TVec<TValue>> {
         eval_f32(OP_NAME, &inputs, &self.output_shape, |input, output| {
-            self.kernel.run(input, output)
+            self.kernel.run_into(input, output)
         })
     }
 }
