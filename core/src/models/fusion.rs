@@ -213,3 +213,29 @@ pub(crate) fn conv_parts(
         output_shape: output_shape.into(),
     }))
 }
+
+/// Puts an op of ours in place of every node `find` answers for, in evaluation order: `find` gives the op
+/// (reading the node's first input) and the last node it stands for (the node itself, or the bias / clip
+/// after it), whose output the op's replaces. Returns how many it replaced.
+pub(crate) fn replace_each<O: TypedOp>(
+    model: &mut TypedModel,
+    find: impl Fn(&TypedModel, usize) -> TractResult<Option<(O, usize)>>,
+) -> TractResult<usize> {
+    let mut replaced = 0;
+    for id in model.eval_order()? {
+        let Some((op, last)) = find(model, id)? else {
+            continue;
+        };
+        let node = model.node(id);
+        let mut patch = TypedModelPatch::new(format!("cobotsense {}", op.name()));
+        let input = patch.tap_model(model, node.inputs[0])?;
+        let wired = patch.wire_node(&node.name, op, &[input])?;
+        patch.shunt_outside(model, OutletId::new(last, 0), wired[0])?;
+        patch.apply(model)?;
+        replaced += 1;
+    }
+    if replaced > 0 {
+        model.compact()?;
+    }
+    Ok(replaced)
+}

@@ -9,31 +9,19 @@ use tract_onnx::tract_core::ops::cnn::Conv;
 
 use super::kernel::Depthwise;
 use super::op::DepthwiseOp;
-use crate::models::fusion::{conv_parts, following_clip};
+use crate::models::fusion::{conv_parts, following_clip, replace_each};
 
 /// Replaces what it can; returns how many convolutions it replaced.
 pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
-    let mut replaced = 0;
-    for id in model.eval_order()? {
-        let Some(found) = depthwise_at(model, id)? else {
-            continue;
-        };
-        let node = model.node(id);
-        let mut patch = TypedModelPatch::new("cobotsense depthwise");
-        let image = patch.tap_model(model, node.inputs[0])?;
-        let op = DepthwiseOp {
-            kernel: Arc::new(found.kernel),
-            output_shape: found.output_shape,
-        };
-        let wired = patch.wire_node(&node.name, op, &[image])?;
-        patch.shunt_outside(model, OutletId::new(found.last, 0), wired[0])?;
-        patch.apply(model)?;
-        replaced += 1;
-    }
-    if replaced > 0 {
-        model.compact()?;
-    }
-    Ok(replaced)
+    replace_each(model, |model, id| {
+        Ok(depthwise_at(model, id)?.map(|found| {
+            let op = DepthwiseOp {
+                kernel: Arc::new(found.kernel),
+                output_shape: found.output_shape,
+            };
+            (op, found.last)
+        }))
+    })
 }
 
 /// A convolution this module runs: its kernel, output shape, and the last node it stands for (the

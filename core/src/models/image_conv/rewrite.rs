@@ -10,34 +10,22 @@ use tract_onnx::tract_core::ops::cnn::Conv;
 use super::kernel::ImageConv;
 use super::op::ImageConvOp;
 use crate::models::depthwise::Layout;
-use crate::models::fusion::{conv_parts, following_clip};
+use crate::models::fusion::{conv_parts, following_clip, replace_each};
 
 /// Most input channels this op takes: an image's (RGB, RGBA); wider inputs are tract's products' job.
 pub const MAX_INPUTS: usize = 4;
 
 /// Replaces what it can; returns how many convolutions it replaced.
 pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
-    let mut replaced = 0;
-    for id in model.eval_order()? {
-        let Some((kernel, output_shape, last)) = image_conv_at(model, id)? else {
-            continue;
-        };
-        let node = model.node(id);
-        let mut patch = TypedModelPatch::new("cobotsense image conv");
-        let image = patch.tap_model(model, node.inputs[0])?;
-        let op = ImageConvOp {
-            kernel: Arc::new(kernel),
-            output_shape,
-        };
-        let wired = patch.wire_node(&node.name, op, &[image])?;
-        patch.shunt_outside(model, OutletId::new(last, 0), wired[0])?;
-        patch.apply(model)?;
-        replaced += 1;
-    }
-    if replaced > 0 {
-        model.compact()?;
-    }
-    Ok(replaced)
+    replace_each(model, |model, id| {
+        Ok(image_conv_at(model, id)?.map(|(kernel, output_shape, last)| {
+            let op = ImageConvOp {
+                kernel: Arc::new(kernel),
+                output_shape,
+            };
+            (op, last)
+        }))
+    })
 }
 
 fn image_conv_at(model: &TypedModel, id: usize) -> TractResult<Option<(ImageConv, TVec<usize>, usize)>> {

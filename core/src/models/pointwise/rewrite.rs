@@ -9,31 +9,19 @@ use tract_onnx::tract_core::ops::einsum::EinSum;
 
 use super::kernel::Pointwise;
 use super::op::PointwiseOp;
-use crate::models::fusion::{constant, following_bias, following_clip};
+use crate::models::fusion::{constant, following_bias, following_clip, replace_each};
 
 /// Replaces what it can; returns how many products it replaced.
 pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
-    let mut replaced = 0;
-    for id in model.eval_order()? {
-        let Some((kernel, output_shape, last)) = pointwise_at(model, id)? else {
-            continue;
-        };
-        let node = model.node(id);
-        let mut patch = TypedModelPatch::new("cobotsense pointwise");
-        let image = patch.tap_model(model, node.inputs[0])?;
-        let op = PointwiseOp {
-            kernel: Arc::new(kernel),
-            output_shape,
-        };
-        let wired = patch.wire_node(&node.name, op, &[image])?;
-        patch.shunt_outside(model, OutletId::new(last, 0), wired[0])?;
-        patch.apply(model)?;
-        replaced += 1;
-    }
-    if replaced > 0 {
-        model.compact()?;
-    }
-    Ok(replaced)
+    replace_each(model, |model, id| {
+        Ok(pointwise_at(model, id)?.map(|(kernel, output_shape, last)| {
+            let op = PointwiseOp {
+                kernel: Arc::new(kernel),
+                output_shape,
+            };
+            (op, last)
+        }))
+    })
 }
 
 /// Whether an einsum is `[i, a, b] x [o, i] -> [o, a, b]`, whatever its letters.
