@@ -9,7 +9,7 @@
     reason = "tests: a panic is a failed run with its message"
 )]
 
-use cobotsense_core::models::depthwise::{Clip, Geometry, GeometryError, Layout};
+use cobotsense_core::models::depthwise::{Clip, Geometry, GeometryError, Layout, WeightsError};
 use cobotsense_core::models::image_conv::ImageConv;
 use proptest::prelude::*;
 
@@ -92,7 +92,12 @@ fn the_models_stem_matches_the_definition() {
 #[test]
 fn channels_first_or_wrong_weights_are_errors() {
     let first = Geometry::new(Layout::ChannelsFirst, 3, [8, 8], [3, 3], [1, 1], [1, 1], [1, 1]).unwrap();
-    assert!(ImageConv::new(first, 4, &[0.0; 108], &[0.0; 4], Clip::NONE).is_err());
+    assert_eq!(
+        ImageConv::new(first, 4, &[0.0; 108], &[0.0; 4], Clip::NONE),
+        Err(WeightsError::Layout {
+            expected: Layout::ChannelsLast
+        })
+    );
     let last = Geometry::new(Layout::ChannelsLast, 3, [8, 8], [3, 3], [1, 1], [1, 1], [1, 1]).unwrap();
     assert!(ImageConv::new(last.clone(), 4, &[0.0; 107], &[0.0; 4], Clip::NONE).is_err());
     assert!(ImageConv::new(last.clone(), 4, &[0.0; 108], &[0.0; 3], Clip::NONE).is_err());

@@ -1,16 +1,16 @@
-//! What the model rewrites (`depthwise`, `pointwise`) share: reading constants, finding the bias and
-//! clip that follow a node so they can be folded into our op, and running an f32 op in a plan.
+//! What the model rewrites (`depthwise`, `image_conv`, `pointwise`) share: reading constants and a
+//! `Conv`'s parts, finding the bias and clip that follow a node so they can be folded into our op,
+//! putting our ops in place, and running an f32 op in a plan.
 
 use std::mem::MaybeUninit;
 
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::internal::bail;
 use tract_onnx::tract_core::ops::binary::TypedBinOp;
+use tract_onnx::tract_core::ops::cnn::{Conv, KernelFormat};
 #[cfg(target_arch = "x86_64")]
 use tract_onnx::tract_core::ops::math::Add;
 use tract_onnx::tract_core::ops::math::{Max, Min};
-
-use tract_onnx::tract_core::ops::cnn::{Conv, KernelFormat};
 
 use super::depthwise::{Clip, Geometry, Layout};
 

@@ -16,6 +16,8 @@ mod error;
 mod fusion;
 #[cfg(feature = "models")]
 pub mod image_conv;
+#[cfg(feature = "models")]
+mod kernels;
 pub mod labels;
 #[cfg(feature = "models")]
 pub mod network;

@@ -19,6 +19,8 @@
 
 use std::mem::MaybeUninit;
 
+use crate::models::kernels::{as_uninit, madd, whole_images};
+
 /// Where the channel axis is, relative to the image's rows and columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Layout {
@@ -140,8 +142,9 @@ impl Clip {
         }
     }
 
+    /// `min(max(x, lo), hi)`.
     #[inline(always)]
-    fn apply(self, x: f32) -> f32 {
+    pub(crate) fn apply(self, x: f32) -> f32 {
         x.max(self.lo).min(self.hi)
     }
 }
@@ -157,6 +160,10 @@ pub enum WeightsError {
     },
     #[error("{found} biases for {channels} channels")]
     Bias { found: usize, channels: usize },
+    #[error("this convolution needs a {expected:?} geometry")]
+    Layout { expected: Layout },
+    #[error("a convolution needs at least one output channel")]
+    NoOutputs,
 }
 
 /// One depthwise convolution ready to run: its geometry, weights in the order its sweep reads them,
@@ -218,13 +225,16 @@ impl Depthwise {
     /// [`Depthwise::run`] into memory not yet written: when it answers `Some`, every value of `output`
     /// has been written.
     pub fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
-        let (input_len, output_len) = (self.geometry.input_len(), self.geometry.output_len());
-        let images = input.len() / input_len;
-        if input.len() != images * input_len || output.len() != images * output_len {
+        if !whole_images(
+            input,
+            self.geometry.input_len(),
+            output,
+            self.geometry.output_len(),
+        ) {
             return None;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if crate::models::kernels::avx2_fma() {
             // SAFETY: the CPU has AVX2 and FMA, asked just above.
             unsafe { self.run_avx2_fma(input, output) };
             return Some(());
@@ -373,13 +383,6 @@ impl Taps {
     }
 }
 
-/// `values` seen as memory to write: the kernels write through it, initialised values only.
-pub(crate) fn as_uninit(values: &mut [f32]) -> &mut [MaybeUninit<f32>] {
-    // SAFETY: `MaybeUninit<f32>` has `f32`'s size and alignment, and every value is initialised; the
-    // kernels only ever write initialised values through the view, so `values` stays initialised.
-    unsafe { &mut *(std::ptr::from_mut::<[f32]>(values) as *mut [MaybeUninit<f32>]) }
-}
-
 /// The kernel rows (or columns) `0..k` whose tap at `origin + t - pad` falls inside `0..len`.
 #[inline(always)]
 fn inside(origin: usize, pad: usize, len: usize, k: usize) -> std::ops::Range<usize> {
@@ -395,12 +398,6 @@ fn block<const FMA: bool, const N: usize>(acc: &mut [f32; N], ks: &[f32], xs: &[
     for i in 0..N {
         acc[i] = madd::<FMA>(ks[i], xs[i], acc[i]);
     }
-}
-
-/// `k * x + acc`: one fused multiply-add where the caller's code is compiled for FMA.
-#[inline(always)]
-pub(crate) fn madd<const FMA: bool>(k: f32, x: f32, acc: f32) -> f32 {
-    if FMA { k.mul_add(x, acc) } else { k * x + acc }
 }
 
 /// The scratch of the channels-first sweep: one channel's phase planes, the offsets of each tap into

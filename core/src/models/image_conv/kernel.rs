@@ -6,8 +6,9 @@
 
 use std::mem::MaybeUninit;
 
-use crate::models::depthwise::kernel::{Taps, as_uninit, madd};
+use crate::models::depthwise::kernel::Taps;
 use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
+use crate::models::kernels::{as_uninit, madd, whole_images};
 
 /// Output channels per block (four AVX vectors).
 const BLOCK: usize = 32;
@@ -35,8 +36,15 @@ impl ImageConv {
     ) -> Result<Self, WeightsError> {
         let inputs = geometry.channels;
         let taps = geometry.kernel_hw[0] * geometry.kernel_hw[1];
-        if kernel.len() != outputs * inputs * taps || geometry.layout != Layout::ChannelsLast || outputs == 0
-        {
+        if geometry.layout != Layout::ChannelsLast {
+            return Err(WeightsError::Layout {
+                expected: Layout::ChannelsLast,
+            });
+        }
+        if outputs == 0 {
+            return Err(WeightsError::NoOutputs);
+        }
+        if kernel.len() != outputs * inputs * taps {
             return Err(WeightsError::Kernel {
                 found: kernel.len(),
                 channels: outputs * inputs,
@@ -90,13 +98,11 @@ impl ImageConv {
     /// [`ImageConv::run`] into memory not yet written: when it answers `Some`, every value of `output`
     /// has been written.
     pub fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
-        let (input_len, output_len) = (self.geometry.input_len(), self.output_len());
-        let images = input.len() / input_len;
-        if input.len() != images * input_len || output.len() != images * output_len {
+        if !whole_images(input, self.geometry.input_len(), output, self.output_len()) {
             return None;
         }
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+        if crate::models::kernels::avx2_fma() {
             // SAFETY: the CPU has AVX2 and FMA, asked just above.
             unsafe { self.run_avx2_fma(input, output) };
             return Some(());
@@ -168,7 +174,7 @@ impl ImageConv {
             }
         }
         for (out, &sum) in out_point[o..o + N].iter_mut().zip(&acc) {
-            out.write(sum.max(self.clip.lo).min(self.clip.hi));
+            out.write(self.clip.apply(sum));
         }
     }
 }

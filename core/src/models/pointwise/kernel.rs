@@ -12,7 +12,7 @@ use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
 
 use crate::models::depthwise::Clip;
-use crate::models::depthwise::kernel::as_uninit;
+use crate::models::kernels::as_uninit;
 
 /// Output channels per tile.
 pub const TILE_ROWS: usize = 6;
@@ -109,7 +109,7 @@ impl Pointwise {
 
     /// Whether this CPU runs [`Pointwise::run`].
     pub fn supported() -> bool {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+        crate::models::kernels::avx2_fma()
     }
 
     /// Convolves `x` (`[inputs][pixels]`) into `out` (`[outputs][pixels]`). `None` when the lengths do
