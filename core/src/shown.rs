@@ -10,13 +10,13 @@ pub(crate) const FIXED_BELOW: f64 = 1e9;
 /// `value` with `decimals` digits after the point, or in scientific notation when it is huge, not
 /// finite or would round to zero while it is not (`Display`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Shown {
+pub(crate) struct Shown {
     value: f64,
     decimals: usize,
 }
 
 /// See [`Shown`] (`value` by value or by reference, as error messages' fields come).
-pub fn shown(value: impl std::borrow::Borrow<f64>, decimals: usize) -> Shown {
+pub(crate) fn shown(value: impl std::borrow::Borrow<f64>, decimals: usize) -> Shown {
     Shown {
         value: *value.borrow(),
         decimals,

@@ -27,7 +27,7 @@ impl PointCloud {
         self.positions.is_empty()
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.positions.clear();
         self.colors.clear();
     }

@@ -50,7 +50,7 @@ pub struct CloudRates {
 }
 
 impl CloudRates {
-    pub fn push(&mut self, row: CloudRateRow) {
+    pub(crate) fn push(&mut self, row: CloudRateRow) {
         self.rows.push(row);
     }
 

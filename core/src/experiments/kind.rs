@@ -41,7 +41,7 @@ pub enum Venue {
 }
 
 impl Kind {
-    pub const ALL: [Kind; 10] = [
+    pub(crate) const ALL: [Kind; 10] = [
         Kind::SonarAccuracy,
         Kind::SonarStep,
         Kind::TofStaticNoise,

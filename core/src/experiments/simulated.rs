@@ -85,11 +85,11 @@ impl SimulatedRun {
     }
 
     /// Switches both boards to `scenario` from their next sample on.
-    pub fn set_scenario(&mut self, scenario: Scenario) {
+    pub(crate) fn set_scenario(&mut self, scenario: Scenario) {
         self.simulator.set_scenario(scenario);
     }
 
-    pub fn layout(&self) -> &Layout {
+    pub(crate) fn layout(&self) -> &Layout {
         &self.layout
     }
 }

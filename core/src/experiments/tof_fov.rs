@@ -42,7 +42,7 @@ fn widen(widest: Option<f64>, angle_deg: f64, seen: bool) -> Option<f64> {
 impl TofFov {
     /// Adds a sample with the receiver `angle_deg` off the axis at `distance_mm` (axial): pair 11
     /// `received` or not, the pose `valid` or not; a new distance starts a new row.
-    pub fn push(&mut self, distance_mm: f64, angle_deg: f64, received: bool, valid: bool) {
+    pub(crate) fn push(&mut self, distance_mm: f64, angle_deg: f64, received: bool, valid: bool) {
         let last = super::step_at(
             &mut self.widest,
             distance_mm,
@@ -67,7 +67,7 @@ impl TofFov {
     }
 
     /// (distance mm, widest angle degrees) where pair 11 received something.
-    pub fn rows(&self) -> Vec<(f64, f64)> {
+    pub(crate) fn rows(&self) -> Vec<(f64, f64)> {
         self.widest
             .iter()
             .filter_map(|w| w.pair_deg.map(|a| (w.distance_mm, a)))

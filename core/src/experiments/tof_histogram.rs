@@ -27,7 +27,7 @@ pub struct TofHistogram {
 
 impl TofHistogram {
     /// Adds one record (ignored once `RECORDS` are in).
-    pub fn push(&mut self, distance_mm: f64) {
+    pub(crate) fn push(&mut self, distance_mm: f64) {
         if !self.is_full() && distance_mm.is_finite() {
             self.records_mm.push(distance_mm);
         }
@@ -54,7 +54,7 @@ impl TofHistogram {
 
     /// (bin centre mm, count): consecutive bins of `BIN_MM` on a grid through 0, from the lowest
     /// record's to the highest's.
-    pub fn bins(&self) -> Vec<(f64, usize)> {
+    pub(crate) fn bins(&self) -> Vec<(f64, usize)> {
         let index = |d: f64| (d / BIN_MM).floor() as i64;
         let (Some(low), Some(high)) = (
             self.records_mm.iter().copied().map(index).min(),
@@ -74,7 +74,7 @@ impl TofHistogram {
     }
 
     /// (mean, std) of all records and of the jump-free ones, with the jump-free count.
-    pub fn stats(&self) -> ((f64, f64), (f64, f64), usize) {
+    pub(crate) fn stats(&self) -> ((f64, f64), (f64, f64), usize) {
         let centre = median(&self.records_mm).unwrap_or(0.0);
         let jump_free: Vec<f64> = self
             .records_mm

@@ -22,7 +22,7 @@ struct Step {
 
 /// One row: true, median measured, error (mm), non-linearity (%).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LinearityRow {
+pub(crate) struct LinearityRow {
     pub true_mm: f64,
     pub measured_mm: f64,
     pub error_mm: f64,
@@ -36,7 +36,7 @@ pub struct TofLinearity {
 
 impl TofLinearity {
     /// Adds a record with the pair at `true_mm` (`None`: no edge); a new true distance starts a step.
-    pub fn push(&mut self, true_mm: f64, measured_mm: Option<f64>) {
+    pub(crate) fn push(&mut self, true_mm: f64, measured_mm: Option<f64>) {
         let step = super::step_at(
             &mut self.steps,
             true_mm,
@@ -57,7 +57,7 @@ impl TofLinearity {
     }
 
     /// The distances where the pair heard something, in order.
-    pub fn rows(&self) -> Vec<LinearityRow> {
+    pub(crate) fn rows(&self) -> Vec<LinearityRow> {
         self.steps
             .iter()
             .filter_map(|step| {

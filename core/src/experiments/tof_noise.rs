@@ -72,7 +72,7 @@ impl TofStaticNoise {
     }
 
     /// The next samples are of another held pose, `name`.
-    pub fn hold(&mut self, name: &'static str) {
+    pub(crate) fn hold(&mut self, name: &'static str) {
         self.poses.push(HeldPose {
             name,
             samples: Vec::new(),

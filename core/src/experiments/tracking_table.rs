@@ -10,7 +10,7 @@ use crate::vision::Rect;
 
 /// One of seed 002 Table 1's test cases.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeedTest {
+pub(crate) struct SeedTest {
     pub ms: f64,
     /// The tracking area, width x height px.
     pub window_px: (u32, u32),

@@ -102,7 +102,7 @@ impl Detector {
 
     /// [`Detector::detect`], with the model's own time on the clock `now_ms` (the frame's resize and the
     /// boxes' decoding left out, as a runtime's benchmark of the same model would).
-    pub fn detect_timed(
+    pub(crate) fn detect_timed(
         &mut self,
         frame: &impl ColorFrame,
         pick: Pick,

@@ -6,11 +6,11 @@
 
 pub mod card;
 #[cfg(feature = "models")]
-pub mod classify;
+pub(crate) mod classify;
 #[cfg(feature = "models")]
 pub mod depthwise;
 #[cfg(feature = "models")]
-pub mod detect;
+pub(crate) mod detect;
 mod error;
 #[cfg(feature = "models")]
 mod fusion;
@@ -18,7 +18,7 @@ mod fusion;
 pub mod image_conv;
 #[cfg(feature = "models")]
 mod kernels;
-pub mod labels;
+pub(crate) mod labels;
 #[cfg(feature = "models")]
 pub mod network;
 pub mod output;

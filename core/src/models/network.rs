@@ -33,7 +33,7 @@ fn names(model: &InferenceModel, outlets: &[OutletId], of_node: bool) -> Vec<Str
 impl Network {
     /// Parses `onnx` and checks it has `input` (name, and shape where the file fixes one) and the named
     /// `outputs`; the plan then returns exactly those outputs in that order.
-    pub fn load(onnx: &[u8], input: &Input, outputs: &[&str]) -> Result<Self, ModelError> {
+    pub(crate) fn load(onnx: &[u8], input: &Input, outputs: &[&str]) -> Result<Self, ModelError> {
         #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
         super::wasm_gemm::link();
         let mut model = tract_onnx::onnx()

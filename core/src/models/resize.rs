@@ -98,7 +98,7 @@ impl Resizer {
     }
 
     /// `frame` resized to `width`x`height`, packed RGB, into `out`.
-    pub fn resize(&mut self, frame: &impl ColorFrame, width: usize, height: usize, out: &mut Vec<u8>) {
+    pub(crate) fn resize(&mut self, frame: &impl ColorFrame, width: usize, height: usize, out: &mut Vec<u8>) {
         let (in_w, in_h) = (frame.width(), frame.height());
         if (self.columns.in_size, self.columns.out_size) != (in_w, width) {
             self.columns = Axis::new(in_w, width);

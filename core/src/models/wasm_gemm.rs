@@ -45,7 +45,7 @@ pub fn use_ours(ours: bool) {
 
 /// Makes sure the linker keeps the registrations (wasm-ld drops an object nothing references, and
 /// inventory's entries with it).
-pub fn link() {
+pub(crate) fn link() {
     std::hint::black_box((run_tile as *const (), preferred as *const ()));
 }
 

@@ -16,7 +16,7 @@ pub struct ApproachSpeed {
 impl ApproachSpeed {
     /// Adds the distance `distance_m` seen at `t_s`. The same time again is ignored (the same reading
     /// seen twice); an older time restarts the series.
-    pub fn push(&mut self, t_s: f64, distance_m: f64) {
+    pub(crate) fn push(&mut self, t_s: f64, distance_m: f64) {
         if !(t_s.is_finite() && distance_m.is_finite()) {
             return;
         }
@@ -32,7 +32,7 @@ impl ApproachSpeed {
     }
 
     /// Forgets the series (the input went away).
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.points.clear();
     }
 

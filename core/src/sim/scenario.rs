@@ -44,7 +44,7 @@ crate::named_enum! {
 }
 
 /// A triangle wave between `low` and `high` moving at `speed` (units per second).
-pub fn triangle(t_s: f64, low: f64, high: f64, speed: f64) -> f64 {
+pub(crate) fn triangle(t_s: f64, low: f64, high: f64, speed: f64) -> f64 {
     let span = high - low;
     if span <= 0.0 || speed <= 0.0 {
         return low;

@@ -23,7 +23,7 @@ pub(crate) const CYCLE_NS: u64 = 60_000_000;
 const RANGE_NOISE_M: f64 = 0.003;
 
 #[derive(Debug, Clone)]
-pub struct SonarBoard {
+pub(crate) struct SonarBoard {
     geometry: SonarGeometry,
     next_at_ns: u64,
     seq: u32,
@@ -34,7 +34,7 @@ pub struct SonarBoard {
 }
 
 impl SonarBoard {
-    pub fn new(geometry: SonarGeometry) -> Self {
+    pub(crate) fn new(geometry: SonarGeometry) -> Self {
         Self {
             geometry,
             next_at_ns: 0,
@@ -119,7 +119,7 @@ impl SonarBoard {
         }
     }
 
-    pub fn step(&mut self, config: &SimConfig, air: Air, rng: &mut Rng) -> SimLine {
+    pub(crate) fn step(&mut self, config: &SimConfig, air: Air, rng: &mut Rng) -> SimLine {
         let stagger_s = config.sonar_stagger_ms.max(0.0) * 1e-3;
         let [(x_m, y_m), (x2_m, y2_m)] = self.object_m(config, stagger_s, rng);
         let speed_m_s = speed_of_sound_m_s(air.true_c);

@@ -24,7 +24,7 @@ const DISTANCE_NOISE_MM: f64 = 0.53;
 const FACING_RPY_DEG: [f64; 3] = [180.0, 0.0, 0.0];
 
 #[derive(Debug, Clone)]
-pub struct TofBoard {
+pub(crate) struct TofBoard {
     layout: Layout,
     next_at_ns: u64,
     seq: u32,
@@ -34,7 +34,7 @@ pub struct TofBoard {
 }
 
 impl TofBoard {
-    pub fn new(layout: Layout) -> Self {
+    pub(crate) fn new(layout: Layout) -> Self {
         Self {
             layout,
             next_at_ns: PERIOD_NS / 2,
@@ -98,7 +98,7 @@ impl TofBoard {
         }
     }
 
-    pub fn step(&mut self, config: &SimConfig, air: Air, rng: &mut Rng) -> SimLine {
+    pub(crate) fn step(&mut self, config: &SimConfig, air: Air, rng: &mut Rng) -> SimLine {
         let (xyz_mm, rpy_deg) = self.pose(config, rng);
         let pose: Isometry3<f64> = pose_from_xyz_rpy(xyz_mm, rpy_deg);
         let speed_mm_us = speed_of_sound_m_s(air.true_c) / 1000.0;

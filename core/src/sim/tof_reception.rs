@@ -43,7 +43,7 @@ pub fn near_field_bias_mm(distance_mm: f64) -> f64 {
 }
 
 /// Whether `receiver` (emitter frame, mm) facing along `receiver_axis` hears `emitter`.
-pub fn hears(emitter: &Point3<f64>, receiver: &Point3<f64>, receiver_axis: &Vector3<f64>) -> bool {
+pub(crate) fn hears(emitter: &Point3<f64>, receiver: &Point3<f64>, receiver_axis: &Vector3<f64>) -> bool {
     let path = receiver - emitter;
     let axial_mm = path.z;
     if !(axial_mm > 0.0 && path.norm() <= RANGE_MM) {

@@ -22,7 +22,7 @@ impl HueLut {
     /// From the histogram's bin values (normally [`super::HueHistogram::normalized`]) as
     /// `calcBackProject` builds its table: `saturate_cast<uchar>(bin value)`, i.e. round half to even
     /// and clamp to 0..=255; hues outside `0..180` (and so [`MASKED`]) get 0.
-    pub fn new(bin_values: &[f32]) -> Result<Self, VisionError> {
+    pub(crate) fn new(bin_values: &[f32]) -> Result<Self, VisionError> {
         if !(1..=256).contains(&bin_values.len()) {
             return Err(VisionError::Bins(bin_values.len()));
         }
@@ -34,7 +34,7 @@ impl HueLut {
         Ok(Self { by_hue })
     }
 
-    pub fn get(&self, hue: u8) -> u8 {
+    pub(crate) fn get(&self, hue: u8) -> u8 {
         self.by_hue[usize::from(hue)]
     }
 }

@@ -18,7 +18,7 @@ pub enum PixelFormat {
 }
 
 impl PixelFormat {
-    pub const fn channels(self) -> usize {
+    pub(crate) const fn channels(self) -> usize {
         match self {
             PixelFormat::Rgb | PixelFormat::Bgr => 3,
             PixelFormat::Rgba => 4,
@@ -296,7 +296,7 @@ pub struct I420Frame<'a> {
 }
 
 impl<'a> I420Frame<'a> {
-    pub fn new(
+    pub(crate) fn new(
         width: usize,
         height: usize,
         y: &'a [u8],

@@ -20,11 +20,11 @@ impl Plane {
         }
     }
 
-    pub fn width(&self) -> usize {
+    pub(crate) fn width(&self) -> usize {
         self.width
     }
 
-    pub fn height(&self) -> usize {
+    pub(crate) fn height(&self) -> usize {
         self.height
     }
 
@@ -37,14 +37,14 @@ impl Plane {
     }
 
     /// Changes the size, keeping the allocation when it is big enough (contents then unspecified).
-    pub fn resize(&mut self, width: usize, height: usize) {
+    pub(crate) fn resize(&mut self, width: usize, height: usize) {
         self.width = width;
         self.height = height;
         self.data.resize(width * height, 0);
     }
 
     /// Row `y`, empty when outside.
-    pub fn row(&self, y: usize) -> &[u8] {
+    pub(crate) fn row(&self, y: usize) -> &[u8] {
         self.data
             .get(y * self.width..(y + 1) * self.width)
             .unwrap_or_default()
@@ -73,15 +73,15 @@ pub struct HsvImage {
 }
 
 impl HsvImage {
-    pub fn width(&self) -> usize {
+    pub(crate) fn width(&self) -> usize {
         self.width
     }
 
-    pub fn height(&self) -> usize {
+    pub(crate) fn height(&self) -> usize {
         self.height
     }
 
-    pub fn pixels(&self) -> &[Hsv] {
+    pub(crate) fn pixels(&self) -> &[Hsv] {
         &self.pixels
     }
 

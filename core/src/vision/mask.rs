@@ -30,26 +30,26 @@ impl HsvMask {
         Ok(Self { s_min, v_min, v_max })
     }
 
-    pub fn s_min(&self) -> u8 {
+    pub(crate) fn s_min(&self) -> u8 {
         self.s_min
     }
 
-    pub fn v_min(&self) -> u8 {
+    pub(crate) fn v_min(&self) -> u8 {
         self.v_min
     }
 
-    pub fn v_max(&self) -> u8 {
+    pub(crate) fn v_max(&self) -> u8 {
         self.v_max
     }
 
     /// Both bounds are inclusive, as `inRange`.
     #[inline(always)]
-    pub fn contains(&self, hsv: Hsv) -> bool {
+    pub(crate) fn contains(&self, hsv: Hsv) -> bool {
         hsv.s >= self.s_min && hsv.v >= self.v_min && hsv.v <= self.v_max
     }
 
     /// The mask image: 255 where [`HsvMask::contains`], else 0, into `out` (resized).
-    pub fn apply(&self, hsv: &HsvImage, out: &mut Plane) {
+    pub(crate) fn apply(&self, hsv: &HsvImage, out: &mut Plane) {
         out.resize(hsv.width(), hsv.height());
         for (m, &p) in out.data_mut().iter_mut().zip(hsv.pixels()) {
             *m = if self.contains(p) { 255 } else { 0 };

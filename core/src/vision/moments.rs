@@ -30,7 +30,7 @@ const PIECE_PX: usize = 1024;
 
 impl Moments {
     /// All moments of `plane` inside `window` (clipped to the plane).
-    pub fn of(plane: &Plane, window: Rect) -> Self {
+    pub(crate) fn of(plane: &Plane, window: Rect) -> Self {
         let [m00, m10, m01, m20, m11, m02] = sums::<true>(plane, window);
         Self {
             m00: m00 as f64,

@@ -64,7 +64,7 @@ impl Rect {
     }
 
     /// Whether every pixel of `other` is in this rect (an empty `other` always is).
-    pub fn contains(&self, other: Rect) -> bool {
+    pub(crate) fn contains(&self, other: Rect) -> bool {
         other.is_empty()
             || (self.x <= other.x
                 && self.y <= other.y
@@ -73,7 +73,7 @@ impl Rect {
     }
 
     /// Grown by `margin` px on each side, then cut to `frame`.
-    pub fn grown(&self, margin: i32, frame: Rect) -> Rect {
+    pub(crate) fn grown(&self, margin: i32, frame: Rect) -> Rect {
         let widen = |v: i32| v.saturating_add(margin.saturating_mul(2));
         Rect::new(
             self.x.saturating_sub(margin),

@@ -108,7 +108,7 @@ impl Geometry {
 }
 
 /// Outputs summed per block in the channels-first sweep: four AVX vectors, eight SIMD128 ones.
-pub const BLOCK: usize = 32;
+pub(crate) const BLOCK: usize = 32;
 /// Channels per block in the channels-last sweep.
 const CHANNEL_BLOCK: usize = 32;
 
@@ -127,7 +127,7 @@ impl Clip {
     };
 
     /// This clip followed by `max(x, value)`.
-    pub fn then_max(self, value: f32) -> Self {
+    pub(crate) fn then_max(self, value: f32) -> Self {
         Self {
             lo: self.lo.max(value),
             hi: self.hi.max(value),
@@ -135,7 +135,7 @@ impl Clip {
     }
 
     /// This clip followed by `min(x, value)`.
-    pub fn then_min(self, value: f32) -> Self {
+    pub(crate) fn then_min(self, value: f32) -> Self {
         Self {
             lo: self.lo,
             hi: self.hi.min(value),
@@ -208,11 +208,11 @@ impl Depthwise {
         })
     }
 
-    pub fn geometry(&self) -> &Geometry {
+    pub(crate) fn geometry(&self) -> &Geometry {
         &self.geometry
     }
 
-    pub fn clip(&self) -> Clip {
+    pub(crate) fn clip(&self) -> Clip {
         self.clip
     }
 
@@ -224,7 +224,7 @@ impl Depthwise {
 
     /// [`Depthwise::run`] into memory not yet written: when it answers `Some`, every value of `output`
     /// has been written.
-    pub fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
+    pub(crate) fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
         if !whole_images(
             input,
             self.geometry.input_len(),
@@ -373,7 +373,7 @@ pub(crate) struct Taps {
 impl Taps {
     /// The taps of output point `(y, x)` of `g`.
     #[inline(always)]
-    pub fn of(g: &Geometry, y: usize, x: usize) -> Self {
+    pub(crate) fn of(g: &Geometry, y: usize, x: usize) -> Self {
         let origin = [y * g.stride_hw[0], x * g.stride_hw[1]];
         Self {
             rows: inside(origin[0], g.pad_before_hw[0], g.input_hw[0], g.kernel_hw[0]),

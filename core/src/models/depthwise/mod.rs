@@ -11,7 +11,7 @@
 //! fused; AVX2 + FMA where the CPU has them). tract then optimises the rest of the model as before.
 //! [`use_ours`]`(false)` keeps tract's own op (comparisons; for models loaded after the call).
 
-pub mod kernel;
+pub(crate) mod kernel;
 mod op;
 mod rewrite;
 

@@ -13,7 +13,7 @@ use crate::models::fusion::eval_f32;
 pub const OP_NAME: &str = "CobotsenseDepthwise";
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct DepthwiseOp {
+pub(crate) struct DepthwiseOp {
     pub(super) kernel: Arc<Depthwise>,
     pub(super) output_shape: TVec<usize>,
 }

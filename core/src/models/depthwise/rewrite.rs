@@ -12,7 +12,7 @@ use super::op::DepthwiseOp;
 use crate::models::fusion::{conv_parts, following_clip, replace_each};
 
 /// Replaces what it can; returns how many convolutions it replaced.
-pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
+pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     replace_each(model, |model, id| {
         Ok(depthwise_at(model, id)?.map(|found| {
             let op = DepthwiseOp {

@@ -72,15 +72,15 @@ impl ImageConv {
         })
     }
 
-    pub fn geometry(&self) -> &Geometry {
+    pub(crate) fn geometry(&self) -> &Geometry {
         &self.geometry
     }
 
-    pub fn outputs(&self) -> usize {
+    pub(crate) fn outputs(&self) -> usize {
         self.outputs
     }
 
-    pub fn clip(&self) -> Clip {
+    pub(crate) fn clip(&self) -> Clip {
         self.clip
     }
 
@@ -97,7 +97,7 @@ impl ImageConv {
 
     /// [`ImageConv::run`] into memory not yet written: when it answers `Some`, every value of `output`
     /// has been written.
-    pub fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
+    pub(crate) fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
         if !whole_images(input, self.geometry.input_len(), output, self.output_len()) {
             return None;
         }

@@ -9,7 +9,7 @@
 //! with our matrix kernel, `wasm_gemm`). [`use_ours`]`(false)` keeps tract's (comparisons; for models
 //! loaded after the call).
 
-pub mod kernel;
+pub(crate) mod kernel;
 mod op;
 mod rewrite;
 

@@ -13,7 +13,7 @@ use crate::models::fusion::eval_f32;
 pub const OP_NAME: &str = "CobotsenseImageConv";
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct ImageConvOp {
+pub(crate) struct ImageConvOp {
     pub(super) kernel: Arc<ImageConv>,
     pub(super) output_shape: TVec<usize>,
 }

@@ -16,7 +16,7 @@ use crate::models::fusion::{conv_parts, following_clip, replace_each};
 pub const MAX_INPUTS: usize = 4;
 
 /// Replaces what it can; returns how many convolutions it replaced.
-pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
+pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     replace_each(model, |model, id| {
         Ok(image_conv_at(model, id)?.map(|(kernel, output_shape, last)| {
             let op = ImageConvOp {

@@ -15,9 +15,9 @@ use crate::models::depthwise::Clip;
 use crate::models::kernels::as_uninit;
 
 /// Output channels per tile.
-pub const TILE_ROWS: usize = 6;
+pub(crate) const TILE_ROWS: usize = 6;
 /// Pixels per tile: two AVX vectors.
-pub const TILE_COLS: usize = 16;
+pub(crate) const TILE_COLS: usize = 16;
 /// Bytes of input (all channels of a chunk of pixels) swept by every tile of weights in turn: half
 /// a 512 KB L2.
 const CACHE_BLOCK_BYTES: usize = 256 * 1024;
@@ -95,15 +95,15 @@ impl Pointwise {
         })
     }
 
-    pub fn inputs(&self) -> usize {
+    pub(crate) fn inputs(&self) -> usize {
         self.inputs
     }
 
-    pub fn outputs(&self) -> usize {
+    pub(crate) fn outputs(&self) -> usize {
         self.outputs
     }
 
-    pub fn clip(&self) -> Clip {
+    pub(crate) fn clip(&self) -> Clip {
         self.clip
     }
 
@@ -120,7 +120,7 @@ impl Pointwise {
 
     /// [`Pointwise::run`] into memory not yet written: when it answers `Some`, every value of `out` has
     /// been written.
-    pub fn run_into(&self, x: &[f32], out: &mut [MaybeUninit<f32>]) -> Option<()> {
+    pub(crate) fn run_into(&self, x: &[f32], out: &mut [MaybeUninit<f32>]) -> Option<()> {
         let pixels = x.len() / self.inputs;
         if x.len() != pixels * self.inputs || out.len() != pixels * self.outputs || !Self::supported() {
             return None;

@@ -10,7 +10,7 @@
 //! run). Elsewhere (wasm32, CPUs without AVX2/FMA) tract's products stay. [`use_ours`]`(false)` keeps
 //! tract's (comparisons; for models loaded after the call).
 
-pub mod kernel;
+pub(crate) mod kernel;
 mod op;
 mod rewrite;
 

@@ -13,7 +13,7 @@ use crate::models::fusion::eval_f32;
 pub const OP_NAME: &str = "CobotsensePointwise";
 
 #[derive(Debug, Clone, PartialEq)]
-pub struct PointwiseOp {
+pub(crate) struct PointwiseOp {
     pub(super) kernel: Arc<Pointwise>,
     pub(super) output_shape: TVec<usize>,
 }

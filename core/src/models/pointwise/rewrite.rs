@@ -12,7 +12,7 @@ use super::op::PointwiseOp;
 use crate::models::fusion::{constant, following_bias, following_clip, replace_each};
 
 /// Replaces what it can; returns how many products it replaced.
-pub fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
+pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     replace_each(model, |model, id| {
         Ok(pointwise_at(model, id)?.map(|(kernel, output_shape, last)| {
             let op = PointwiseOp {

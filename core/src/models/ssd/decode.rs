@@ -22,12 +22,12 @@ impl Corners {
         }
     }
 
-    pub fn area(&self) -> f32 {
+    pub(crate) fn area(&self) -> f32 {
         (self.ymax - self.ymin) * (self.xmax - self.xmin)
     }
 
     /// Intersection over union, as the reference computes it (a tiny epsilon keeps empty boxes at 0).
-    pub fn iou(&self, other: &Corners) -> f32 {
+    pub(crate) fn iou(&self, other: &Corners) -> f32 {
         let h = (self.ymax.min(other.ymax) - self.ymin.max(other.ymin)).max(0.0);
         let w = (self.xmax.min(other.xmax) - self.xmin.max(other.xmin)).max(0.0);
         let inter = h * w;

@@ -1,8 +1,8 @@
 //! Reading SSD outputs: anchors, box decoding, score activation, non-maximum suppression.
 
-pub mod anchors;
-pub mod decode;
-pub mod nms;
+pub(crate) mod anchors;
+pub(crate) mod decode;
+pub(crate) mod nms;
 
 pub use anchors::{Anchor, ssd300_anchors};
 pub use decode::{Corners, decode_box};

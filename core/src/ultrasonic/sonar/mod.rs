@@ -113,7 +113,7 @@ pub enum SonarProblem {
 
 impl SonarProblem {
     /// Its stable code on the wire (`problem_code`), for tools; the same word as its serde tag.
-    pub fn code(&self) -> &'static str {
+    pub(crate) fn code(&self) -> &'static str {
         match self {
             SonarProblem::NoEcho { .. } => "no_echo",
             SonarProblem::OutOfRange { .. } => "out_of_range",
@@ -202,7 +202,12 @@ pub fn solve_times(
 }
 
 /// Solves a sample that already holds two distances (the plain-cm serial lines).
-pub fn solve_distances(geometry: &SonarGeometry, budget: &ErrorBudget, d1_m: f64, d2_m: f64) -> SonarFix {
+pub(crate) fn solve_distances(
+    geometry: &SonarGeometry,
+    budget: &ErrorBudget,
+    d1_m: f64,
+    d2_m: f64,
+) -> SonarFix {
     if !(d1_m.is_finite() && d2_m.is_finite()) || d1_m < 0.0 || d2_m < 0.0 {
         return SonarFix::rejected(None, None, SonarProblem::NotFinite);
     }

@@ -23,7 +23,7 @@ pub enum AnalyticError {
 
 impl AnalyticError {
     /// Its stable code on the wire (`problem_code`).
-    pub fn code(&self) -> &'static str {
+    pub(crate) fn code(&self) -> &'static str {
         match self {
             AnalyticError::NoIntersection { .. } => "no_sphere_intersection",
             AnalyticError::Degenerate => "degenerate",

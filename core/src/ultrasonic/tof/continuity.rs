@@ -36,9 +36,7 @@ fn board_reach_mm(since_last_s: f64) -> f64 {
 
 /// Why the history was dropped before a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum HistoryBreak {
-    /// The board's counter skipped or restarted (lines lost, a reconnect, a joined log).
-    SeqGap,
+pub(crate) enum HistoryBreak {
     /// More than [`MAX_GAP_S`] since the newest history sample, or time went backwards.
     TimeGap,
     /// A distance changed faster than [`MAX_BOARD_SPEED_MM_S`] allows.
@@ -47,19 +45,19 @@ pub enum HistoryBreak {
 
 /// The board's counter, checked from sample to sample.
 #[derive(Debug, Clone, Default)]
-pub struct SeqTracker {
+pub(crate) struct SeqTracker {
     last: Option<u32>,
 }
 
 impl SeqTracker {
     /// Whether `seq` does not follow the previous one; remembers it.
-    pub fn breaks(&mut self, seq: u32) -> bool {
+    pub(crate) fn breaks(&mut self, seq: u32) -> bool {
         let broken = self.last.is_some_and(|last| seq != last.wrapping_add(1));
         self.last = Some(seq);
         broken
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.last = None;
     }
 }

@@ -85,14 +85,14 @@ impl Prediction {
 
 /// The newest corrected distances of the nine channels, with their times.
 #[derive(Debug, Clone, Default)]
-pub struct JumpHistory {
+pub(crate) struct JumpHistory {
     samples: VecDeque<(f64, [f64; PAIRS])>,
     newest_pose: Option<AcceptedPose>,
 }
 
 impl JumpHistory {
     /// The newest accepted sample as seen from a sample at `t_s`, `None` when the history is empty.
-    pub fn newest(&self, t_s: f64) -> Option<Newest> {
+    pub(crate) fn newest(&self, t_s: f64) -> Option<Newest> {
         self.samples.back().map(|(t, distances_mm)| Newest {
             since_s: t_s - t,
             distances_mm: *distances_mm,
@@ -201,7 +201,7 @@ impl JumpHistory {
     }
 
     /// Adds an accepted sample: its corrected distances and, when solved, its pose.
-    pub fn push(&mut self, t_s: f64, distances_mm: [f64; PAIRS], pose: Option<AcceptedPose>) {
+    pub(crate) fn push(&mut self, t_s: f64, distances_mm: [f64; PAIRS], pose: Option<AcceptedPose>) {
         if self.samples.len() == HISTORY {
             self.samples.pop_front();
         }
@@ -209,7 +209,7 @@ impl JumpHistory {
         self.newest_pose = pose;
     }
 
-    pub fn clear(&mut self) {
+    pub(crate) fn clear(&mut self) {
         self.samples.clear();
         self.newest_pose = None;
     }

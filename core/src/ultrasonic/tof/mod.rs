@@ -9,15 +9,15 @@
 
 pub mod analytic;
 pub mod calibrate;
-pub mod continuity;
-pub mod fit_quality;
-pub mod geometry;
+pub(crate) mod continuity;
+pub(crate) mod fit_quality;
+pub(crate) mod geometry;
 pub mod history;
 pub mod pose;
 pub mod refine;
 mod search;
 mod solver;
-pub mod unwrap;
+pub(crate) mod unwrap;
 
 use nalgebra::{Isometry3, Matrix6, Vector3};
 
@@ -54,7 +54,7 @@ pub enum TofProblem {
 
 impl TofProblem {
     /// Its stable code on the wire (`problem_code`), for tools.
-    pub fn code(&self) -> &'static str {
+    pub(crate) fn code(&self) -> &'static str {
         match self {
             TofProblem::BadTime { .. } => "bad_time",
             TofProblem::Inconsistent { .. } => "inconsistent",

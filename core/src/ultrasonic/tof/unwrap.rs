@@ -87,7 +87,7 @@ pub(crate) const MAX_MINORITY_JUMPS: usize = 2;
 
 /// What the common part of the prediction error says.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Common {
+pub(crate) enum Common {
     /// The board is still and exactly one whole number of periods (this many) fits it.
     Periods(i32),
     /// The board moves: a common shift cannot be told from motion, and the common part is taken as
@@ -99,7 +99,7 @@ pub enum Common {
 
 /// How many whole periods each channel seems off, and how far the history backs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct JumpReading {
+pub(crate) struct JumpReading {
     /// Whole periods to take off each channel (0 where it reads clean or reads nothing).
     pub periods: [i32; PAIRS],
     /// Channels that sit between whole numbers of periods (outside the tolerance of every whole
