@@ -19,7 +19,7 @@
 
 use std::mem::MaybeUninit;
 
-use crate::models::kernels::{as_uninit, madd, whole_images};
+use crate::models::kernels::{ImageKernel, as_uninit, madd, run_images};
 
 /// Where the channel axis is, relative to the image's rows and columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -177,6 +177,35 @@ pub struct Depthwise {
     clip: Clip,
 }
 
+impl ImageKernel for Depthwise {
+    fn input_len(&self) -> usize {
+        self.geometry.input_len()
+    }
+
+    fn output_len(&self) -> usize {
+        self.geometry.output_len()
+    }
+
+    #[inline(always)]
+    fn convolve_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+        let inputs = input.chunks_exact(self.geometry.input_len());
+        let outputs = output.chunks_exact_mut(self.geometry.output_len());
+        match self.geometry.layout {
+            Layout::ChannelsFirst => {
+                let mut phases = PhasePlanes::new(&self.geometry);
+                for (image, out) in inputs.zip(outputs) {
+                    self.channels_first::<FMA>(image, out, &mut phases);
+                }
+            }
+            Layout::ChannelsLast => {
+                for (image, out) in inputs.zip(outputs) {
+                    self.channels_last::<FMA>(image, out);
+                }
+            }
+        }
+    }
+}
+
 impl Depthwise {
     /// `kernel` is `[C][kh][kw]` (ONNX's `[C, 1, kh, kw]`), `bias` one per channel.
     pub fn new(geometry: Geometry, kernel: &[f32], bias: &[f32], clip: Clip) -> Result<Self, WeightsError> {
@@ -225,47 +254,7 @@ impl Depthwise {
     /// [`Depthwise::run`] into memory not yet written: when it answers `Some`, every value of `output`
     /// has been written.
     pub(crate) fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
-        if !whole_images(
-            input,
-            self.geometry.input_len(),
-            output,
-            self.geometry.output_len(),
-        ) {
-            return None;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if crate::models::kernels::avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, asked just above.
-            unsafe { self.run_avx2_fma(input, output) };
-            return Some(());
-        }
-        self.run_images::<false>(input, output);
-        Some(())
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn run_avx2_fma(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        self.run_images::<true>(input, output);
-    }
-
-    #[inline(always)]
-    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        let inputs = input.chunks_exact(self.geometry.input_len());
-        let outputs = output.chunks_exact_mut(self.geometry.output_len());
-        match self.geometry.layout {
-            Layout::ChannelsFirst => {
-                let mut phases = PhasePlanes::new(&self.geometry);
-                for (image, out) in inputs.zip(outputs) {
-                    self.channels_first::<FMA>(image, out, &mut phases);
-                }
-            }
-            Layout::ChannelsLast => {
-                for (image, out) in inputs.zip(outputs) {
-                    self.channels_last::<FMA>(image, out);
-                }
-            }
-        }
+        run_images(self, input, output)
     }
 
     #[inline(always)]

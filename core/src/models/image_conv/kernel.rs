@@ -8,7 +8,7 @@ use std::mem::MaybeUninit;
 
 use crate::models::depthwise::kernel::Taps;
 use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
-use crate::models::kernels::{as_uninit, madd, whole_images};
+use crate::models::kernels::{ImageKernel, as_uninit, madd, run_images};
 
 /// Output channels per block (four AVX vectors).
 const BLOCK: usize = 32;
@@ -22,6 +22,43 @@ pub struct ImageConv {
     weights: Vec<f32>,
     bias: Vec<f32>,
     clip: Clip,
+}
+
+impl ImageKernel for ImageConv {
+    fn input_len(&self) -> usize {
+        self.geometry.input_len()
+    }
+
+    fn output_len(&self) -> usize {
+        ImageConv::output_len(self)
+    }
+
+    #[inline(always)]
+    fn convolve_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+        let g = &self.geometry;
+        let out_w = g.output_hw[1];
+        for (image, out) in input
+            .chunks_exact(g.input_len())
+            .zip(output.chunks_exact_mut(self.output_len()))
+        {
+            for (point, out_point) in out.chunks_exact_mut(self.outputs).enumerate() {
+                let taps = Taps::of(g, point / out_w, point % out_w);
+                let mut o = 0;
+                while o + BLOCK <= self.outputs {
+                    self.block::<FMA, BLOCK>(image, &taps, o, out_point);
+                    o += BLOCK;
+                }
+                while o + 8 <= self.outputs {
+                    self.block::<FMA, 8>(image, &taps, o, out_point);
+                    o += 8;
+                }
+                while o < self.outputs {
+                    self.block::<FMA, 1>(image, &taps, o, out_point);
+                    o += 1;
+                }
+            }
+        }
+    }
 }
 
 impl ImageConv {
@@ -98,50 +135,7 @@ impl ImageConv {
     /// [`ImageConv::run`] into memory not yet written: when it answers `Some`, every value of `output`
     /// has been written.
     pub(crate) fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
-        if !whole_images(input, self.geometry.input_len(), output, self.output_len()) {
-            return None;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if crate::models::kernels::avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA, asked just above.
-            unsafe { self.run_avx2_fma(input, output) };
-            return Some(());
-        }
-        self.run_images::<false>(input, output);
-        Some(())
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn run_avx2_fma(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        self.run_images::<true>(input, output);
-    }
-
-    #[inline(always)]
-    fn run_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        let g = &self.geometry;
-        let out_w = g.output_hw[1];
-        for (image, out) in input
-            .chunks_exact(g.input_len())
-            .zip(output.chunks_exact_mut(self.output_len()))
-        {
-            for (point, out_point) in out.chunks_exact_mut(self.outputs).enumerate() {
-                let taps = Taps::of(g, point / out_w, point % out_w);
-                let mut o = 0;
-                while o + BLOCK <= self.outputs {
-                    self.block::<FMA, BLOCK>(image, &taps, o, out_point);
-                    o += BLOCK;
-                }
-                while o + 8 <= self.outputs {
-                    self.block::<FMA, 8>(image, &taps, o, out_point);
-                    o += 8;
-                }
-                while o < self.outputs {
-                    self.block::<FMA, 1>(image, &taps, o, out_point);
-                    o += 1;
-                }
-            }
-        }
+        run_images(self, input, output)
     }
 
     /// Output channels `o..o + N` of one output point.
