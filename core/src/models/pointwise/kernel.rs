@@ -197,16 +197,28 @@ impl Pointwise {
         let rows = TILE_ROWS.min(self.outputs - first);
         for (r, a) in acc.iter().enumerate().take(rows) {
             let bias = _mm256_set1_ps(self.bias[first + r]);
-            let mut values = [0.0f32; TILE_COLS];
-            for (half, &sum) in a.iter().enumerate() {
-                let value = _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sum, bias), lo), hi);
-                let dst = &mut values[half * 8..half * 8 + 8];
-                // SAFETY: `dst` holds 8 floats: one unaligned store.
-                unsafe { _mm256_storeu_ps(dst.as_mut_ptr(), value) };
-            }
+            let [left, right] = a.map(|sum| _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sum, bias), lo), hi));
             let start = (first + r) * pixels + p;
-            for (o, &v) in out[start..start + cols].iter_mut().zip(&values[..cols]) {
-                o.write(v);
+            let dst = &mut out[start..start + cols];
+            if cols == TILE_COLS {
+                // SAFETY: `dst` holds 16 floats (`MaybeUninit<f32>` is laid out as `f32`): two unaligned
+                // stores of 8, straight into the output.
+                unsafe {
+                    let to = dst.as_mut_ptr().cast::<f32>();
+                    _mm256_storeu_ps(to, left);
+                    _mm256_storeu_ps(to.add(8), right);
+                }
+            } else {
+                // The last pixels of the plane: through a buffer, only the `cols` that exist.
+                let mut values = [0.0f32; TILE_COLS];
+                // SAFETY: `values` holds 16 floats: two unaligned stores of 8.
+                unsafe {
+                    _mm256_storeu_ps(values.as_mut_ptr(), left);
+                    _mm256_storeu_ps(values.as_mut_ptr().add(8), right);
+                }
+                for (o, &v) in dst.iter_mut().zip(&values) {
+                    o.write(v);
+                }
             }
         }
     }
