@@ -3,7 +3,7 @@
 # ~/.cache/cobotsense/bench-venv made on first use), on the same input tensors in the same run. Prints both
 # and the ratio ours/onnxruntime for each of the three models.
 #
-# Usage: scripts/bench_models.sh
+# Usage: scripts/bench_models.sh   (COBOTSENSE_BENCH_OPS=tract: tract's own convolutions instead of ours, for comparison)
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"

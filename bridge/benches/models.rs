@@ -5,6 +5,8 @@
 //! through our Pillow-exact preprocessing, written to `$CARGO_TARGET_DIR/bench-models/` for the other side.
 //! Prints medians and p95 over 30 runs (after 3 warm-up runs), then one JSON line. The detectors' figures
 //! include their decoding and NMS; the preprocessing (not in the figures) is timed on its own.
+//! `COBOTSENSE_BENCH_OPS=tract` runs the models with tract's own convolutions instead of ours (the
+//! `use_ours(false)` switches), for the before/after comparison in BENCHMARKS.md.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -97,7 +99,29 @@ fn node_detail(detail: &str) -> &str {
     &part[..part.floor_char_boundary(end)]
 }
 
+/// Which convolution ops the models run with: ours (the default) or, with `COBOTSENSE_BENCH_OPS=tract`,
+/// tract's own; said on the first line of the output.
+fn choose_ops() {
+    let tract_ops = match std::env::var("COBOTSENSE_BENCH_OPS").as_deref() {
+        Ok("tract") => true,
+        Ok("ours") | Err(std::env::VarError::NotPresent) => false,
+        Ok(other) => panic!("COBOTSENSE_BENCH_OPS={other}: say `ours` or `tract`"),
+        Err(e) => panic!("COBOTSENSE_BENCH_OPS: {e}"),
+    };
+    cobotsense_core::models::depthwise::use_ours(!tract_ops);
+    cobotsense_core::models::image_conv::use_ours(!tract_ops);
+    #[cfg(target_arch = "x86_64")]
+    cobotsense_core::models::pointwise::use_ours(!tract_ops);
+    let ops = if tract_ops {
+        "tract's own"
+    } else {
+        "ours (depthwise, 1x1, image)"
+    };
+    println!("convolution ops: {ops}");
+}
+
 fn main() {
+    choose_ops();
     let out = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root().join("target"))
