@@ -12,9 +12,9 @@
 use cobotsense_core::models::depthwise::{Clip, Depthwise, Geometry, GeometryError, Layout};
 use proptest::prelude::*;
 
-#[path = "common/values.rs"]
-mod values;
-use values::values;
+#[path = "common/kernel_checks.rs"]
+mod kernel_checks;
+use kernel_checks::{source, values, within_rounding};
 
 struct Case {
     geometry: Geometry,
@@ -48,14 +48,11 @@ fn reference(case: &Case) -> Vec<f32> {
                     let mut sum = f64::from(case.bias[c]);
                     for a in 0..kh {
                         for b in 0..kw {
-                            let (iy, ix) = (
-                                (y * sh + a) as isize - pt as isize,
-                                (x * sw + b) as isize - pl as isize,
-                            );
-                            if iy < 0 || ix < 0 || iy >= h as isize || ix >= w as isize {
+                            let (Some(iy), Some(ix)) = (source(y, a, sh, pt, h), source(x, b, sw, pl, w))
+                            else {
                                 continue;
-                            }
-                            let value = case.input[at(image, c, iy as usize, ix as usize, [h, w])];
+                            };
+                            let value = case.input[at(image, c, iy, ix, [h, w])];
                             sum += f64::from(case.kernel[(c * kh + a) * kw + b]) * f64::from(value);
                         }
                     }
@@ -75,7 +72,7 @@ fn check(case: &Case) {
     let expected = reference(case);
     for (i, (o, e)) in ours.iter().zip(&expected).enumerate() {
         assert!(
-            (o - e).abs() <= 1e-4 * (1.0 + e.abs()),
+            within_rounding(*o, *e, 1.0),
             "output {i}: ours {o}, definition {e} ({:?})",
             case.geometry
         );

@@ -13,9 +13,9 @@ use cobotsense_core::models::depthwise::{Clip, Geometry, GeometryError, Layout, 
 use cobotsense_core::models::image_conv::ImageConv;
 use proptest::prelude::*;
 
-#[path = "common/values.rs"]
-mod values;
-use values::values;
+#[path = "common/kernel_checks.rs"]
+mod kernel_checks;
+use kernel_checks::{source, values, within_rounding};
 
 fn check(geometry: Geometry, outputs: usize, clip: Clip, seed: u64) {
     let (inputs, [h, w], [kh, kw], [sh, sw], [pt, pl], [oh, ow]) = (
@@ -38,15 +38,11 @@ fn check(geometry: Geometry, outputs: usize, clip: Clip, seed: u64) {
                 let mut sum = f64::from(bias[o]);
                 for a in 0..kh {
                     for b in 0..kw {
-                        let (iy, ix) = (
-                            (y * sh + a) as isize - pt as isize,
-                            (x * sw + b) as isize - pl as isize,
-                        );
-                        if iy < 0 || ix < 0 || iy >= h as isize || ix >= w as isize {
+                        let (Some(iy), Some(ix)) = (source(y, a, sh, pt, h), source(x, b, sw, pl, w)) else {
                             continue;
-                        }
+                        };
                         for i in 0..inputs {
-                            let value = input[(iy as usize * w + ix as usize) * inputs + i];
+                            let value = input[(iy * w + ix) * inputs + i];
                             sum += f64::from(kernel[((o * inputs + i) * kh + a) * kw + b]) * f64::from(value);
                         }
                     }
@@ -54,7 +50,7 @@ fn check(geometry: Geometry, outputs: usize, clip: Clip, seed: u64) {
                 let expected = (sum as f32).max(clip.lo).min(clip.hi);
                 let got = ours[(y * ow + x) * outputs + o];
                 assert!(
-                    (got - expected).abs() <= 1e-4 * (1.0 + expected.abs()),
+                    within_rounding(got, expected, 1.0),
                     "out[{y}][{x}][{o}] ours {got}, definition {expected} ({geometry:?})"
                 );
             }

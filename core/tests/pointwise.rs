@@ -12,9 +12,9 @@ use cobotsense_core::models::depthwise::Clip;
 use cobotsense_core::models::pointwise::{Pointwise, PointwiseError};
 use proptest::prelude::*;
 
-#[path = "common/values.rs"]
-mod values;
-use values::values;
+#[path = "common/kernel_checks.rs"]
+mod kernel_checks;
+use kernel_checks::{values, within_rounding};
 
 fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64) {
     assert!(
@@ -37,7 +37,7 @@ fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64) {
             let expected = (sum as f32).max(clip.lo).min(clip.hi);
             let got = ours[o * pixels + p];
             assert!(
-                (got - expected).abs() <= 1e-4 * (1.0 + expected.abs()) * (inputs as f32).sqrt(),
+                within_rounding(got, expected, (inputs as f32).sqrt()),
                 "{inputs} -> {outputs} x {pixels}: out[{o}][{p}] ours {got}, definition {expected}"
             );
         }
