@@ -1,11 +1,8 @@
 //! What the model rewrites (`depthwise`, `image_conv`, `pointwise`) share: reading constants and a
-//! `Conv`'s parts, finding the bias and clip that follow a node so they can be folded into our op,
-//! putting our ops in place, and running an f32 op in a plan.
-
-use std::mem::MaybeUninit;
+//! `Conv`'s parts, finding the bias and clip that follow a node so they can be folded into our op, and
+//! putting our ops in place (the op itself: `kernel_op.rs`).
 
 use tract_onnx::prelude::*;
-use tract_onnx::tract_core::internal::bail;
 use tract_onnx::tract_core::ops::binary::TypedBinOp;
 use tract_onnx::tract_core::ops::cnn::{Conv, KernelFormat};
 #[cfg(target_arch = "x86_64")]
@@ -110,34 +107,6 @@ pub(crate) fn following_bias(
         return Ok(None);
     }
     Ok(constant(model, other)?.map(|bias| (bias, next.id)))
-}
-
-/// Runs an op of one f32 input into a fresh f32 tensor of `output_shape`: `run` fills it, `None` from
-/// it is an error naming `op`.
-pub(crate) fn eval_f32(
-    op: &str,
-    inputs: &TVec<TValue>,
-    output_shape: &[usize],
-    run: impl FnOnce(&[f32], &mut [MaybeUninit<f32>]) -> Option<()>,
-) -> TractResult<TVec<TValue>> {
-    let [input] = inputs.as_slice() else {
-        bail!("{op} takes one input, got {}", inputs.len());
-    };
-    let input = input.try_as_plain_ram()?.as_slice::<f32>()?;
-    // Not zeroed first (writing megabytes of zeros before every large layer cost more than the layer),
-    // and in tract's own aligned storage (a `Vec` handed to tract is copied when it is not).
-    // SAFETY: `uninitialized` asks that the values be written before they are read: `run` writes every
-    // one through the `MaybeUninit` view below and reads none, and on `None` the tensor is dropped unread.
-    let mut output = unsafe { Tensor::uninitialized::<f32>(output_shape)? };
-    let len = output.len();
-    let values = output.as_ptr_mut::<f32>()?.cast::<MaybeUninit<f32>>();
-    // SAFETY: the tensor owns `len` f32 values at `values`, aligned, borrowed nowhere else while the
-    // slice lives; seen as `MaybeUninit`, which is what they are.
-    let values = unsafe { std::slice::from_raw_parts_mut(values, len) };
-    if run(input, values).is_none() {
-        bail!("{op}: {} input values do not fit its shape", input.len());
-    }
-    Ok(tvec!(output.into_tvalue()))
 }
 
 /// What our convolution ops need of a tract `Conv`: its geometry (`channels` the input's), the kernel

@@ -17,6 +17,8 @@ mod fusion;
 #[cfg(feature = "models")]
 pub mod image_conv;
 #[cfg(feature = "models")]
+mod kernel_op;
+#[cfg(feature = "models")]
 mod kernels;
 pub(crate) mod labels;
 #[cfg(feature = "models")]

@@ -2,8 +2,6 @@
 //! it can run (2-D, no dilation, constant weights), taking the `Max` / `Min` by constants that follow
 //! it (ReLU6, ReLU) into the op's clip. Anything else stays tract's.
 
-use std::sync::Arc;
-
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::ops::cnn::Conv;
 
@@ -15,10 +13,7 @@ use crate::models::fusion::{conv_parts, following_clip, replace_each};
 pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     replace_each(model, |model, id| {
         Ok(depthwise_at(model, id)?.map(|found| {
-            let op = DepthwiseOp {
-                kernel: Arc::new(found.kernel),
-                output_shape: found.output_shape,
-            };
+            let op = DepthwiseOp::new(found.kernel, found.output_shape);
             (op, found.last)
         }))
     })

@@ -2,8 +2,6 @@
 //! (one group) over at most [`MAX_INPUTS`] input channels, with the clip after it. Anything else stays
 //! tract's.
 
-use std::sync::Arc;
-
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::ops::cnn::Conv;
 
@@ -18,13 +16,8 @@ pub const MAX_INPUTS: usize = 4;
 /// Replaces what it can; returns how many convolutions it replaced.
 pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     replace_each(model, |model, id| {
-        Ok(image_conv_at(model, id)?.map(|(kernel, output_shape, last)| {
-            let op = ImageConvOp {
-                kernel: Arc::new(kernel),
-                output_shape,
-            };
-            (op, last)
-        }))
+        Ok(image_conv_at(model, id)?
+            .map(|(kernel, output_shape, last)| (ImageConvOp::new(kernel, output_shape), last)))
     })
 }
 

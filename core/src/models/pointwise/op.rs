@@ -1,70 +1,36 @@
-//! The tract operator that runs a [`Pointwise`] in a plan: one input (`[inputs, h, w]`), weights, bias
-//! and clip held by the op.
+//! [`Pointwise`] as the op a plan runs ([`KernelOp`]): its name in profiles, what the profile says of
+//! it, its cost.
 
-use std::sync::Arc;
-
-use tract_onnx::prelude::*;
-use tract_onnx::tract_core::internal::*;
+use std::mem::MaybeUninit;
 
 use super::kernel::Pointwise;
-use crate::models::fusion::eval_f32;
+use crate::models::kernel_op::{KernelOp, PlanKernel};
 
 /// Name of the operator in a plan's profile (`cargo bench --bench models`).
 pub const OP_NAME: &str = "CobotsensePointwise";
 
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct PointwiseOp {
-    pub(super) kernel: Arc<Pointwise>,
-    pub(super) output_shape: TVec<usize>,
-}
+pub(crate) type PointwiseOp = KernelOp<Pointwise>;
 
-// The weights are finite numbers from a model file: equality is what `PartialEq` says.
-impl Eq for PointwiseOp {}
+impl PlanKernel for Pointwise {
+    const OP_NAME: &'static str = OP_NAME;
 
-impl Op for PointwiseOp {
-    fn name(&self) -> StaticName {
-        OP_NAME.into()
-    }
-
-    fn info(&self) -> TractResult<Vec<String>> {
-        let clip = self.kernel.clip();
-        Ok(vec![format!(
+    fn info(&self, output_shape: &[usize]) -> String {
+        let clip = self.clip();
+        format!(
             "{} -> {} channels, output {:?}, clip: [{}, {}]",
-            self.kernel.inputs(),
-            self.kernel.outputs(),
-            self.output_shape,
+            self.inputs(),
+            self.outputs(),
+            output_shape,
             clip.lo,
             clip.hi
-        )])
+        )
     }
 
-    fn validation(&self) -> Validation {
-        Validation::Rounding
+    fn macs_per_output(&self) -> usize {
+        self.inputs()
     }
 
-    op_as_typed_op!();
-}
-
-impl EvalOp for PointwiseOp {
-    op_out_of_plan!();
-
-    fn eval(&self, _context: &EvalContext, inputs: TVec<TValue>) -> TractResult<TVec<TValue>> {
-        eval_f32(OP_NAME, &inputs, &self.output_shape, |input, output| {
-            self.kernel.run_into(input, output)
-        })
+    fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
+        Pointwise::run_into(self, input, output)
     }
-}
-
-impl TypedOp for PointwiseOp {
-    fn output_facts(&self, inputs: &[&TypedFact]) -> TractResult<TVec<TypedFact>> {
-        ensure!(inputs.len() == 1 && inputs[0].datum_type == f32::datum_type());
-        Ok(tvec!(f32::fact(&self.output_shape)))
-    }
-
-    fn cost(&self, _inputs: &[&TypedFact]) -> TractResult<TVec<(Cost, TDim)>> {
-        let macs = self.output_shape.iter().product::<usize>() * self.kernel.inputs();
-        Ok(tvec!((Cost::FMA(f32::datum_type()), macs.into())))
-    }
-
-    as_op!();
 }

@@ -2,8 +2,6 @@
 //! `[i, h, w] x [o, i] -> [o, h, w]` whose weights are constant (a 1x1 convolution on channels-first
 //! planes), with the bias `Add` and the `Max` / `Min` by constants after it. Anything else stays tract's.
 
-use std::sync::Arc;
-
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::ops::einsum::EinSum;
 
@@ -14,13 +12,8 @@ use crate::models::fusion::{constant, following_bias, following_clip, replace_ea
 /// Replaces what it can; returns how many products it replaced.
 pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     replace_each(model, |model, id| {
-        Ok(pointwise_at(model, id)?.map(|(kernel, output_shape, last)| {
-            let op = PointwiseOp {
-                kernel: Arc::new(kernel),
-                output_shape,
-            };
-            (op, last)
-        }))
+        Ok(pointwise_at(model, id)?
+            .map(|(kernel, output_shape, last)| (PointwiseOp::new(kernel, output_shape), last)))
     })
 }
 
