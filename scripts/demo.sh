@@ -21,7 +21,7 @@ timed() { # timed NAME COMMAND...: runs it, then says how long it took
 }
 timed setup scripts/setup.sh demo
 timed models scripts/models.sh
-# The demo video (one ffmpeg thread, about a minute the first time) and the two builds run side by side:
+# The demo video (one ffmpeg thread, a few seconds the first time) and the two builds run side by side:
 # the builds hold different cargo locks (target/demo vs target/release and target/wasm32-...).
 # (Building the page and the worker side by side too, the page in its own target folder, was slower:
 # 1264 s against 1172 s to the URL on the same machine; BENCHMARKS.md.)

@@ -92,14 +92,16 @@ else
   check_file "$src" "$VTEST_SHA256" || die "vtest.avi from $DEB_FILE has sha256 $(sha_of "$src"), expected $VTEST_SHA256"
 fi
 
-# --- encode: VP9, constant quality (crf 32 ~ 39.5 dB PSNR against the scaled source), a key frame every
-# 10 s, single-threaded and bit-exact (no encoder/date tags) so the output is reproducible.
-say "encoding demo.webm from $(basename "$src") (VP9 ${WIDTH}x${HEIGHT}, about 1-2 minutes)"
+# --- encode: VP9, constant quality (crf 32: 41.6 dB PSNR against the scaled source), a key frame every
+# 10 s, single-threaded and bit-exact (no encoder/date tags) so the output is reproducible. libvpx's
+# realtime mode at speed 6: 4.7 s alone on one core, where `-deadline good -cpu-used 4` took 29 s (85 s
+# beside `make demo`'s builds) for a file 18 % smaller at the same PSNR (2.5 against 2.1 MB).
+say "encoding demo.webm from $(basename "$src") (VP9 ${WIDTH}x${HEIGHT}, a few seconds)"
 t0=$SECONDS
 ffmpeg -nostdin -hide_banner -loglevel error -y -threads 1 -i "$src" \
   -map 0:v:0 -an -sn -dn -map_metadata -1 -map_chapters -1 \
   -vf "scale=${WIDTH}:${HEIGHT}:flags=bicubic,fps=10" -pix_fmt yuv420p \
-  -c:v libvpx-vp9 -crf 32 -b:v 0 -deadline good -cpu-used 4 -row-mt 0 -tile-columns 0 -threads 1 -g 100 \
+  -c:v libvpx-vp9 -crf 32 -b:v 0 -deadline realtime -cpu-used 6 -row-mt 0 -tile-columns 0 -threads 1 -g 100 \
   -fflags +bitexact -flags:v +bitexact -f webm "$tmp" || die "ffmpeg failed"
 
 # --- check with ffprobe before moving it into place
