@@ -8,9 +8,11 @@ cd "$ROOT"
 
 # The page (leptos UI) and its inference worker (tract models), two wasm modules: the page stays small
 # and starts fast, the worker loads tract on its own thread. Two cargo runs: built together, cargo would
-# unify core's features and link tract into the page too.
-cargo build --quiet -p cobotsense-web --target wasm32-unknown-unknown --release
+# unify core's features and link tract into the page too. The worker first: its build ends in a chain of
+# tract crates that each wait for the one before (tract-nnef, -hir, -onnx, then core), leaving a core idle,
+# which `make demo`'s bridge build beside it fills; the page's crates build side by side on both cores.
 cargo build --quiet -p cobotsense-worker --target wasm32-unknown-unknown --release
+cargo build --quiet -p cobotsense-web --target wasm32-unknown-unknown --release
 dist="$ROOT/dist"
 rm -rf "$dist/pkg"
 mkdir -p "$dist/pkg"
