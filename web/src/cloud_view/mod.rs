@@ -4,8 +4,8 @@
 //! ms, FPS, refresh delay).
 //!
 //! Plain, tested natively: `depth_files`, `feed`, `orbit`, `scene` and `scene_lines` (the reference
-//! lines), `uniforms` (the shader's uniform block). wasm32 only: `renderer` (with `point_texture`, the
-//! points as the vertex shader reads them); the panel (`panel`, with
+//! lines), `uniforms` (the shaders' uniform block). wasm32 only: `renderer` (with `point_raster`,
+//! WebGPU's points drawn by compute shaders, and `bindings`, the pipelines' shared pieces); the panel (`panel`, with
 //! `stats`, and `file_drop` reading the dropped files), its per-frame steps (`view_loop`, over
 //! `view_state`, with `table_one` for a Table 1 run) and the `requestAnimationFrame` loop running them
 //! (`animation_loop`); `bench`, the renderer alone for the benchmark against three.js.
@@ -22,11 +22,13 @@ mod animation_loop;
 #[cfg(target_arch = "wasm32")]
 pub mod bench;
 #[cfg(target_arch = "wasm32")]
+mod bindings;
+#[cfg(target_arch = "wasm32")]
 mod file_drop;
 #[cfg(target_arch = "wasm32")]
 mod panel;
 #[cfg(target_arch = "wasm32")]
-mod point_texture;
+mod point_raster;
 #[cfg(target_arch = "wasm32")]
 pub mod renderer;
 #[cfg(target_arch = "wasm32")]

@@ -1,7 +1,7 @@
 #version 450
 // The cloud's points on WebGL2 as GL point sprites, `point_size_px` pixels wide: one vertex per point
 // (WGSL has no point size, so this stage is GLSL, for the GL backend only; the fragment stage is
-// shader.wgsl's `fs_main`). The same uniforms and colouring as shader.wgsl's `vs_main`.
+// shader.wgsl's `fs_main`). The same uniforms (uniforms.wgsl) and colouring as point_raster.wgsl's `point_color`.
 layout(set = 0, binding = 0) uniform Uniforms {
     mat4 view_proj;
     vec2 viewport_px;

@@ -1,14 +1,15 @@
 //! Drawing the cloud with wgpu: WebGPU where the browser has it, WebGL2 otherwise (wgpu picks, the panel
-//! says which). The points live in a GPU texture the vertex shader reads (`point_texture.rs`: position +
-//! RGBA8, 16 bytes each), rewritten when a new cloud arrives and grown when it does not fit; each point is
-//! a screen-space quad, four vertices of one plain indexed draw. On WebGL2 the points are a vertex buffer
+//! says which). On WebGPU compute shaders draw the points (`point_raster.rs`: a storage buffer of
+//! positions and RGBA8 colours, 16 bytes each, rewritten when a new cloud arrives and grown when it does
+//! not fit) and one triangle over the target puts them on it. On WebGL2 (no compute shaders) the points are a vertex buffer
 //! of the same 16-byte vertices drawn as GL point sprites (`points_gl.vert`: GLSL, as WGSL has no point
-//! size), one vertex per point. Reference lines (grid, axes, the TOF board) are a
-//! vertex buffer drawn as a line list; both share the uniforms (`uniforms.rs`, the shader's uniform block).
+//! size), one vertex per point. Reference lines (grid, axes, the TOF board) are a vertex buffer drawn as a
+//! line list, depth-tested against the points; all share the uniforms (`uniforms.rs`, `uniforms.wgsl`).
 
 use cobotsense_core::cloud::PointCloud;
 
-use super::point_texture::{self, INDICES_PER_POINT, POINT_BYTES, PointTexture};
+use super::bindings;
+use super::point_raster::{self, POINT_BYTES, PointRaster};
 use super::scene::LineVertex;
 use super::uniforms::Uniforms;
 use bytemuck::Zeroable;
@@ -84,11 +85,9 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     config: wgpu::SurfaceConfiguration,
-    pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
     uniforms: wgpu::Buffer,
-    layout: wgpu::BindGroupLayout,
-    /// The uniforms and the points' texture (made again when the texture grows).
+    /// The uniforms, for the lines and WebGL2's points.
     bind_group: wgpu::BindGroup,
     points: Points,
     lines: Vertices,
@@ -157,36 +156,16 @@ fn opaque_webgl2(canvas: &HtmlCanvasElement) {
     canvas.get_context_with_context_options("webgl2", &options).ok();
 }
 
-/// Where the points are, by backend.
+/// Where the points are and how they are drawn, by backend.
 enum Points {
-    /// WebGPU (no point size): a texture read by `vs_main`, four vertices per point's quad.
-    Quads(PointTexture),
-    /// WebGL2: a vertex buffer, one GL point sprite per point (`points_gl.vert`), as three.js draws
-    /// them; the bind group's texture is a one-row one, unused.
-    Sprites(Vertices),
-}
-
-/// The shaders' bind group: the uniforms and the points' texture.
-fn bind_group(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    uniforms: &wgpu::Buffer,
-    points: &PointTexture,
-) -> wgpu::BindGroup {
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("cloud uniforms and points"),
-        layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniforms.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(&points.view),
-            },
-        ],
-    })
+    /// WebGPU: drawn by compute shaders (no point size in WGSL, and a point is too small to be worth two
+    /// triangles).
+    Raster(PointRaster),
+    /// WebGL2: a vertex buffer, one GL point sprite per point (`points_gl.vert`), as three.js draws them.
+    Sprites {
+        pipeline: wgpu::RenderPipeline,
+        vertices: Vertices,
+    },
 }
 
 impl Renderer {
@@ -230,7 +209,11 @@ impl Renderer {
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("cobotsense cloud"),
-                required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+                required_limits: if backend == "webgpu" {
+                    point_raster::required_limits(&adapter.limits())
+                } else {
+                    wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits())
+                },
                 ..Default::default()
             })
             .await
@@ -243,38 +226,21 @@ impl Renderer {
             config.format = *linear;
         }
         surface.configure(&device, &config);
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("cloud shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
-        });
+        let shader = bindings::module(&device, "cloud shader", include_str!("shader.wgsl"));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("cloud uniforms and points"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::VERTEX,
-                    ty: point_texture::BINDING_TYPE,
-                    count: None,
-                },
-            ],
+            label: Some("cloud uniforms"),
+            entries: &[bindings::uniforms(wgpu::ShaderStages::VERTEX)],
         });
         let uniforms = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("cloud uniforms"),
             contents: bytemuck::bytes_of(&Uniforms::zeroed()),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
-        let texture = PointTexture::new(&device, 1);
-        let bind_group = bind_group(&device, &layout, &uniforms, &texture);
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cloud uniforms"),
+            layout: &layout,
+            entries: &[bindings::entry(0, uniforms.as_entire_binding())],
+        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("cloud"),
             bind_group_layouts: &[Some(&layout)],
@@ -322,7 +288,8 @@ impl Renderer {
                 cache: None,
             })
         };
-        let (pipeline, points) = if backend == "webgl" {
+        let depth_view = depth_view(&device, config.width, config.height);
+        let points = if backend == "webgl" {
             let sprites = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("cloud point sprites"),
                 source: wgpu::ShaderSource::Glsl {
@@ -331,22 +298,24 @@ impl Renderer {
                     defines: &[],
                 },
             });
-            let pipeline = make_pipeline(
-                "cloud points (sprites)",
-                (&sprites, "main"),
-                &vertex_buffers,
-                wgpu::PrimitiveTopology::PointList,
-            );
-            let vertices = Vertices::new(&device, "cloud points", 1 << 16);
-            (pipeline, Points::Sprites(vertices))
+            Points::Sprites {
+                pipeline: make_pipeline(
+                    "cloud points (sprites)",
+                    (&sprites, "main"),
+                    &vertex_buffers,
+                    wgpu::PrimitiveTopology::PointList,
+                ),
+                vertices: Vertices::new(&device, "cloud points", 1 << 16),
+            }
         } else {
-            let pipeline = make_pipeline(
-                "cloud points",
-                (&shader, "vs_main"),
-                &[],
-                wgpu::PrimitiveTopology::TriangleList,
-            );
-            (pipeline, Points::Quads(texture))
+            let size = (config.width, config.height);
+            Points::Raster(PointRaster::new(
+                &device,
+                &uniforms,
+                size,
+                config.format,
+                DEPTH_FORMAT,
+            ))
         };
         let line_pipeline = make_pipeline(
             "scene lines",
@@ -355,16 +324,13 @@ impl Renderer {
             wgpu::PrimitiveTopology::LineList,
         );
         let lines = Vertices::new(&device, "scene lines", 1 << 10);
-        let depth_view = depth_view(&device, config.width, config.height);
         Ok(Self {
             surface,
             device,
             queue,
             config,
-            pipeline,
             line_pipeline,
             uniforms,
-            layout,
             bind_group,
             points,
             lines,
@@ -379,8 +345,8 @@ impl Renderer {
     /// the device's textures can hold.
     pub fn upload(&mut self, cloud: &PointCloud, packed: &mut Vec<u8>) -> usize {
         let every = match self.points {
-            Points::Quads(_) => point_texture::sampling(&self.device, cloud.len()),
-            Points::Sprites(..) => 1,
+            Points::Raster(_) => point_raster::sampling(&self.device, cloud.len()),
+            Points::Sprites { .. } => 1,
         };
         let shown = cloud.len().div_ceil(every);
         packed.clear();
@@ -392,19 +358,11 @@ impl Renderer {
             self.depth_range = [lo[2], hi[2]];
         }
         match &mut self.points {
-            Points::Sprites(vertices) => {
+            Points::Sprites { vertices, .. } => {
                 vertices.write(&self.device, &self.queue, packed);
                 vertices.count as usize
             }
-            Points::Quads(texture) => {
-                if !texture.fits(shown) {
-                    let rows = PointTexture::rows_to_allocate(&self.device, shown);
-                    *texture = PointTexture::new(&self.device, rows);
-                    self.bind_group = bind_group(&self.device, &self.layout, &self.uniforms, texture);
-                }
-                texture.write(&self.queue, packed);
-                texture.count as usize
-            }
+            Points::Raster(raster) => raster.write(&self.device, &self.queue, packed) as usize,
         }
     }
 
@@ -426,6 +384,9 @@ impl Renderer {
         self.config.height = height;
         self.surface.configure(&self.device, &self.config);
         self.depth_view = depth_view(&self.device, width, height);
+        if let Points::Raster(raster) = &mut self.points {
+            raster.resize(&self.device, (width, height));
+        }
     }
 
     /// The frame's uniforms: the view, the target size, point size, colouring, depth range.
@@ -444,6 +405,9 @@ impl Renderer {
 
     /// The points and lines drawn into `target` (the canvas' frame, or an offscreen texture).
     fn encode(&self, encoder: &mut wgpu::CommandEncoder, target: &wgpu::TextureView) {
+        if let Points::Raster(raster) = &self.points {
+            raster.encode(encoder);
+        }
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("cloud"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -467,22 +431,19 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_bind_group(0, &self.bind_group, &[]);
         match &self.points {
-            Points::Quads(texture) if texture.count > 0 => {
-                pass.set_pipeline(&self.pipeline);
-                pass.set_index_buffer(texture.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..texture.count.saturating_mul(INDICES_PER_POINT), 0, 0..1);
-            }
-            Points::Sprites(vertices) if vertices.count > 0 => {
-                pass.set_pipeline(&self.pipeline);
+            Points::Raster(raster) => raster.resolve(&mut pass),
+            Points::Sprites { pipeline, vertices } if vertices.count > 0 => {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
                 pass.set_vertex_buffer(0, vertices.slice());
                 pass.draw(0..vertices.count, 0..1);
             }
-            _ => {}
+            Points::Sprites { .. } => {}
         }
         if self.lines.count > 0 {
             pass.set_pipeline(&self.line_pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_vertex_buffer(0, self.lines.slice());
             pass.draw(0..self.lines.count, 0..1);
         }
