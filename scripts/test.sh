@@ -55,6 +55,9 @@ step clippy-wasm cargo clippy --quiet -p cobotsense-core -p cobotsense-web -p co
   --all-targets -- -D warnings
 # `make demo`'s bridge leaves out tract and Zenoh (scripts/demo.sh): that build must stay clean too.
 step bridge-light cargo clippy --quiet -p cobotsense-bridge --no-default-features --bins -- -D warnings
+# The 3D view's point drawing natively on Vulkan (its GPU benchmark, scripts/bench_cloud_native.sh): kept
+# building, as no test step compiles it.
+step gpu-bench-clippy cargo clippy --quiet -p cobotsense-web --features native-gpu --lib --benches -- -D warnings
 step native-tests cargo test --workspace
 step firmware scripts/firmware.sh
 step wasm-core-tests wasm_test cobotsense-core browser

@@ -5,7 +5,8 @@
 //!
 //! Plain, tested natively: `depth_files`, `feed`, `orbit`, `scene` and `scene_lines` (the reference
 //! lines), `uniforms` (the shaders' uniform block). wasm32 only: `renderer` (with `point_raster`,
-//! WebGPU's points drawn by compute shaders, and `bindings`, the pipelines' shared pieces); the panel (`panel`, with
+//! WebGPU's points drawn by compute shaders, and `bindings`, the pipelines' shared pieces: both also
+//! natively with the `native-gpu` feature, for their Vulkan benchmark); the panel (`panel`, with
 //! `stats`, and `file_drop` reading the dropped files), its per-frame steps (`view_loop`, over
 //! `view_state`, with `table_one` for a Table 1 run) and the `requestAnimationFrame` loop running them
 //! (`animation_loop`); `bench`, the renderer alone for the benchmark against three.js.
@@ -21,14 +22,14 @@ pub mod uniforms;
 mod animation_loop;
 #[cfg(target_arch = "wasm32")]
 pub mod bench;
-#[cfg(target_arch = "wasm32")]
+#[cfg(any(target_arch = "wasm32", feature = "native-gpu"))]
 mod bindings;
 #[cfg(target_arch = "wasm32")]
 mod file_drop;
 #[cfg(target_arch = "wasm32")]
 mod panel;
-#[cfg(target_arch = "wasm32")]
-mod point_raster;
+#[cfg(any(target_arch = "wasm32", feature = "native-gpu"))]
+pub mod point_raster;
 #[cfg(target_arch = "wasm32")]
 pub mod renderer;
 #[cfg(target_arch = "wasm32")]
