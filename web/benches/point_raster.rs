@@ -112,7 +112,10 @@ fn covered(device: &wgpu::Device, queue: &wgpu::Queue, frame: &wgpu::Texture) ->
     device
         .poll(wgpu::PollType::wait_indefinitely())
         .expect("the readback did not finish");
-    let data = readback.slice(..).get_mapped_range().expect("the readback is mapped");
+    let data = readback
+        .slice(..)
+        .get_mapped_range()
+        .expect("the readback is mapped");
     let blue = data
         .chunks(row as usize)
         .flat_map(|line| line[..(width * 4) as usize].chunks_exact(4))
