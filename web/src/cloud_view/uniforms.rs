@@ -1,4 +1,4 @@
-//! The 3D view's uniform block, laid out byte for byte as `struct Uniforms` in `shader.wgsl`, so the
+//! The 3D view's uniform block, laid out byte for byte as `struct Uniforms` in `uniforms.wgsl`, so the
 //! renderer writes it with `bytemuck::bytes_of`. Plain data, tested natively.
 //!
 //! WGSL's uniform layout rules for the types used here: `mat4x4<f32>` is 64 bytes aligned to 16,
