@@ -19,6 +19,7 @@ use std::pin::pin;
 use std::task::{Context, Poll, Waker};
 use std::time::Instant;
 
+use cobotsense_web::cloud_view::bindings::{frame_pass, render_target};
 use cobotsense_web::cloud_view::orbit::Orbit;
 use cobotsense_web::cloud_view::point_raster::{POINT_BYTES, PointRaster, required_limits};
 use cobotsense_web::cloud_view::uniforms::Uniforms;
@@ -64,21 +65,9 @@ fn grid((cols, rows): (usize, usize)) -> (Vec<u8>, [f32; 3], [f32; 3]) {
     (packed, lo, hi)
 }
 
-fn target(device: &wgpu::Device, (width, height): (u32, u32), format: wgpu::TextureFormat) -> wgpu::Texture {
-    device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(if format == FORMAT { "frame" } else { "depth" }),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    })
+fn target(device: &wgpu::Device, size: (u32, u32), format: wgpu::TextureFormat) -> wgpu::Texture {
+    let label = if format == FORMAT { "frame" } else { "depth" };
+    render_target(device, label, size, format, wgpu::TextureUsages::COPY_SRC)
 }
 
 /// The share of `frame`'s pixels that a point coloured (the clear colour is black, and every point has
@@ -185,29 +174,7 @@ fn main() {
                 let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
                 raster.encode(&mut encoder);
                 {
-                    let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("resolve"),
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view: &frame_view,
-                            depth_slice: None,
-                            resolve_target: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                            view: &depth_view,
-                            depth_ops: Some(wgpu::Operations {
-                                load: wgpu::LoadOp::Clear(1.0),
-                                store: wgpu::StoreOp::Store,
-                            }),
-                            stencil_ops: None,
-                        }),
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
+                    let mut pass = frame_pass(&mut encoder, &frame_view, &depth_view, wgpu::Color::BLACK);
                     raster.resolve(&mut pass);
                 }
                 queue.submit([encoder.finish()]);

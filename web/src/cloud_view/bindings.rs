@@ -1,5 +1,6 @@
-//! The bind group entries the 3D view's pipelines are made of (`renderer.rs`, `point_raster.rs`): the
-//! uniform block at binding 0 of every layout, storage buffers, and entries of a bind group.
+//! The pieces the 3D view's pipelines share (`renderer.rs`, `point_raster.rs`, and the native bench): the
+//! uniform block at binding 0 of every layout, storage buffers, entries of a bind group, the WGSL prelude,
+//! and the frame's render pass.
 
 /// The uniform block (`uniforms.wgsl`), binding 0, seen by `visibility`.
 pub fn uniforms(visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
@@ -42,5 +43,61 @@ pub fn module(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderM
     device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some(label),
         source: wgpu::ShaderSource::Wgsl(format!("{}\n{source}", include_str!("uniforms.wgsl")).into()),
+    })
+}
+
+/// The frame's render pass on `target` with `depth`: cleared to `background` and to the far depth.
+pub fn frame_pass<'a>(
+    encoder: &'a mut wgpu::CommandEncoder,
+    target: &wgpu::TextureView,
+    depth: &wgpu::TextureView,
+    background: wgpu::Color,
+) -> wgpu::RenderPass<'a> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("cloud"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(background),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// A 2D texture of `size` to draw into (`usage` besides being a render attachment).
+pub fn render_target(
+    device: &wgpu::Device,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: usage | wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
     })
 }

@@ -23,7 +23,7 @@ mod animation_loop;
 #[cfg(target_arch = "wasm32")]
 pub mod bench;
 #[cfg(any(target_arch = "wasm32", feature = "native-gpu"))]
-mod bindings;
+pub mod bindings;
 #[cfg(target_arch = "wasm32")]
 mod file_drop;
 #[cfg(target_arch = "wasm32")]

@@ -121,21 +121,8 @@ pub const BACKGROUND: wgpu::Color = wgpu::Color {
 };
 
 fn depth_view(device: &wgpu::Device, width: u32, height: u32) -> wgpu::TextureView {
-    device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some("cloud depth"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        })
+    let usage = wgpu::TextureUsages::empty();
+    bindings::render_target(device, "cloud depth", (width, height), DEPTH_FORMAT, usage)
         .create_view(&wgpu::TextureViewDescriptor::default())
 }
 
@@ -408,29 +395,7 @@ impl Renderer {
         if let Points::Raster(raster) = &self.points {
             raster.encode(encoder);
         }
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("cloud"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(BACKGROUND),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &self.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = bindings::frame_pass(encoder, target, &self.depth_view, BACKGROUND);
         match &self.points {
             Points::Raster(raster) => raster.resolve(&mut pass),
             Points::Sprites { pipeline, vertices } if vertices.count > 0 => {
@@ -491,16 +456,13 @@ impl Renderer {
             height,
             depth_or_array_layers: 1,
         };
-        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("offscreen cloud"),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.config.format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
+        let texture = bindings::render_target(
+            &self.device,
+            "offscreen cloud",
+            (width, height),
+            self.config.format,
+            wgpu::TextureUsages::COPY_SRC,
+        );
         // Rows of the copy are padded to 256 bytes.
         let row_bytes = width * 4;
         let padded_row =
