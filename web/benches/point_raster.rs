@@ -19,7 +19,7 @@ use std::pin::pin;
 use std::task::{Context, Poll, Waker};
 use std::time::Instant;
 
-use cobotsense_web::cloud_view::bindings::{frame_pass, render_target};
+use cobotsense_web::cloud_view::bindings::{Readback, frame_pass, render_target};
 use cobotsense_web::cloud_view::orbit::Orbit;
 use cobotsense_web::cloud_view::point_raster::{POINT_BYTES, PointRaster, required_limits};
 use cobotsense_web::cloud_view::uniforms::Uniforms;
@@ -73,44 +73,21 @@ fn target(device: &wgpu::Device, size: (u32, u32), format: wgpu::TextureFormat) 
 /// The share of `frame`'s pixels that a point coloured (the clear colour is black, and every point has
 /// blue 128): the bench times a picture, not an empty pass.
 fn covered(device: &wgpu::Device, queue: &wgpu::Queue, frame: &wgpu::Texture) -> f64 {
-    let (width, height) = (frame.width(), frame.height());
-    let row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("readback"),
-        size: u64::from(row) * u64::from(height),
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-    encoder.copy_texture_to_buffer(
-        frame.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &readback,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(row),
-                rows_per_image: Some(height),
-            },
-        },
-        frame.size(),
-    );
+    let readback = Readback::copy(device, &mut encoder, frame);
     queue.submit([encoder.finish()]);
-    readback
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, |result| result.expect("readback"));
+    let slice = readback.buffer.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |result| result.expect("readback"));
     device
         .poll(wgpu::PollType::wait_indefinitely())
         .expect("the readback did not finish");
-    let data = readback
-        .slice(..)
-        .get_mapped_range()
-        .expect("the readback is mapped");
-    let blue = data
-        .chunks(row as usize)
-        .flat_map(|line| line[..(width * 4) as usize].chunks_exact(4))
+    let data = slice.get_mapped_range().expect("the readback is mapped");
+    let blue = readback
+        .rows(&data)
+        .flat_map(|row| row.chunks_exact(4))
         .filter(|px| px[2] == 128)
         .count();
-    blue as f64 / f64::from(width * height)
+    blue as f64 / f64::from(frame.width() * frame.height())
 }
 
 /// Median and 95th percentile of `ms`.

@@ -1,6 +1,6 @@
 //! The pieces the 3D view's pipelines share (`renderer.rs`, `point_raster.rs`, and the native bench): the
 //! uniform block at binding 0 of every layout, storage buffers, entries of a bind group, the WGSL prelude,
-//! and the frame's render pass.
+//! the frame's render pass, render targets and reading one back.
 
 /// The uniform block (`uniforms.wgsl`), binding 0, seen by `visibility`.
 pub fn uniforms(visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
@@ -100,4 +100,51 @@ pub fn render_target(
         usage: usage | wgpu::TextureUsages::RENDER_ATTACHMENT,
         view_formats: &[],
     })
+}
+
+/// A render target's pixels copied into a buffer the CPU can map (its rows padded to wgpu's 256-byte copy
+/// alignment).
+pub struct Readback {
+    pub buffer: wgpu::Buffer,
+    row_bytes: u32,
+    padded_row: u32,
+}
+
+impl Readback {
+    /// Records in `encoder` the copy of `texture` (4 bytes per pixel) into a new mappable buffer.
+    pub fn copy(device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) -> Self {
+        let row_bytes = texture.width() * 4;
+        let padded_row =
+            row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: u64::from(padded_row) * u64::from(texture.height()),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(texture.height()),
+                },
+            },
+            texture.size(),
+        );
+        Self {
+            buffer,
+            row_bytes,
+            padded_row,
+        }
+    }
+
+    /// The pixel rows of the mapped buffer's `data`, top to bottom, without the padding.
+    pub fn rows<'a>(&self, data: &'a [u8]) -> impl Iterator<Item = &'a [u8]> {
+        let row_bytes = self.row_bytes as usize;
+        data.chunks(self.padded_row as usize)
+            .map(move |row| &row[..row_bytes])
+    }
 }

@@ -54,8 +54,6 @@ fn per_pixel(device: &wgpu::Device, label: &str, (width, height): (u32, u32)) ->
 pub struct PointRaster {
     uniforms: wgpu::Buffer,
     points: wgpu::Buffer,
-    /// In points.
-    capacity: u64,
     /// Points written (the first `count` of `points`).
     pub count: u32,
     size: (u32, u32),
@@ -123,7 +121,6 @@ impl PointRaster {
         Self {
             uniforms: uniform_block.clone(),
             points: Self::allocate(device, 1),
-            capacity: 1,
             count: 0,
             size,
             depth,
@@ -193,11 +190,10 @@ impl PointRaster {
     /// Replaces the points with `packed` (`POINT_BYTES` per point, at most what one buffer holds); returns
     /// how many there are.
     pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, packed: &[u8]) -> u32 {
-        let points = (packed.len() / POINT_BYTES).min(capacity(device));
-        let needed = points as u64;
-        if needed > self.capacity {
-            self.capacity = needed.next_power_of_two().min(capacity(device) as u64);
-            self.points = Self::allocate(device, self.capacity);
+        let most = capacity(device);
+        let points = (packed.len() / POINT_BYTES).min(most);
+        if (points * POINT_BYTES) as u64 > self.points.size() {
+            self.points = Self::allocate(device, points.next_power_of_two().min(most) as u64);
         }
         if points > 0 {
             queue.write_buffer(&self.points, 0, &packed[..points * POINT_BYTES]);

@@ -451,11 +451,6 @@ impl Renderer {
     ) -> Result<Vec<u8>, String> {
         self.write_uniforms(view_proj, point_size_px, color_by);
         let (width, height) = (self.config.width, self.config.height);
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
         let texture = bindings::render_target(
             &self.device,
             "offscreen cloud",
@@ -463,16 +458,6 @@ impl Renderer {
             self.config.format,
             wgpu::TextureUsages::COPY_SRC,
         );
-        // Rows of the copy are padded to 256 bytes.
-        let row_bytes = width * 4;
-        let padded_row =
-            row_bytes.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("offscreen readback"),
-            size: u64::from(padded_row) * u64::from(height),
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
@@ -480,25 +465,9 @@ impl Renderer {
             &mut encoder,
             &texture.create_view(&wgpu::TextureViewDescriptor::default()),
         );
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(padded_row),
-                    rows_per_image: Some(height),
-                },
-            },
-            size,
-        );
+        let readback = bindings::Readback::copy(&self.device, &mut encoder, &texture);
         self.queue.submit([encoder.finish()]);
-        let slice = readback.slice(..);
+        let slice = readback.buffer.slice(..);
         let mapped: std::rc::Rc<std::cell::RefCell<Option<Result<(), String>>>> = std::rc::Rc::default();
         let done = mapped.clone();
         slice.map_async(wgpu::MapMode::Read, move |result| {
@@ -522,13 +491,13 @@ impl Renderer {
             self.config.format,
             wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
         );
-        let mut rgba = Vec::with_capacity((row_bytes * height) as usize);
+        let mut rgba = Vec::with_capacity((width * height * 4) as usize);
         {
             let data = slice
                 .get_mapped_range()
                 .map_err(|error| format!("the readback buffer is not mapped: {error:?}"))?;
-            for row in data.chunks(padded_row as usize) {
-                for px in row[..row_bytes as usize].chunks_exact(4) {
+            for row in readback.rows(&data) {
+                for px in row.chunks_exact(4) {
                     rgba.extend_from_slice(&if bgra {
                         [px[2], px[1], px[0], px[3]]
                     } else {
@@ -537,7 +506,7 @@ impl Renderer {
                 }
             }
         }
-        readback.unmap();
+        readback.buffer.unmap();
         Ok(rgba)
     }
 }
