@@ -2,7 +2,7 @@
 //! own input tensors, its top-1 and the person detector's boxes on two reference photos match
 //! onnxruntime's (`tests/data/refs/models/`); our GEMM kernel (`models::wasm_gemm`) runs every
 //! fused op of tract's as tract's reference kernel defines it, and the three models give tract's own
-//! kernel's outputs with it.
+//! kernel's outputs with it, and with our 1x1 convolution op (`models::pointwise`) too.
 //! `wasm-pack test --release --headless --chrome --chromedriver /usr/bin/chromedriver --mode no-install
 //! core --test models_browser`
 #![cfg(all(target_arch = "wasm32", feature = "models"))]
@@ -135,10 +135,11 @@ mod gemm {
     //! `models::wasm_gemm`: each fused op on one tile against a scalar reference written from tract's
     //! generic kernel's definitions, and the three models with our kernel against tract's own.
 
-    use super::public_models::Models;
+    use super::public_models::{Kernels, Models};
     use super::*;
     use cobotsense_core::models::network::Network;
     use cobotsense_core::models::wasm_gemm::{COLS, KERNEL_NAME, ROWS, run_tile};
+    use cobotsense_core::models::{NodeTime, pointwise};
     use tract_onnx::prelude::tract_linalg::mmm::{FusedKerSpec, OutputStoreKer, RoundingPolicy};
 
     type Tile = [[f32; COLS]; ROWS];
@@ -420,40 +421,68 @@ mod gemm {
         assert!(c.iter().all(|&v| v == 0));
     }
 
+    /// How many nodes of `network`'s plan `counts` (from the profile of one run).
+    fn nodes(network: &Network, input: &[f32], counts: impl Fn(&NodeTime) -> bool) -> usize {
+        let tick = std::cell::Cell::new(0.0);
+        let profile = network
+            .profile(input, 1, usize::MAX, || {
+                tick.set(tick.get() + 1.0);
+                tick.get()
+            })
+            .unwrap();
+        profile.slowest.iter().filter(|node| counts(node)).count()
+    }
+
+    /// Each model's outputs with `ours` against those with `theirs`, within `1e-5` of each output's scale.
+    fn assert_same_outputs(name: &str, ours: &Network, theirs: &Network, input: &[f32]) {
+        let (a, b) = (ours.run(input).unwrap(), theirs.run(input).unwrap());
+        for (output, (a, b)) in a.iter().zip(&b).enumerate() {
+            let scale = b.iter().fold(1e-6_f32, |m, v| m.max(v.abs()));
+            let diff = super::reference::max_abs_diff(a, b);
+            assert!(
+                diff <= 1e-5 * scale,
+                "{name} output {output}: max diff {diff} (scale {scale})"
+            );
+        }
+    }
+
+    /// tract's products (our 1x1 op off, to have every product tract's) with our kernel and with tract's.
     #[wasm_bindgen_test]
     fn the_three_models_give_tracts_own_outputs_with_our_kernel() {
-        let uses = |network: &Network, input: &[f32]| {
-            let tick = std::cell::Cell::new(0.0);
-            let profile = network
-                .profile(input, 1, usize::MAX, || {
-                    tick.set(tick.get() + 1.0);
-                    tick.get()
-                })
-                .unwrap();
-            profile
-                .slowest
-                .iter()
-                .filter(|node| node.detail.contains(KERNEL_NAME))
-                .count()
-        };
-        let (ours, theirs) = (Models::load(true), Models::load(false));
+        let ours_in = |node: &NodeTime| node.detail.contains(KERNEL_NAME);
+        let (ours, theirs) = (Models::load(Kernels::GEMM), Models::load(Kernels::TRACTS));
         for ((name, ours, shape), (_, theirs, _)) in ours.networks().into_iter().zip(theirs.networks()) {
             let input = values(8, shape.iter().product());
-            assert!(uses(ours, &input) > 10, "{name}: our kernel is not in the plan");
+            assert!(
+                nodes(ours, &input, ours_in) > 10,
+                "{name}: our kernel is not in the plan"
+            );
             assert_eq!(
-                uses(theirs, &input),
+                nodes(theirs, &input, ours_in),
                 0,
                 "{name}: tract's plan should not use our kernel"
             );
-            let (a, b) = (ours.run(&input).unwrap(), theirs.run(&input).unwrap());
-            for (output, (a, b)) in a.iter().zip(&b).enumerate() {
-                let scale = b.iter().fold(1e-6_f32, |m, v| m.max(v.abs()));
-                let diff = super::reference::max_abs_diff(a, b);
-                assert!(
-                    diff <= 1e-5 * scale,
-                    "{name} output {output}: max diff {diff} (scale {scale})"
-                );
-            }
+            assert_same_outputs(name, ours, theirs, &input);
+        }
+    }
+
+    /// The worker's models (our 1x1 op, in both layouts, and our kernel) against tract's own.
+    #[wasm_bindgen_test]
+    fn the_three_models_give_tracts_own_outputs_with_our_1x1_op() {
+        let pointwise = |node: &NodeTime| node.kind == pointwise::OP_NAME;
+        let (ours, theirs) = (Models::load(Kernels::OURS), Models::load(Kernels::TRACTS));
+        for ((name, ours, shape), (_, theirs, _)) in ours.networks().into_iter().zip(theirs.networks()) {
+            let input = values(9, shape.iter().product());
+            assert!(
+                nodes(ours, &input, pointwise) > 30,
+                "{name}: our 1x1 op is not in the plan"
+            );
+            assert_eq!(
+                nodes(theirs, &input, pointwise),
+                0,
+                "{name}: tract's plan should not use our op"
+            );
+            assert_same_outputs(name, ours, theirs, &input);
         }
     }
 }

@@ -1,7 +1,13 @@
-//! Our 1x1 convolution (`models::pointwise::kernel`, x86-64 with AVX2 + FMA) against the definition:
-//! `out[o][p] = clip(bias[o] + sum_i weight[o][i] * x[i][p])`, summed in f64. Any channel counts
-//! (whole tiles of six and not) and pixel counts (whole panels of 16 and not, several cache chunks).
-#![cfg(target_arch = "x86_64")]
+//! Our 1x1 convolution (`models::pointwise`: x86-64 with AVX2 + FMA natively, SIMD128 in wasm32) against
+//! the definition: `out[o][p] = clip(bias[o] + sum_i weight[o][i] * x[i][p])`, summed in f64, with the
+//! input and the output each channels-first or channels-last. Any channel counts (whole tiles and not)
+//! and pixel counts (whole panels and not, several cache chunks). Natively `cargo test --test
+//! pointwise` (and any sizes with proptest); in headless Chromium `cargo test --release --target
+//! wasm32-unknown-unknown --test pointwise` (scripts/test.sh).
+#![cfg(any(
+    target_arch = "x86_64",
+    all(target_arch = "wasm32", target_feature = "simd128")
+))]
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -9,42 +15,62 @@
 )]
 
 use cobotsense_core::models::depthwise::Clip;
-use cobotsense_core::models::pointwise::{Pointwise, PointwiseError};
-use proptest::prelude::*;
+use cobotsense_core::models::pointwise::{Layout, Layouts, Pointwise, PointwiseError};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 #[path = "common/kernel_checks.rs"]
 mod kernel_checks;
 use kernel_checks::{values, within_rounding};
 
-fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64) {
+#[cfg(target_arch = "wasm32")]
+wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
+
+const LAYOUTS: [Layout; 2] = [Layout::ChannelsFirst, Layout::ChannelsLast];
+
+/// Where channel `channel` of pixel `pixel` lies in a `[channels][pixels]` or `[pixels][channels]` array.
+fn at(layout: Layout, channel: usize, pixel: usize, channels: usize, pixels: usize) -> usize {
+    match layout {
+        Layout::ChannelsFirst => channel * pixels + pixel,
+        Layout::ChannelsLast => pixel * channels + channel,
+    }
+}
+
+fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, layouts: (Layout, Layout)) {
     assert!(
         Pointwise::supported(),
-        "this CPU has no AVX2 + FMA: the pointwise kernel cannot be tested here"
+        "this CPU lacks the kernel's instructions (natively AVX2 + FMA): it cannot be tested here"
     );
     let (x, weights, bias) = (
         values(inputs * pixels, seed),
         values(inputs * outputs, seed + 1),
         values(outputs, seed + 2),
     );
-    let pointwise = Pointwise::new(inputs, outputs, &weights, &bias, clip).unwrap();
+    let (input_layout, output_layout) = layouts;
+    let layouts = Layouts {
+        input: input_layout,
+        output: output_layout,
+    };
+    let pointwise = Pointwise::with_layouts(inputs, outputs, &weights, &bias, clip, layouts).unwrap();
     let mut ours = vec![f32::NAN; outputs * pixels];
     pointwise.run(&x, &mut ours).expect("the lengths fit");
     for o in 0..outputs {
         for p in 0..pixels {
             let sum = (0..inputs).fold(f64::from(bias[o]), |sum, i| {
-                sum + f64::from(weights[o * inputs + i]) * f64::from(x[i * pixels + p])
+                let input = x[at(input_layout, i, p, inputs, pixels)];
+                sum + f64::from(weights[o * inputs + i]) * f64::from(input)
             });
             let expected = (sum as f32).max(clip.lo).min(clip.hi);
-            let got = ours[o * pixels + p];
+            let got = ours[at(output_layout, o, p, outputs, pixels)];
             assert!(
                 within_rounding(got, expected, (inputs as f32).sqrt()),
-                "{inputs} -> {outputs} x {pixels}: out[{o}][{p}] ours {got}, definition {expected}"
+                "{inputs} -> {outputs} x {pixels}, {layouts:?}: out[{o}][{p}] ours {got}, definition {expected}"
             );
         }
     }
 }
 
-/// The models' shapes: few input channels on large planes, many on small ones.
+/// The models' shapes: few input channels on large planes, many on small ones; in every layout.
 #[test]
 fn the_models_shapes_match_the_definition() {
     let relu6 = Clip { lo: 0.0, hi: 6.0 };
@@ -60,7 +86,37 @@ fn the_models_shapes_match_the_definition() {
     .iter()
     .enumerate()
     {
-        check(inputs, outputs, pixels, relu6, seed as u64);
+        for input in LAYOUTS {
+            for output in LAYOUTS {
+                check(inputs, outputs, pixels, relu6, seed as u64, (input, output));
+            }
+        }
+    }
+}
+
+/// Every small size (part tiles and part panels on both sides), each layout, each kind of clip.
+#[test]
+fn small_sizes_match_the_definition() {
+    let clips = [Clip::NONE, Clip { lo: 0.0, hi: 6.0 }, Clip { lo: -0.5, hi: 0.25 }];
+    let mut seed = 0;
+    for inputs in [1, 2, 5, 8, 13] {
+        for outputs in [1, 3, 4, 6, 7, 12, 13] {
+            for pixels in [1, 7, 8, 9, 16, 17, 33] {
+                for input in LAYOUTS {
+                    for output in LAYOUTS {
+                        seed += 3;
+                        check(
+                            inputs,
+                            outputs,
+                            pixels,
+                            clips[seed as usize % 3],
+                            seed,
+                            (input, output),
+                        );
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -84,16 +140,24 @@ fn bad_sizes_are_errors_not_panics() {
     assert_eq!(pointwise.run(&[0.0; 8], &mut out), Some(()));
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-    #[test]
-    fn any_sizes_match_the_definition(
-        inputs in 1usize..80,
-        outputs in 1usize..40,
-        pixels in 1usize..200,
-        clip in prop_oneof![Just(Clip::NONE), Just(Clip { lo: 0.0, hi: 6.0 }), Just(Clip { lo: -0.5, hi: 0.25 })],
-        seed in any::<u64>(),
-    ) {
-        check(inputs, outputs, pixels, clip, seed);
+#[cfg(not(target_arch = "wasm32"))]
+mod any_sizes {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        #[test]
+        fn any_sizes_match_the_definition(
+            inputs in 1usize..80,
+            outputs in 1usize..40,
+            pixels in 1usize..200,
+            clip in prop_oneof![Just(Clip::NONE), Just(Clip { lo: 0.0, hi: 6.0 }), Just(Clip { lo: -0.5, hi: 0.25 })],
+            seed in any::<u64>(),
+            input in prop_oneof![Just(Layout::ChannelsFirst), Just(Layout::ChannelsLast)],
+            output in prop_oneof![Just(Layout::ChannelsFirst), Just(Layout::ChannelsLast)],
+        ) {
+            check(inputs, outputs, pixels, clip, seed, (input, output));
+        }
     }
 }

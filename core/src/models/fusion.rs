@@ -5,7 +5,10 @@
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::ops::binary::TypedBinOp;
 use tract_onnx::tract_core::ops::cnn::{Conv, KernelFormat};
-#[cfg(target_arch = "x86_64")]
+#[cfg(any(
+    target_arch = "x86_64",
+    all(target_arch = "wasm32", target_feature = "simd128")
+))]
 use tract_onnx::tract_core::ops::math::Add;
 use tract_onnx::tract_core::ops::math::{Max, Min};
 
@@ -75,14 +78,18 @@ fn single_reader(model: &TypedModel, id: usize) -> TractResult<Option<(&TypedNod
     Ok(Some((model.node(reader.node), reader.slot)))
 }
 
-/// The per-channel bias added to node `id`'s `[channels, ..]` output by the `Add` of a constant that
-/// reads it (alone), and that node; `None` where no such `Add` follows. (x86-64 only, like its user
-/// `pointwise`.)
-#[cfg(target_arch = "x86_64")]
+/// The per-channel bias added to node `id`'s output (`channels` along its axis `channel_axis`) by the
+/// `Add` of a constant that reads it (alone), and that node; `None` where no such `Add` follows. (Where its user `pointwise`
+/// is built: x86-64, wasm32 with SIMD128.)
+#[cfg(any(
+    target_arch = "x86_64",
+    all(target_arch = "wasm32", target_feature = "simd128")
+))]
 pub(crate) fn following_bias(
     model: &TypedModel,
     id: usize,
     channels: usize,
+    channel_axis: usize,
     shape: &[usize],
 ) -> TractResult<Option<(Vec<f32>, usize)>> {
     let Some((next, slot)) = single_reader(model, id)? else {
@@ -101,7 +108,12 @@ pub(crate) fn following_bias(
         .as_concrete()
         .map(<[usize]>::to_vec);
     let per_channel = bias_shape.is_some_and(|dims| {
-        dims.first() == Some(&channels) && dims.iter().skip(1).all(|&d| d == 1) && dims.len() == shape.len()
+        dims.len() == shape.len()
+            && dims.get(channel_axis) == Some(&channels)
+            && dims
+                .iter()
+                .enumerate()
+                .all(|(axis, &d)| axis == channel_axis || d == 1)
     });
     if !per_channel {
         return Ok(None);

@@ -24,7 +24,13 @@ pub(crate) mod labels;
 #[cfg(feature = "models")]
 pub mod network;
 pub mod output;
-#[cfg(all(feature = "models", target_arch = "x86_64"))]
+#[cfg(all(
+    feature = "models",
+    any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    )
+))]
 pub mod pointwise;
 pub mod resize;
 pub mod ssd;

@@ -94,7 +94,10 @@ impl Network {
         if super::image_conv::ours() {
             super::image_conv::rewrite(&mut typed).map_err(ModelError::onnx)?;
         }
-        #[cfg(target_arch = "x86_64")]
+        #[cfg(any(
+            target_arch = "x86_64",
+            all(target_arch = "wasm32", target_feature = "simd128")
+        ))]
         if super::pointwise::ours() {
             super::pointwise::rewrite(&mut typed).map_err(ModelError::onnx)?;
         }

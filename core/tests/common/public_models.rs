@@ -1,8 +1,9 @@
-//! The three models of `public/models/`, built into the test or bench binary, each loaded with our wasm
-//! GEMM kernel (`models::wasm_gemm`) or with tract's own. wasm32 + SIMD128 only (where the kernel is).
+//! The three models of `public/models/`, built into the test or bench binary, each loaded with our 1x1
+//! convolution op (`models::pointwise`) and our wasm GEMM kernel (`models::wasm_gemm`) or with tract's
+//! own, in any mix. wasm32 + SIMD128 only (where the GEMM kernel is).
 
 use cobotsense_core::models::network::Network;
-use cobotsense_core::models::{ClassDetector, ImageClassifier, Labels, ModelCard, wasm_gemm};
+use cobotsense_core::models::{ClassDetector, ImageClassifier, Labels, ModelCard, pointwise, wasm_gemm};
 
 macro_rules! public {
     ($name:literal) => {
@@ -18,6 +19,33 @@ fn card(json: &'static [u8]) -> ModelCard {
     ModelCard::from_json(text(json)).expect("public/models cards parse")
 }
 
+/// Which of our kernels the models run with: each one ours or tract's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Kernels {
+    /// Our 1x1 convolution op in place of tract's products.
+    pub pointwise: bool,
+    /// Our GEMM kernel in tract's products.
+    pub gemm: bool,
+}
+
+impl Kernels {
+    /// Both ours: the worker's models.
+    pub const OURS: Self = Self {
+        pointwise: true,
+        gemm: true,
+    };
+    /// tract's products, with our GEMM kernel.
+    pub const GEMM: Self = Self {
+        pointwise: false,
+        gemm: true,
+    };
+    /// tract's own.
+    pub const TRACTS: Self = Self {
+        pointwise: false,
+        gemm: false,
+    };
+}
+
 pub struct Models {
     classifier: ImageClassifier,
     person: ClassDetector,
@@ -25,9 +53,10 @@ pub struct Models {
 }
 
 impl Models {
-    /// The three, their products run with our kernel (`ours`) or tract's; later loads use ours again.
-    pub fn load(ours: bool) -> Self {
-        wasm_gemm::use_ours(ours);
+    /// The three, run with `kernels`; later loads use ours again.
+    pub fn load(kernels: Kernels) -> Self {
+        pointwise::use_ours(kernels.pointwise);
+        wasm_gemm::use_ours(kernels.gemm);
         let classifier_card = card(public!("efficientnet_lite0.json"));
         let labels = Labels::parse(text(public!("imagenet_labels.txt"))).expect("ImageNet labels");
         let classifier = ImageClassifier::new(&classifier_card, public!("efficientnet_lite0.onnx"), labels)
@@ -41,6 +70,7 @@ impl Models {
             .expect("OIDv4 labels");
         let objects = ClassDetector::objects(&objects_card, public!("ssd_mbv2_oidv4.onnx"), labels)
             .expect("object detector loads");
+        pointwise::use_ours(true);
         wasm_gemm::use_ours(true);
         Models {
             classifier,

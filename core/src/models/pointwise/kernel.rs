@@ -1,37 +1,75 @@
-//! The arithmetic of a 1x1 convolution on channels-first planes, `out[o][p] = clip(bias[o] + sum_i
-//! weight[o][i] * x[i][p])`, for x86-64 with AVX2 and FMA.
+//! The arithmetic of a 1x1 convolution, `out[o][p] = clip(bias[o] + sum_i weight[o][i] * x[i][p])`,
+//! input and output each channels-first (`[channels][pixels]`, planes) or channels-last
+//! (`[pixels][channels]`), the same on each ISA: x86-64 with AVX2 + FMA ([`super::avx2`]) and wasm32
+//! with SIMD128 ([`super::simd128`]), each giving its tile: `TILE_ROWS` broadcast values by
+//! `TILE_COLS` vector lanes, summed over the input channels, stored with bias and clip.
 //!
-//! Each chunk of pixels is copied once into panels of 16 pixels x all input channels (contiguous, the
-//! last padded with zeros), which every tile of weights then sweeps: a 6 x 16 tile (six output channels, two vectors of pixels: 12 accumulators)
-//! loads two vectors of one input row per step and broadcasts six weights, which are packed once when
-//! the op is made (`[tile][i][6]`, zeros past the last channel). Bias and clip are applied as the
-//! tile is stored. Pixels go in chunks whose input block stays in the L2 cache while every tile of
-//! weights sweeps it.
+//! The tile lies along the output: into channels-first output its rows are output channels and its
+//! lanes pixels, into channels-last output its rows are pixels and its lanes output channels, so that
+//! each row of a tile is stored with whole-vector stores straight into the output. The weights are
+//! packed once when the op is made, in groups of as many output channels as the tile has along them
+//! (`[group][inputs][width]`, zeros past the last channel). Each chunk of pixels is copied once into
+//! panels of the tile's pixels x all input channels (`[inputs][width]`, zeros past the last pixel; a
+//! plain copy from channels-first input, a transposing one from channels-last), and every group of
+//! weights then sweeps the chunk's panels. Chunks are sized so that their panels stay in the L2 cache.
 
-use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
 
+#[cfg(target_arch = "x86_64")]
+use super::avx2 as isa;
+#[cfg(target_arch = "wasm32")]
+use super::simd128 as isa;
 use crate::models::depthwise::Clip;
+pub use crate::models::depthwise::Layout;
 use crate::models::kernels::as_uninit;
 
-/// Output channels per tile.
-pub(crate) const TILE_ROWS: usize = 6;
-/// Pixels per tile: two AVX vectors.
-pub(crate) const TILE_COLS: usize = 16;
-/// Bytes of input (all channels of a chunk of pixels) swept by every tile of weights in turn: half
+/// Broadcast values per tile (output channels, or pixels into channels-last output).
+pub(crate) const TILE_ROWS: usize = isa::TILE_ROWS;
+/// Vector lanes per tile (pixels, or output channels into channels-last output).
+pub(crate) const TILE_COLS: usize = isa::TILE_COLS;
+/// Bytes of input (all channels of a chunk of pixels) swept by every group of weights in turn: half
 /// a 512 KB L2.
 const CACHE_BLOCK_BYTES: usize = 256 * 1024;
 /// Most pixels in a chunk.
 const MAX_CHUNK: usize = 4096;
 
-/// A 1x1 convolution ready to run: `inputs` channels in, `outputs` out, weights packed by tile.
+/// A tile's sums plus bias, clipped, as plain floats: `[row][lane]`.
+pub(super) type Values = [[f32; TILE_COLS]; TILE_ROWS];
+
+/// A tile's bias: one per row (the rows are output channels) or one per lane (the lanes are).
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Bias<'a> {
+    /// `TILE_ROWS` values.
+    PerRow(&'a [f32]),
+    /// `TILE_COLS` values.
+    PerLane(&'a [f32]),
+}
+
+/// The layouts of a 1x1 convolution's input and output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layouts {
+    pub input: Layout,
+    pub output: Layout,
+}
+
+impl Layouts {
+    /// Input and output channels-first.
+    pub const CHANNELS_FIRST: Self = Self {
+        input: Layout::ChannelsFirst,
+        output: Layout::ChannelsFirst,
+    };
+}
+
+/// A 1x1 convolution ready to run: `inputs` channels in, `outputs` out, weights packed for its output
+/// layout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pointwise {
     inputs: usize,
     outputs: usize,
-    /// `[outputs.div_ceil(6)][inputs][6]`.
+    layouts: Layouts,
+    /// `[outputs.div_ceil(group)][inputs][group]`, `group` the tile's extent along the output channels.
     packed: Vec<f32>,
-    /// One per output channel, then zeros to a whole tile.
+    /// One per output channel, then zeros to a whole group.
     bias: Vec<f32>,
     clip: Clip,
 }
@@ -52,13 +90,25 @@ pub enum PointwiseError {
 }
 
 impl Pointwise {
-    /// `weights` is `[outputs][inputs]`, `bias` one per output channel.
+    /// `weights` is `[outputs][inputs]`, `bias` one per output channel; input and output channels-first.
     pub fn new(
         inputs: usize,
         outputs: usize,
         weights: &[f32],
         bias: &[f32],
         clip: Clip,
+    ) -> Result<Self, PointwiseError> {
+        Self::with_layouts(inputs, outputs, weights, bias, clip, Layouts::CHANNELS_FIRST)
+    }
+
+    /// [`Pointwise::new`] reading and writing the given layouts.
+    pub fn with_layouts(
+        inputs: usize,
+        outputs: usize,
+        weights: &[f32],
+        bias: &[f32],
+        clip: Clip,
+        layouts: Layouts,
     ) -> Result<Self, PointwiseError> {
         if inputs == 0 || outputs == 0 {
             return Err(PointwiseError::Empty);
@@ -76,23 +126,29 @@ impl Pointwise {
                 outputs,
             });
         }
-        let tiles = outputs.div_ceil(TILE_ROWS);
-        let mut packed = vec![0.0; tiles * inputs * TILE_ROWS];
-        for o in 0..outputs {
-            let (tile, row) = (o / TILE_ROWS, o % TILE_ROWS);
-            for i in 0..inputs {
-                packed[(tile * inputs + i) * TILE_ROWS + row] = weights[o * inputs + i];
+        let (group, _) = extents(layouts.output);
+        let groups = outputs.div_ceil(group);
+        let mut packed = vec![0.0; groups * inputs * group];
+        for (o, row) in weights.chunks_exact(inputs).enumerate() {
+            for (i, &weight) in row.iter().enumerate() {
+                packed[((o / group) * inputs + i) * group + o % group] = weight;
             }
         }
         let mut bias = bias.to_vec();
-        bias.resize(tiles * TILE_ROWS, 0.0);
+        bias.resize(groups * group, 0.0);
         Ok(Self {
             inputs,
             outputs,
+            layouts,
             packed,
             bias,
             clip,
         })
+    }
+
+    /// The layouts of the input and the output.
+    pub fn layouts(&self) -> Layouts {
+        self.layouts
     }
 
     pub(crate) fn inputs(&self) -> usize {
@@ -109,11 +165,12 @@ impl Pointwise {
 
     /// Whether this CPU runs [`Pointwise::run`].
     pub fn supported() -> bool {
-        crate::models::kernels::avx2_fma()
+        isa::supported()
     }
 
-    /// Convolves `x` (`[inputs][pixels]`) into `out` (`[outputs][pixels]`). `None` when the lengths do
-    /// not fit or the CPU lacks AVX2 or FMA ([`Pointwise::supported`]).
+    /// Convolves `x` (`[inputs][pixels]`, or `[pixels][inputs]` channels-last) into `out`
+    /// (`[outputs][pixels]`, or `[pixels][outputs]`). `None` when the lengths do not fit or the CPU
+    /// lacks the ISA's instructions ([`Pointwise::supported`]).
     pub fn run(&self, x: &[f32], out: &mut [f32]) -> Option<()> {
         self.run_into(x, as_uninit(out))
     }
@@ -125,104 +182,107 @@ impl Pointwise {
         if x.len() != pixels * self.inputs || out.len() != pixels * self.outputs || !Self::supported() {
             return None;
         }
-        // SAFETY: the CPU has AVX2 and FMA (`supported`, just above).
-        unsafe { self.run_avx2_fma(x, out, pixels) };
+        // SAFETY: the CPU has the ISA's instructions (`supported`, just above).
+        unsafe { isa::run(self, x, out, pixels) };
         Some(())
     }
 
-    #[target_feature(enable = "avx2,fma")]
-    fn run_avx2_fma(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
-        let tiles = self.outputs.div_ceil(TILE_ROWS);
-        let panel = self.inputs * TILE_COLS;
-        // Pixels in chunks whose panels fit the L2 cache; per chunk every tile of weights sweeps them,
-        // writing six long runs of output.
-        let chunk = (CACHE_BLOCK_BYTES / (panel * 4)).clamp(1, MAX_CHUNK / TILE_COLS) * TILE_COLS;
-        let mut panels = vec![0.0; chunk.min(pixels.next_multiple_of(TILE_COLS)) * self.inputs];
+    /// The whole convolution, `x` holding `pixels` of every input channel: inlined into [`isa::run`],
+    /// which compiles it for its instructions.
+    ///
+    /// # Safety
+    /// The CPU has the ISA's instructions ([`isa::supported`]).
+    #[inline(always)]
+    pub(super) unsafe fn sweep(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+        let (group, width) = extents(self.layouts.output);
+        let panel = self.inputs * width;
+        let chunk = (CACHE_BLOCK_BYTES / (panel * 4)).clamp(1, MAX_CHUNK / width) * width;
+        let mut panels = vec![0.0; chunk.min(pixels.next_multiple_of(width)) * self.inputs];
         for start in (0..pixels).step_by(chunk) {
-            let end = pixels.min(start + chunk);
-            let count = (end - start).div_ceil(TILE_COLS);
+            let count = (pixels.min(start + chunk) - start).div_ceil(width);
             for (q, dst) in panels.chunks_exact_mut(panel).take(count).enumerate() {
-                let p = start + q * TILE_COLS;
-                let cols = TILE_COLS.min(pixels - p);
-                for (i, row) in dst.chunks_exact_mut(TILE_COLS).enumerate() {
+                self.fill_panel(dst, x, pixels, start + q * width, width);
+            }
+            let weights = self.packed.chunks_exact(self.inputs * group);
+            for (g, (weights, bias)) in weights.zip(self.bias.chunks_exact(group)).enumerate() {
+                let first = g * group;
+                let channels = group.min(self.outputs - first);
+                for (q, block) in panels.chunks_exact(panel).take(count).enumerate() {
+                    let p = start + q * width;
+                    let cols = width.min(pixels - p);
+                    #[cfg_attr(
+                        target_arch = "wasm32",
+                        allow(unused_unsafe, reason = "SIMD128's tile functions are safe: the build has it")
+                    )]
+                    // SAFETY: the CPU has the ISA's instructions (this function's contract).
+                    unsafe {
+                        match self.layouts.output {
+                            Layout::ChannelsFirst => {
+                                let sums = isa::accumulate(weights, block);
+                                let dst = &mut out[first * pixels..(first + channels) * pixels];
+                                isa::store(&sums, Bias::PerRow(bias), self.clip, dst, pixels, p, cols);
+                            }
+                            Layout::ChannelsLast => {
+                                let sums = isa::accumulate(block, weights);
+                                let dst = &mut out[p * self.outputs..(p + cols) * self.outputs];
+                                let bias = Bias::PerLane(bias);
+                                isa::store(&sums, bias, self.clip, dst, self.outputs, first, channels);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Copies pixels `p .. p + width` of every input channel into one panel (`[inputs][width]`), zeros
+    /// past the last pixel.
+    #[inline(always)]
+    fn fill_panel(&self, panel: &mut [f32], x: &[f32], pixels: usize, p: usize, width: usize) {
+        let cols = width.min(pixels - p);
+        match self.layouts.input {
+            Layout::ChannelsFirst => {
+                for (i, row) in panel.chunks_exact_mut(width).enumerate() {
                     row[..cols].copy_from_slice(&x[i * pixels + p..i * pixels + p + cols]);
                     row[cols..].fill(0.0);
                 }
             }
-            for tile in 0..tiles {
-                for (q, block) in panels.chunks_exact(panel).take(count).enumerate() {
-                    let p = start + q * TILE_COLS;
-                    let cols = TILE_COLS.min(pixels - p);
-                    self.store(&self.accumulate(block, tile), out, pixels, tile, p, cols);
+            Layout::ChannelsLast => {
+                if cols < width {
+                    panel.fill(0.0);
                 }
-            }
-        }
-    }
-
-    /// The sums of output channels `6 * tile ..` over one panel of 16 pixels (`[inputs][16]`).
-    #[target_feature(enable = "avx2,fma")]
-    fn accumulate(&self, block: &[f32], tile: usize) -> Tile {
-        let weights = &self.packed[tile * self.inputs * TILE_ROWS..(tile + 1) * self.inputs * TILE_ROWS];
-        let mut acc = [[_mm256_setzero_ps(); 2]; TILE_ROWS];
-        for (w, row) in weights.chunks_exact(TILE_ROWS).zip(block.chunks_exact(TILE_COLS)) {
-            // SAFETY: `row` holds 16 floats: two unaligned loads of 8.
-            let (x0, x1) = unsafe {
-                (
-                    _mm256_loadu_ps(row.as_ptr()),
-                    _mm256_loadu_ps(row.as_ptr().add(8)),
-                )
-            };
-            for (a, &weight) in acc.iter_mut().zip(w) {
-                let weight = _mm256_set1_ps(weight);
-                a[0] = _mm256_fmadd_ps(weight, x0, a[0]);
-                a[1] = _mm256_fmadd_ps(weight, x1, a[1]);
-            }
-        }
-        acc
-    }
-
-    /// Writes a tile's sums plus bias, clipped, to pixels `p .. p + cols` of its output channels.
-    #[target_feature(enable = "avx2,fma")]
-    fn store(
-        &self,
-        acc: &Tile,
-        out: &mut [MaybeUninit<f32>],
-        pixels: usize,
-        tile: usize,
-        p: usize,
-        cols: usize,
-    ) {
-        let (lo, hi) = (_mm256_set1_ps(self.clip.lo), _mm256_set1_ps(self.clip.hi));
-        let first = tile * TILE_ROWS;
-        let rows = TILE_ROWS.min(self.outputs - first);
-        for (r, a) in acc.iter().enumerate().take(rows) {
-            let bias = _mm256_set1_ps(self.bias[first + r]);
-            let [left, right] = a.map(|sum| _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sum, bias), lo), hi));
-            let start = (first + r) * pixels + p;
-            let dst = &mut out[start..start + cols];
-            if cols == TILE_COLS {
-                // SAFETY: `dst` holds 16 floats (`MaybeUninit<f32>` is laid out as `f32`): two unaligned
-                // stores of 8, straight into the output.
-                unsafe {
-                    let to = dst.as_mut_ptr().cast::<f32>();
-                    _mm256_storeu_ps(to, left);
-                    _mm256_storeu_ps(to.add(8), right);
-                }
-            } else {
-                // The last pixels of the plane: through a buffer, only the `cols` that exist.
-                let mut values = [0.0f32; TILE_COLS];
-                // SAFETY: `values` holds 16 floats: two unaligned stores of 8.
-                unsafe {
-                    _mm256_storeu_ps(values.as_mut_ptr(), left);
-                    _mm256_storeu_ps(values.as_mut_ptr().add(8), right);
-                }
-                for (o, &v) in dst.iter_mut().zip(&values) {
-                    o.write(v);
+                let pixel_runs = x[p * self.inputs..(p + cols) * self.inputs].chunks_exact(self.inputs);
+                for (c, channels) in pixel_runs.enumerate() {
+                    for (row, &value) in panel.chunks_exact_mut(width).zip(channels) {
+                        row[c] = value;
+                    }
                 }
             }
         }
     }
 }
 
-/// Six output channels by two vectors of pixels.
-type Tile = [[__m256; 2]; TILE_ROWS];
+/// The tile's extents into an output of this layout: along the output channels (a group of packed
+/// weights), along the pixels (a panel).
+fn extents(output: Layout) -> (usize, usize) {
+    match output {
+        Layout::ChannelsFirst => (TILE_ROWS, TILE_COLS),
+        Layout::ChannelsLast => (TILE_COLS, TILE_ROWS),
+    }
+}
+
+/// Writes the first `cols` lanes of each row of a tile's `values` to `dst` (its rows `stride` apart,
+/// as many as `dst` holds, each from lane `at`): the ISAs' stores of part tiles.
+pub(super) fn write_values(
+    values: &Values,
+    dst: &mut [MaybeUninit<f32>],
+    stride: usize,
+    at: usize,
+    cols: usize,
+) {
+    for (row, dst) in values.iter().zip(dst.chunks_exact_mut(stride)) {
+        for (to, &value) in dst[at..at + cols].iter_mut().zip(row) {
+            to.write(value);
+        }
+    }
+}

@@ -1,4 +1,5 @@
-//! Our 1x1 convolution in tract's plans, natively on x86-64 with AVX2 and FMA.
+//! Our 1x1 convolution in tract's plans: natively on x86-64 with AVX2 and FMA, and in the browser
+//! (wasm32 with SIMD128).
 //!
 //! Why: natively the 1x1 convolutions (tract's `EinSum` -> `OptMatMul`, with an `OptMatMulPack` of the
 //! activations before each) were 55-65 % of a run after our depthwise op, the small-`k` ones (16-32
@@ -7,16 +8,21 @@
 //! How: after tract's declutter, [`rewrite`] puts a [`PointwiseOp`] in place of each f32 `EinSum`
 //! `[i, h, w] x [o, i] -> [o, h, w]` with constant weights, with the per-channel `Add` (bias) and the
 //! `Max` / `Min` by constants after it; [`kernel`] reads the planes where they lie (no packing per
-//! run). Elsewhere (wasm32, CPUs without AVX2/FMA) tract's products stay. [`use_ours`]`(false)` keeps
-//! tract's (comparisons; for models loaded after the call).
+//! run); [`avx2`] and [`simd128`] give its tile on each ISA. Elsewhere (x86-64 CPUs without AVX2/FMA,
+//! other architectures) tract's products stay. [`use_ours`]`(false)` keeps tract's (comparisons; for
+//! models loaded after the call).
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 pub(crate) mod kernel;
 mod op;
 mod rewrite;
+#[cfg(target_arch = "wasm32")]
+mod simd128;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-pub use kernel::{Pointwise, PointwiseError};
+pub use kernel::{Layout, Layouts, Pointwise, PointwiseError};
 pub use op::OP_NAME;
 pub(crate) use rewrite::rewrite;
 

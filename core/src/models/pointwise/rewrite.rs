@@ -1,11 +1,14 @@
 //! The pass over a decluttered model that puts [`PointwiseOp`] in place of each f32 `EinSum`
-//! `[i, h, w] x [o, i] -> [o, h, w]` whose weights are constant (a 1x1 convolution on channels-first
-//! planes), with the bias `Add` and the `Max` / `Min` by constants after it. Anything else stays tract's.
+//! `image x [o, i] -> output` whose weights are constant: a 1x1 convolution, the image's channels `i`
+//! first or last of its axes and the output's `o` likewise, the plane's axes in the same order in both
+//! (axes of size 1 anywhere: `[i, h, w] x [o, i] -> [o, h, w]` natively; in wasm32 tract's declutter
+//! leaves `[h, w, i] -> [o, h, w]` and `[i, h, w] -> [h, w, o]`), with the bias `Add` and the `Max` /
+//! `Min` by constants after it. Anything else stays tract's, products over a single pixel included.
 
 use tract_onnx::prelude::*;
 use tract_onnx::tract_core::ops::einsum::EinSum;
 
-use super::kernel::Pointwise;
+use super::kernel::{Layout, Layouts, Pointwise};
 use super::op::PointwiseOp;
 use crate::models::fusion::{constant, following_bias, following_clip, replace_each};
 
@@ -17,18 +20,66 @@ pub(crate) fn rewrite(model: &mut TypedModel) -> TractResult<usize> {
     })
 }
 
-/// Whether an einsum is `[i, a, b] x [o, i] -> [o, a, b]`, whatever its letters.
-fn is_channels_first_1x1(einsum: &EinSum) -> bool {
+/// Where a 1x1 convolution's channels lie: the image's layout and the output's, and each one's channel
+/// axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct ChannelAxes {
+    layouts: Layouts,
+    input: usize,
+    output: usize,
+}
+
+/// The channel axes of an einsum `image x [o, i] -> output` that is a 1x1 convolution, whatever its
+/// letters; `None` for any other einsum.
+fn channel_axes(einsum: &EinSum, image_shape: &[usize], output_shape: &[usize]) -> Option<ChannelAxes> {
     let (inputs, outputs) = einsum.axes.to_strs();
-    let chars = |s: &String| s.chars().collect::<Vec<char>>();
-    match (inputs.as_slice(), outputs.as_slice()) {
-        ([image, weights], [output]) => {
-            let (image, weights, output) = (chars(image), chars(weights), chars(output));
-            matches!((image.as_slice(), weights.as_slice(), output.as_slice()),
-                ([i, a, b], [o, i2], [o2, a2, b2]) if i == i2 && o == o2 && a == a2 && b == b2 && i != o)
-        }
-        _ => false,
+    let ([image, weights], [output]) = (inputs.as_slice(), outputs.as_slice()) else {
+        return None;
+    };
+    let (image, weights, output): (Vec<char>, Vec<char>, Vec<char>) = (
+        image.chars().collect(),
+        weights.chars().collect(),
+        output.chars().collect(),
+    );
+    let &[o, i] = weights.as_slice() else {
+        return None;
+    };
+    if o == i || image.contains(&o) || output.contains(&i) || image.len() != image_shape.len() {
+        return None;
     }
+    if output.len() != output_shape.len() {
+        return None;
+    }
+    // The axes that hold more than one value, channels kept whatever their size.
+    let kept = |axes: &[char], shape: &[usize], channels: char| -> Vec<char> {
+        axes.iter()
+            .zip(shape)
+            .filter(|&(&axis, &size)| axis == channels || size != 1)
+            .map(|(&axis, _)| axis)
+            .collect()
+    };
+    let (image_axes, output_axes) = (kept(&image, image_shape, i), kept(&output, output_shape, o));
+    let plane = |axes: &[char], channels: char| -> Vec<char> {
+        axes.iter().copied().filter(|&a| a != channels).collect()
+    };
+    let image_plane = plane(&image_axes, i);
+    // A single pixel is a matrix-vector product: tract's kernels for those fill their vectors.
+    if image_plane.is_empty() || image_plane != plane(&output_axes, o) {
+        return None;
+    }
+    let layout = |axes: &[char], channels: char| match axes {
+        [first, ..] if *first == channels => Some(Layout::ChannelsFirst),
+        [.., last] if *last == channels => Some(Layout::ChannelsLast),
+        _ => None,
+    };
+    Some(ChannelAxes {
+        layouts: Layouts {
+            input: layout(&image_axes, i)?,
+            output: layout(&output_axes, o)?,
+        },
+        input: image.iter().position(|&a| a == i)?,
+        output: output.iter().position(|&a| a == o)?,
+    })
 }
 
 type Found = (Pointwise, TVec<usize>, usize);
@@ -38,11 +89,7 @@ fn pointwise_at(model: &TypedModel, id: usize) -> TractResult<Option<Found>> {
     let Some(einsum) = node.op_as::<EinSum>() else {
         return Ok(None);
     };
-    if einsum.q_params.is_some()
-        || einsum.operating_dt != f32::datum_type()
-        || node.inputs.len() != 2
-        || !is_channels_first_1x1(einsum)
-    {
+    if einsum.q_params.is_some() || einsum.operating_dt != f32::datum_type() || node.inputs.len() != 2 {
         return Ok(None);
     }
     let image = model.outlet_fact(node.inputs[0])?;
@@ -54,13 +101,16 @@ fn pointwise_at(model: &TypedModel, id: usize) -> TractResult<Option<Found>> {
         return Ok(None);
     };
     let output_shape: TVec<usize> = output_shape.into();
-    let (inputs, outputs) = (image_shape[0], output_shape[0]);
-    let (bias, after_bias) = match following_bias(model, id, outputs, &output_shape)? {
+    let Some(axes) = channel_axes(einsum, image_shape, &output_shape) else {
+        return Ok(None);
+    };
+    let (inputs, outputs) = (image_shape[axes.input], output_shape[axes.output]);
+    let (bias, after_bias) = match following_bias(model, id, outputs, axes.output, &output_shape)? {
         Some(found) => found,
         None => (vec![0.0; outputs], id),
     };
     let (clip, last) = following_clip(model, after_bias, &output_shape)?;
-    let Ok(kernel) = Pointwise::new(inputs, outputs, &weights, &bias, clip) else {
+    let Ok(kernel) = Pointwise::with_layouts(inputs, outputs, &weights, &bias, clip, axes.layouts) else {
         return Ok(None);
     };
     Ok(Some((kernel, output_shape, last)))

@@ -1,0 +1,113 @@
+//! The 1x1 convolution's tile on x86-64 with AVX2 + FMA: six broadcast values by sixteen lanes (two
+//! 256-bit vectors; output channels by pixels, or pixels by output channels into channels-last
+//! output), 12 accumulators of the 16 registers, one fused multiply-add per value and vector.
+
+use std::arch::x86_64::*;
+use std::mem::MaybeUninit;
+
+use super::kernel::{Bias, Pointwise, write_values};
+use crate::models::depthwise::Clip;
+
+/// Rows per tile: broadcast values.
+pub(super) const TILE_ROWS: usize = 6;
+/// Lanes per tile: two AVX vectors.
+pub(super) const TILE_COLS: usize = 16;
+
+/// Six rows of two vectors.
+pub(super) type Tile = [[__m256; 2]; TILE_ROWS];
+
+/// Whether this CPU has AVX2 and FMA.
+pub(super) fn supported() -> bool {
+    crate::models::kernels::avx2_fma()
+}
+
+/// [`Pointwise::sweep`] compiled for AVX2 + FMA.
+///
+/// # Safety
+/// The CPU has AVX2 and FMA ([`supported`]).
+#[target_feature(enable = "avx2,fma")]
+pub(super) unsafe fn run(kernel: &Pointwise, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+    // SAFETY: this function's contract.
+    unsafe { kernel.sweep(x, out, pixels) }
+}
+
+/// A tile's sums over the input channels: `rows` (`[inputs][6]`) broadcast, `lanes`
+/// (`[inputs][16]`) as vectors.
+#[target_feature(enable = "avx2,fma")]
+pub(super) fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
+    let mut acc = [[_mm256_setzero_ps(); 2]; TILE_ROWS];
+    for (values, row) in rows.chunks_exact(TILE_ROWS).zip(lanes.chunks_exact(TILE_COLS)) {
+        // SAFETY: `row` holds 16 floats: two unaligned loads of 8.
+        let (x0, x1) = unsafe {
+            (
+                _mm256_loadu_ps(row.as_ptr()),
+                _mm256_loadu_ps(row.as_ptr().add(8)),
+            )
+        };
+        for (a, &value) in acc.iter_mut().zip(values) {
+            let value = _mm256_set1_ps(value);
+            a[0] = _mm256_fmadd_ps(value, x0, a[0]);
+            a[1] = _mm256_fmadd_ps(value, x1, a[1]);
+        }
+    }
+    acc
+}
+
+/// A tile's sums plus `bias`, clipped: two vectors per row.
+#[target_feature(enable = "avx2,fma")]
+fn finish(acc: &Tile, bias: Bias<'_>, clip: Clip) -> Tile {
+    let (lo, hi) = (_mm256_set1_ps(clip.lo), _mm256_set1_ps(clip.hi));
+    let clipped = |sum, bias| _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sum, bias), lo), hi);
+    match bias {
+        Bias::PerRow(bias) => {
+            std::array::from_fn(|r| acc[r].map(|sum| clipped(sum, _mm256_set1_ps(bias[r]))))
+        }
+        Bias::PerLane(bias) => {
+            // SAFETY: a lane's bias holds 16 floats: two unaligned loads of 8.
+            let lanes = unsafe {
+                [
+                    _mm256_loadu_ps(bias.as_ptr()),
+                    _mm256_loadu_ps(bias.as_ptr().add(8)),
+                ]
+            };
+            acc.map(|[left, right]| [clipped(left, lanes[0]), clipped(right, lanes[1])])
+        }
+    }
+}
+
+/// Writes a tile's sums plus `bias`, clipped, to lanes `at .. at + cols` of `dst`'s rows (`stride`
+/// apart, as many as `dst` holds: fewer than six in the last tile).
+#[target_feature(enable = "avx2,fma")]
+pub(super) fn store(
+    acc: &Tile,
+    bias: Bias<'_>,
+    clip: Clip,
+    dst: &mut [MaybeUninit<f32>],
+    stride: usize,
+    at: usize,
+    cols: usize,
+) {
+    let vectors = finish(acc, bias, clip);
+    if cols < TILE_COLS {
+        // The last lanes (pixels or channels): through plain floats, only the `cols` that exist.
+        let mut values = [[0.0; TILE_COLS]; TILE_ROWS];
+        for (row, [left, right]) in values.iter_mut().zip(&vectors) {
+            // SAFETY: `row` holds 16 floats: two unaligned stores of 8.
+            unsafe {
+                _mm256_storeu_ps(row.as_mut_ptr(), *left);
+                _mm256_storeu_ps(row.as_mut_ptr().add(8), *right);
+            }
+        }
+        write_values(&values, dst, stride, at, cols);
+        return;
+    }
+    for ([left, right], row) in vectors.iter().zip(dst.chunks_exact_mut(stride)) {
+        let to = row[at..at + TILE_COLS].as_mut_ptr().cast::<f32>();
+        // SAFETY: `to` addresses 16 floats of `row` (`MaybeUninit<f32>` is laid out as `f32`): two
+        // unaligned stores of 8, straight into the output.
+        unsafe {
+            _mm256_storeu_ps(to, *left);
+            _mm256_storeu_ps(to.add(8), *right);
+        }
+    }
+}
