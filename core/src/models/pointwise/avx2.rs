@@ -53,30 +53,9 @@ pub(super) fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
     acc
 }
 
-/// A tile's sums plus `bias`, clipped: two vectors per row.
-#[target_feature(enable = "avx2,fma")]
-fn finish(acc: &Tile, bias: Bias<'_>, clip: Clip) -> Tile {
-    let (lo, hi) = (_mm256_set1_ps(clip.lo), _mm256_set1_ps(clip.hi));
-    let clipped = |sum, bias| _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sum, bias), lo), hi);
-    match bias {
-        Bias::PerRow(bias) => {
-            std::array::from_fn(|r| acc[r].map(|sum| clipped(sum, _mm256_set1_ps(bias[r]))))
-        }
-        Bias::PerLane(bias) => {
-            // SAFETY: a lane's bias holds 16 floats: two unaligned loads of 8.
-            let lanes = unsafe {
-                [
-                    _mm256_loadu_ps(bias.as_ptr()),
-                    _mm256_loadu_ps(bias.as_ptr().add(8)),
-                ]
-            };
-            acc.map(|[left, right]| [clipped(left, lanes[0]), clipped(right, lanes[1])])
-        }
-    }
-}
-
 /// Writes a tile's sums plus `bias`, clipped, to lanes `at .. at + cols` of `dst`'s rows (`stride`
-/// apart, as many as `dst` holds: fewer than six in the last tile).
+/// apart, as many as `dst` holds: fewer than six in the last tile). No closures here: a closure
+/// does not inherit this function's AVX2 (its intrinsics became calls).
 #[target_feature(enable = "avx2,fma")]
 pub(super) fn store(
     acc: &Tile,
@@ -87,27 +66,49 @@ pub(super) fn store(
     at: usize,
     cols: usize,
 ) {
-    let vectors = finish(acc, bias, clip);
-    if cols < TILE_COLS {
-        // The last lanes (pixels or channels): through plain floats, only the `cols` that exist.
-        let mut values = [[0.0; TILE_COLS]; TILE_ROWS];
-        for (row, [left, right]) in values.iter_mut().zip(&vectors) {
-            // SAFETY: `row` holds 16 floats: two unaligned stores of 8.
+    let clip = [_mm256_set1_ps(clip.lo), _mm256_set1_ps(clip.hi)];
+    if cols == TILE_COLS {
+        for (r, (sums, row)) in acc.iter().zip(dst.chunks_exact_mut(stride)).enumerate() {
+            let [left, right] = finish(sums, bias, r, clip);
+            let to = row[at..at + TILE_COLS].as_mut_ptr().cast::<f32>();
+            // SAFETY: `to` addresses 16 floats of `row` (`MaybeUninit<f32>` is laid out as `f32`): two
+            // unaligned stores of 8, straight into the output.
             unsafe {
-                _mm256_storeu_ps(row.as_mut_ptr(), *left);
-                _mm256_storeu_ps(row.as_mut_ptr().add(8), *right);
+                _mm256_storeu_ps(to, left);
+                _mm256_storeu_ps(to.add(8), right);
             }
         }
-        write_values(&values, dst, stride, at, cols);
         return;
     }
-    for ([left, right], row) in vectors.iter().zip(dst.chunks_exact_mut(stride)) {
-        let to = row[at..at + TILE_COLS].as_mut_ptr().cast::<f32>();
-        // SAFETY: `to` addresses 16 floats of `row` (`MaybeUninit<f32>` is laid out as `f32`): two
-        // unaligned stores of 8, straight into the output.
+    // The last lanes (pixels or channels): through plain floats, only the `cols` that exist.
+    let mut values = [[0.0; TILE_COLS]; TILE_ROWS];
+    for (r, (sums, row)) in acc.iter().zip(&mut values).enumerate() {
+        let [left, right] = finish(sums, bias, r, clip);
+        // SAFETY: `row` holds 16 floats: two unaligned stores of 8.
         unsafe {
-            _mm256_storeu_ps(to, *left);
-            _mm256_storeu_ps(to.add(8), *right);
+            _mm256_storeu_ps(row.as_mut_ptr(), left);
+            _mm256_storeu_ps(row.as_mut_ptr().add(8), right);
         }
     }
+    write_values(&values, dst, stride, at, cols);
+}
+
+/// Row `r` of a tile's sums plus its bias, clipped to `[lo, hi]`.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn finish(sums: &[__m256; 2], bias: Bias<'_>, r: usize, [lo, hi]: [__m256; 2]) -> [__m256; 2] {
+    let [b0, b1] = match bias {
+        Bias::PerRow(bias) => [_mm256_set1_ps(bias[r]); 2],
+        // SAFETY: a lane's bias holds 16 floats: two unaligned loads of 8.
+        Bias::PerLane(bias) => unsafe {
+            [
+                _mm256_loadu_ps(bias.as_ptr()),
+                _mm256_loadu_ps(bias.as_ptr().add(8)),
+            ]
+        },
+    };
+    [
+        _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sums[0], b0), lo), hi),
+        _mm256_min_ps(_mm256_max_ps(_mm256_add_ps(sums[1], b1), lo), hi),
+    ]
 }

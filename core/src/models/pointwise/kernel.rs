@@ -210,26 +210,43 @@ impl Pointwise {
                 for (q, block) in panels.chunks_exact(panel).take(count).enumerate() {
                     let p = start + q * width;
                     let cols = width.min(pixels - p);
+                    // Along the output: channels-first, the tile's rows are its weights' channels and
+                    // its lanes the panel's pixels; channels-last the other way round. One call of
+                    // each tile function, so that each is inlined.
+                    let (rows, lanes, bias, dst, stride, at, cols) = match self.layouts.output {
+                        Layout::ChannelsFirst => {
+                            let dst = &mut out[first * pixels..(first + channels) * pixels];
+                            (weights, block, Bias::PerRow(bias), dst, pixels, p, cols)
+                        }
+                        Layout::ChannelsLast => {
+                            let dst = &mut out[p * self.outputs..(p + cols) * self.outputs];
+                            (
+                                block,
+                                weights,
+                                Bias::PerLane(bias),
+                                dst,
+                                self.outputs,
+                                first,
+                                channels,
+                            )
+                        }
+                    };
                     #[cfg_attr(
                         target_arch = "wasm32",
                         allow(unused_unsafe, reason = "SIMD128's tile functions are safe: the build has it")
                     )]
                     // SAFETY: the CPU has the ISA's instructions (this function's contract).
                     unsafe {
-                        match self.layouts.output {
-                            Layout::ChannelsFirst => {
-                                let sums = isa::accumulate(weights, block);
-                                let dst = &mut out[first * pixels..(first + channels) * pixels];
-                                isa::store(&sums, Bias::PerRow(bias), self.clip, dst, pixels, p, cols);
-                            }
-                            Layout::ChannelsLast => {
-                                let sums = isa::accumulate(block, weights);
-                                let dst = &mut out[p * self.outputs..(p + cols) * self.outputs];
-                                let bias = Bias::PerLane(bias);
-                                isa::store(&sums, bias, self.clip, dst, self.outputs, first, channels);
-                            }
-                        }
-                    }
+                        isa::store(
+                            &isa::accumulate(rows, lanes),
+                            bias,
+                            self.clip,
+                            dst,
+                            stride,
+                            at,
+                            cols,
+                        )
+                    };
                 }
             }
         }

@@ -15,11 +15,13 @@ impl PlanKernel for Pointwise {
     const OP_NAME: &'static str = OP_NAME;
 
     fn info(&self, output_shape: &[usize]) -> String {
-        let clip = self.clip();
+        let (clip, layouts) = (self.clip(), self.layouts());
         format!(
-            "{} -> {} channels, output {:?}, clip: [{}, {}]",
+            "{} -> {} channels, {:?} -> {:?}, output {:?}, clip: [{}, {}]",
             self.inputs(),
             self.outputs(),
+            layouts.input,
+            layouts.output,
             output_shape,
             clip.lo,
             clip.hi
