@@ -63,6 +63,7 @@ step firmware scripts/firmware.sh
 step wasm-core-tests wasm_test cobotsense-core browser
 step wasm-vision-tests wasm_test cobotsense-core vision_browser
 step wasm-models-tests wasm_test cobotsense-core models_browser
+step wasm-pointwise-tests wasm_test cobotsense-core pointwise
 step wasm-web-tests wasm_test cobotsense-web web
 step wasm-offscreen-tests wasm_test cobotsense-web offscreen
 mkdir -p tests/artifacts
