@@ -79,8 +79,8 @@ fn single_reader(model: &TypedModel, id: usize) -> TractResult<Option<(&TypedNod
 }
 
 /// The per-channel bias added to node `id`'s output (`channels` along its axis `channel_axis`) by the
-/// `Add` of a constant that reads it (alone), and that node; `None` where no such `Add` follows. (Where its user `pointwise`
-/// is built: x86-64, wasm32 with SIMD128.)
+/// `Add` of a constant that reads it (alone), and that node; `None` where no such `Add` follows. (Where
+/// its user `pointwise` is built: x86-64, wasm32 with SIMD128.)
 #[cfg(any(
     target_arch = "x86_64",
     all(target_arch = "wasm32", target_feature = "simd128")

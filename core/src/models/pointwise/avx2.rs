@@ -5,7 +5,7 @@
 use std::arch::x86_64::*;
 use std::mem::MaybeUninit;
 
-use super::kernel::{Bias, Pointwise, write_values};
+use super::tile::{Bias, write_values};
 use crate::models::depthwise::Clip;
 
 /// Rows per tile: broadcast values.
@@ -19,16 +19,6 @@ pub(super) type Tile = [[__m256; 2]; TILE_ROWS];
 /// Whether this CPU has AVX2 and FMA.
 pub(super) fn supported() -> bool {
     crate::models::kernels::avx2_fma()
-}
-
-/// [`Pointwise::sweep`] compiled for AVX2 + FMA.
-///
-/// # Safety
-/// The CPU has AVX2 and FMA ([`supported`]).
-#[target_feature(enable = "avx2,fma")]
-pub(super) unsafe fn run(kernel: &Pointwise, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
-    // SAFETY: this function's contract.
-    unsafe { kernel.sweep(x, out, pixels) }
 }
 
 /// A tile's sums over the input channels: `rows` (`[inputs][6]`) broadcast, `lanes`

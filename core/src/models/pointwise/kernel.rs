@@ -2,7 +2,8 @@
 //! input and output each channels-first (`[channels][pixels]`, planes) or channels-last
 //! (`[pixels][channels]`), the same on each ISA: x86-64 with AVX2 + FMA ([`super::avx2`]) and wasm32
 //! with SIMD128 ([`super::simd128`]), each giving its tile: `TILE_ROWS` broadcast values by
-//! `TILE_COLS` vector lanes, summed over the input channels, stored with bias and clip.
+//! `TILE_COLS` vector lanes, summed over the input channels, stored with bias and clip (what the tiles
+//! share: [`super::tile`]).
 //!
 //! The tile lies along the output: into channels-first output its rows are output channels and its
 //! lanes pixels, into channels-last output its rows are pixels and its lanes output channels, so that
@@ -19,6 +20,7 @@ use std::mem::MaybeUninit;
 use super::avx2 as isa;
 #[cfg(target_arch = "wasm32")]
 use super::simd128 as isa;
+use super::tile::Bias;
 use crate::models::depthwise::Clip;
 pub use crate::models::depthwise::Layout;
 use crate::models::kernels::as_uninit;
@@ -32,18 +34,6 @@ pub(crate) const TILE_COLS: usize = isa::TILE_COLS;
 const CACHE_BLOCK_BYTES: usize = 256 * 1024;
 /// Most pixels in a chunk.
 const MAX_CHUNK: usize = 4096;
-
-/// A tile's sums plus bias, clipped, as plain floats: `[row][lane]`.
-pub(super) type Values = [[f32; TILE_COLS]; TILE_ROWS];
-
-/// A tile's bias: one per row (the rows are output channels) or one per lane (the lanes are).
-#[derive(Debug, Clone, Copy)]
-pub(super) enum Bias<'a> {
-    /// `TILE_ROWS` values.
-    PerRow(&'a [f32]),
-    /// `TILE_COLS` values.
-    PerLane(&'a [f32]),
-}
 
 /// The layouts of a 1x1 convolution's input and output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -183,17 +173,38 @@ impl Pointwise {
             return None;
         }
         // SAFETY: the CPU has the ISA's instructions (`supported`, just above).
-        unsafe { isa::run(self, x, out, pixels) };
+        unsafe { self.sweep_compiled(x, out, pixels) };
         Some(())
     }
 
-    /// The whole convolution, `x` holding `pixels` of every input channel: inlined into [`isa::run`],
-    /// which compiles it for its instructions.
+    /// [`Pointwise::sweep`] compiled for AVX2 + FMA.
+    ///
+    /// # Safety
+    /// The CPU has AVX2 and FMA ([`isa::supported`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sweep_compiled(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+        // SAFETY: this function's contract.
+        unsafe { self.sweep(x, out, pixels) }
+    }
+
+    /// [`Pointwise::sweep`]: the build has SIMD128.
+    ///
+    /// # Safety
+    /// None beyond [`Pointwise::sweep`]'s, which the build's SIMD128 meets.
+    #[cfg(target_arch = "wasm32")]
+    unsafe fn sweep_compiled(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+        // SAFETY: the build has SIMD128.
+        unsafe { self.sweep(x, out, pixels) }
+    }
+
+    /// The whole convolution, `x` holding `pixels` of every input channel: inlined into
+    /// [`Pointwise::sweep_compiled`], which compiles it for the ISA's instructions.
     ///
     /// # Safety
     /// The CPU has the ISA's instructions ([`isa::supported`]).
     #[inline(always)]
-    pub(super) unsafe fn sweep(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+    unsafe fn sweep(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
         let (group, width) = extents(self.layouts.output);
         let panel = self.inputs * width;
         let chunk = (CACHE_BLOCK_BYTES / (panel * 4)).clamp(1, MAX_CHUNK / width) * width;
@@ -285,21 +296,5 @@ fn extents(output: Layout) -> (usize, usize) {
     match output {
         Layout::ChannelsFirst => (TILE_ROWS, TILE_COLS),
         Layout::ChannelsLast => (TILE_COLS, TILE_ROWS),
-    }
-}
-
-/// Writes the first `cols` lanes of each row of a tile's `values` to `dst` (its rows `stride` apart,
-/// as many as `dst` holds, each from lane `at`): the ISAs' stores of part tiles.
-pub(super) fn write_values(
-    values: &Values,
-    dst: &mut [MaybeUninit<f32>],
-    stride: usize,
-    at: usize,
-    cols: usize,
-) {
-    for (row, dst) in values.iter().zip(dst.chunks_exact_mut(stride)) {
-        for (to, &value) in dst[at..at + cols].iter_mut().zip(row) {
-            to.write(value);
-        }
     }
 }

@@ -8,7 +8,7 @@
 //! How: after tract's declutter, [`rewrite`] puts a [`PointwiseOp`] in place of each f32 `EinSum`
 //! `[i, h, w] x [o, i] -> [o, h, w]` with constant weights, with the per-channel `Add` (bias) and the
 //! `Max` / `Min` by constants after it; [`kernel`] reads the planes where they lie (no packing per
-//! run); [`avx2`] and [`simd128`] give its tile on each ISA. Elsewhere (x86-64 CPUs without AVX2/FMA,
+//! run); [`avx2`] and [`simd128`] give its tile on each ISA ([`tile`]: what they share). Elsewhere (x86-64 CPUs without AVX2/FMA,
 //! other architectures) tract's products stay. [`use_ours`]`(false)` keeps tract's (comparisons; for
 //! models loaded after the call).
 
@@ -19,6 +19,7 @@ mod op;
 mod rewrite;
 #[cfg(target_arch = "wasm32")]
 mod simd128;
+mod tile;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -31,11 +31,27 @@ struct ChannelAxes {
 
 /// The channel axes of an einsum `image x [o, i] -> output` that is a 1x1 convolution, whatever its
 /// letters; `None` for any other einsum.
-fn channel_axes(einsum: &EinSum, image_shape: &[usize], output_shape: &[usize]) -> Option<ChannelAxes> {
+fn einsum_channel_axes(
+    einsum: &EinSum,
+    image_shape: &[usize],
+    output_shape: &[usize],
+) -> Option<ChannelAxes> {
     let (inputs, outputs) = einsum.axes.to_strs();
     let ([image, weights], [output]) = (inputs.as_slice(), outputs.as_slice()) else {
         return None;
     };
+    channel_axes([image, weights, output], image_shape, output_shape)
+}
+
+/// The channel axes of `image x weights -> output` (each axis a letter) that is a 1x1 convolution:
+/// `weights` is `[o, i]`, every axis of `image` but `i` is in `output` and every axis of `output` but
+/// `o` in `image` (axes of size 1 aside), in the same order, and `i` / `o` first or last of the axes
+/// holding more than one value. `None` for anything else, and for a single pixel.
+fn channel_axes(
+    [image, weights, output]: [&str; 3],
+    image_shape: &[usize],
+    output_shape: &[usize],
+) -> Option<ChannelAxes> {
     let (image, weights, output): (Vec<char>, Vec<char>, Vec<char>) = (
         image.chars().collect(),
         weights.chars().collect(),
@@ -44,10 +60,11 @@ fn channel_axes(einsum: &EinSum, image_shape: &[usize], output_shape: &[usize]) 
     let &[o, i] = weights.as_slice() else {
         return None;
     };
-    if o == i || image.contains(&o) || output.contains(&i) || image.len() != image_shape.len() {
+    let distinct = |axes: &[char]| axes.iter().enumerate().all(|(n, a)| !axes[..n].contains(a));
+    if o == i || image.contains(&o) || output.contains(&i) || !distinct(&image) || !distinct(&output) {
         return None;
     }
-    if output.len() != output_shape.len() {
+    if image.len() != image_shape.len() || output.len() != output_shape.len() {
         return None;
     }
     // The axes that hold more than one value, channels kept whatever their size.
@@ -101,7 +118,7 @@ fn pointwise_at(model: &TypedModel, id: usize) -> TractResult<Option<Found>> {
         return Ok(None);
     };
     let output_shape: TVec<usize> = output_shape.into();
-    let Some(axes) = channel_axes(einsum, image_shape, &output_shape) else {
+    let Some(axes) = einsum_channel_axes(einsum, image_shape, &output_shape) else {
         return Ok(None);
     };
     let (inputs, outputs) = (image_shape[axes.input], output_shape[axes.output]);
@@ -114,4 +131,59 @@ fn pointwise_at(model: &TypedModel, id: usize) -> TractResult<Option<Found>> {
         return Ok(None);
     };
     Ok(Some((kernel, output_shape, last)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Layout::{ChannelsFirst as First, ChannelsLast as Last};
+
+    fn axes(spec: [&str; 3], image: &[usize], output: &[usize]) -> Option<(Layout, Layout, usize, usize)> {
+        channel_axes(spec, image, output).map(|a| (a.layouts.input, a.layouts.output, a.input, a.output))
+    }
+
+    #[test]
+    fn the_layouts_tract_leaves_are_1x1_convolutions() {
+        // Natively, and the two that switch layout in wasm32.
+        assert_eq!(
+            axes(["ihw", "oi", "ohw"], &[16, 9, 9], &[96, 9, 9]),
+            Some((First, First, 0, 0))
+        );
+        assert_eq!(
+            axes(["hwi", "oi", "ohw"], &[9, 9, 16], &[96, 9, 9]),
+            Some((Last, First, 2, 0))
+        );
+        assert_eq!(
+            axes(["ihw", "oi", "hwo"], &[96, 9, 9], &[9, 9, 24]),
+            Some((First, Last, 0, 2))
+        );
+        // Axes of size 1 anywhere.
+        assert_eq!(
+            axes(["nhwi", "oi", "ohw"], &[1, 9, 9, 32], &[16, 9, 9]),
+            Some((Last, First, 3, 0))
+        );
+        assert_eq!(
+            axes(["ihw", "oi", "nhwo"], &[64, 5, 5], &[1, 5, 5, 12]),
+            Some((First, Last, 0, 3))
+        );
+        assert_eq!(
+            axes(["iab", "oi", "oab"], &[8, 1, 7], &[4, 1, 7]),
+            Some((First, First, 0, 0))
+        );
+    }
+
+    #[test]
+    fn anything_else_stays_tracts() {
+        // A single pixel: a matrix-vector product.
+        assert_eq!(axes(["ihw", "oi", "noh"], &[128, 1, 1], &[1, 24, 1]), None);
+        assert_eq!(axes(["ni", "oi", "no"], &[1, 1280], &[1, 1000]), None);
+        // Weights `[i, o]`, a summed plane axis, a transposed plane, channels in the middle, repeats.
+        assert_eq!(axes(["ihw", "io", "ohw"], &[16, 9, 9], &[96, 9, 9]), None);
+        assert_eq!(axes(["ihw", "oi", "oh"], &[16, 9, 9], &[96, 9]), None);
+        assert_eq!(axes(["ihw", "oi", "owh"], &[16, 9, 7], &[96, 7, 9]), None);
+        assert_eq!(axes(["hiw", "oi", "ohw"], &[9, 16, 9], &[96, 9, 9]), None);
+        assert_eq!(axes(["ihh", "oi", "ohh"], &[16, 9, 9], &[96, 9, 9]), None);
+        // Shapes that do not fit the letters.
+        assert_eq!(axes(["ihw", "oi", "ohw"], &[16, 9], &[96, 9, 9]), None);
+    }
 }

@@ -7,7 +7,7 @@
 use std::arch::wasm32::*;
 use std::mem::MaybeUninit;
 
-use super::kernel::{Bias, Pointwise, write_values};
+use super::tile::{Bias, write_values};
 use crate::models::depthwise::Clip;
 
 /// Rows per tile: broadcast values.
@@ -21,15 +21,6 @@ pub(super) type Tile = [[v128; 2]; TILE_ROWS];
 /// Always: the build has SIMD128 (this module exists only then).
 pub(super) fn supported() -> bool {
     true
-}
-
-/// [`Pointwise::sweep`].
-///
-/// # Safety
-/// None beyond [`Pointwise::sweep`]'s, which the build's SIMD128 meets.
-pub(super) unsafe fn run(kernel: &Pointwise, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
-    // SAFETY: the build has SIMD128.
-    unsafe { kernel.sweep(x, out, pixels) }
 }
 
 /// A tile's sums over the input channels: `rows` (`[inputs][4]`) broadcast, `lanes`
