@@ -40,6 +40,8 @@ test("step 50 -> 100 cm: sensors match the bridge, the zone follows, disconnect 
     assert.equal(safety.input, "sonar");
     assert.ok(Math.abs(safety.distance_m - 0.5) < 0.03, safety.reason);
     assert.match(safety.reason, /sonar distance 0\.\d{3} ± 0\.\d{3} m is inside the warning distance/);
+    // The panel redraws on the UI's next tick, after the state the hook reads: wait for it, then look.
+    await waitFor(page, () => /WARNING/.test(document.querySelector("#safety .zone-name")?.textContent ?? ""));
     assert.match(await page.locator("#safety .zone-name").textContent(), /WARNING/);
     // The plot moves: its polyline changes between two looks.
     const plot = page.locator("#sonar svg.timeplot polyline");
@@ -52,6 +54,7 @@ test("step 50 -> 100 cm: sensors match the bridge, the zone follows, disconnect 
     safety = (await state(page)).safety;
     assert.ok(Math.abs(safety.distance_m - 1.0) < 0.03, safety.reason);
     assert.notEqual(await plot.getAttribute("points"), firstPlot);
+    await waitFor(page, () => /warning → safe/.test(document.querySelector("#safety .zone-log")?.textContent ?? ""));
     assert.match(await page.locator("#safety .zone-log").textContent(), /warning → safe/);
     const errorsWhileUp = [...errors];
 

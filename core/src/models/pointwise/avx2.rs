@@ -3,9 +3,8 @@
 //! output), 12 accumulators of the 16 registers, one fused multiply-add per value and vector.
 
 use std::arch::x86_64::*;
-use std::mem::MaybeUninit;
 
-use super::tile::{Bias, write_values};
+use super::tile::{Bias, TileDst};
 use crate::models::depthwise::Clip;
 
 /// Rows per tile: broadcast values.
@@ -43,24 +42,15 @@ pub(super) fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
     acc
 }
 
-/// Writes a tile's sums plus `bias`, clipped, to lanes `at .. at + cols` of `dst`'s rows (`stride`
-/// apart, as many as `dst` holds: fewer than six in the last tile). No closures here: a closure
+/// Writes a tile's sums plus `bias`, clipped, where `dst` says. No closures here: a closure
 /// does not inherit this function's AVX2 (its intrinsics became calls).
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn store(
-    acc: &Tile,
-    bias: Bias<'_>,
-    clip: Clip,
-    dst: &mut [MaybeUninit<f32>],
-    stride: usize,
-    at: usize,
-    cols: usize,
-) {
+pub(super) fn store(acc: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
     let clip = [_mm256_set1_ps(clip.lo), _mm256_set1_ps(clip.hi)];
-    if cols == TILE_COLS {
-        for (r, (sums, row)) in acc.iter().zip(dst.chunks_exact_mut(stride)).enumerate() {
+    if dst.cols == TILE_COLS {
+        for (r, (sums, row)) in acc.iter().zip(dst.rows.chunks_exact_mut(dst.stride)).enumerate() {
             let [left, right] = finish(sums, bias, r, clip);
-            let to = row[at..at + TILE_COLS].as_mut_ptr().cast::<f32>();
+            let to = row[dst.at..dst.at + TILE_COLS].as_mut_ptr().cast::<f32>();
             // SAFETY: `to` addresses 16 floats of `row` (`MaybeUninit<f32>` is laid out as `f32`): two
             // unaligned stores of 8, straight into the output.
             unsafe {
@@ -80,7 +70,7 @@ pub(super) fn store(
             _mm256_storeu_ps(row.as_mut_ptr().add(8), right);
         }
     }
-    write_values(&values, dst, stride, at, cols);
+    dst.write_values(&values);
 }
 
 /// Row `r` of a tile's sums plus its bias, clipped to `[lo, hi]`.

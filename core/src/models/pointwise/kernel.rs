@@ -20,7 +20,7 @@ use std::mem::MaybeUninit;
 use super::avx2 as isa;
 #[cfg(target_arch = "wasm32")]
 use super::simd128 as isa;
-use super::tile::Bias;
+use super::tile::{Bias, TileDst};
 use crate::models::depthwise::Clip;
 pub use crate::models::depthwise::Layout;
 use crate::models::kernels::as_uninit;
@@ -224,21 +224,30 @@ impl Pointwise {
                     // Along the output: channels-first, the tile's rows are its weights' channels and
                     // its lanes the panel's pixels; channels-last the other way round. One call of
                     // each tile function, so that each is inlined.
-                    let (rows, lanes, bias, dst, stride, at, cols) = match self.layouts.output {
+                    let (rows, lanes, bias, dst) = match self.layouts.output {
                         Layout::ChannelsFirst => {
-                            let dst = &mut out[first * pixels..(first + channels) * pixels];
-                            (weights, block, Bias::PerRow(bias), dst, pixels, p, cols)
+                            let rows = &mut out[first * pixels..(first + channels) * pixels];
+                            let dst = TileDst {
+                                rows,
+                                stride: pixels,
+                                at: p,
+                                cols,
+                            };
+                            (weights, block, Bias::PerRow(bias), dst)
                         }
                         Layout::ChannelsLast => {
-                            let dst = &mut out[p * self.outputs..(p + cols) * self.outputs];
+                            let rows = &mut out[p * self.outputs..(p + cols) * self.outputs];
+                            let (stride, at, cols) = (self.outputs, first, channels);
                             (
                                 block,
                                 weights,
                                 Bias::PerLane(bias),
-                                dst,
-                                self.outputs,
-                                first,
-                                channels,
+                                TileDst {
+                                    rows,
+                                    stride,
+                                    at,
+                                    cols,
+                                },
                             )
                         }
                     };
@@ -248,15 +257,7 @@ impl Pointwise {
                     )]
                     // SAFETY: the CPU has the ISA's instructions (this function's contract).
                     unsafe {
-                        isa::store(
-                            &isa::accumulate(rows, lanes),
-                            bias,
-                            self.clip,
-                            dst,
-                            stride,
-                            at,
-                            cols,
-                        )
+                        isa::store(&isa::accumulate(rows, lanes), bias, self.clip, dst)
                     };
                 }
             }

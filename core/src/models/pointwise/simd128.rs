@@ -5,9 +5,8 @@
 //! spills. There is no fused multiply-add in SIMD128: a product then a sum.
 
 use std::arch::wasm32::*;
-use std::mem::MaybeUninit;
 
-use super::tile::{Bias, write_values};
+use super::tile::{Bias, TileDst};
 use crate::models::depthwise::Clip;
 
 /// Rows per tile: broadcast values.
@@ -64,20 +63,11 @@ fn finish(acc: &Tile, bias: Bias<'_>, clip: Clip) -> Tile {
     }
 }
 
-/// Writes a tile's sums plus `bias`, clipped, to lanes `at .. at + cols` of `dst`'s rows (`stride`
-/// apart, as many as `dst` holds: fewer than four in the last tile).
+/// Writes a tile's sums plus `bias`, clipped, where `dst` says.
 #[inline(always)]
-pub(super) fn store(
-    acc: &Tile,
-    bias: Bias<'_>,
-    clip: Clip,
-    dst: &mut [MaybeUninit<f32>],
-    stride: usize,
-    at: usize,
-    cols: usize,
-) {
+pub(super) fn store(acc: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
     let vectors = finish(acc, bias, clip);
-    if cols < TILE_COLS {
+    if dst.cols < TILE_COLS {
         // The last lanes (pixels or channels): through plain floats, only the `cols` that exist.
         let mut values = [[0.0; TILE_COLS]; TILE_ROWS];
         for (row, [left, right]) in values.iter_mut().zip(&vectors) {
@@ -88,11 +78,11 @@ pub(super) fn store(
                 v128_store(to.add(1), *right);
             }
         }
-        write_values(&values, dst, stride, at, cols);
+        dst.write_values(&values);
         return;
     }
-    for ([left, right], row) in vectors.iter().zip(dst.chunks_exact_mut(stride)) {
-        let to = row[at..at + TILE_COLS].as_mut_ptr().cast::<v128>();
+    for ([left, right], row) in vectors.iter().zip(dst.rows.chunks_exact_mut(dst.stride)) {
+        let to = row[dst.at..dst.at + TILE_COLS].as_mut_ptr().cast::<v128>();
         // SAFETY: `to` addresses 8 floats of `row` (`MaybeUninit<f32>` is laid out as `f32`): two
         // unaligned stores of 4, straight into the output.
         unsafe {

@@ -1,5 +1,5 @@
 //! What the ISAs' tiles of the 1x1 convolution (`avx2`, `simd128`) share with its sweep (`kernel`): a
-//! tile's bias, and writing part tiles.
+//! tile's bias, where its rows go, and writing part tiles.
 
 use std::mem::MaybeUninit;
 
@@ -12,19 +12,23 @@ pub(super) enum Bias<'a> {
     PerLane(&'a [f32]),
 }
 
-/// Writes the first `cols` lanes of each row of a tile's `values` (its sums plus bias, clipped, as
-/// plain floats) to `dst` (its rows `stride` apart, as many as `dst` holds, each from lane `at`): the
-/// ISAs' stores of part tiles.
-pub(super) fn write_values<const LANES: usize>(
-    values: &[[f32; LANES]],
-    dst: &mut [MaybeUninit<f32>],
-    stride: usize,
-    at: usize,
-    cols: usize,
-) {
-    for (row, dst) in values.iter().zip(dst.chunks_exact_mut(stride)) {
-        for (to, &value) in dst[at..at + cols].iter_mut().zip(row) {
-            to.write(value);
+/// Where a tile's rows go: lanes `at .. at + cols` of each row of `rows` (rows `stride` apart, as many
+/// as `rows` holds: fewer than the tile's in the last tile).
+pub(super) struct TileDst<'a> {
+    pub rows: &'a mut [MaybeUninit<f32>],
+    pub stride: usize,
+    pub at: usize,
+    pub cols: usize,
+}
+
+impl TileDst<'_> {
+    /// Writes the first `cols` lanes of each row of a tile's `values` (its sums plus bias, clipped, as
+    /// plain floats): the ISAs' stores of part tiles.
+    pub(super) fn write_values<const LANES: usize>(self, values: &[[f32; LANES]]) {
+        for (row, dst) in values.iter().zip(self.rows.chunks_exact_mut(self.stride)) {
+            for (to, &value) in dst[self.at..self.at + self.cols].iter_mut().zip(row) {
+                to.write(value);
+            }
         }
     }
 }
