@@ -26,7 +26,13 @@ use kernel_checks::{values, within_rounding};
 #[cfg(target_arch = "wasm32")]
 wasm_bindgen_test::wasm_bindgen_test_configure!(run_in_browser);
 
-const LAYOUTS: [Layout; 2] = [Layout::ChannelsFirst, Layout::ChannelsLast];
+/// Every pair of input and output layouts.
+fn every_layouts() -> Vec<Layouts> {
+    let each = [Layout::ChannelsFirst, Layout::ChannelsLast];
+    each.iter()
+        .flat_map(|&input| each.map(|output| Layouts { input, output }))
+        .collect()
+}
 
 /// Where channel `channel` of pixel `pixel` lies in a `[channels][pixels]` or `[pixels][channels]` array.
 fn at(layout: Layout, channel: usize, pixel: usize, channels: usize, pixels: usize) -> usize {
@@ -36,7 +42,7 @@ fn at(layout: Layout, channel: usize, pixel: usize, channels: usize, pixels: usi
     }
 }
 
-fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, layouts: (Layout, Layout)) {
+fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, layouts: Layouts) {
     assert!(
         Pointwise::supported(),
         "this CPU lacks the kernel's instructions (natively AVX2 + FMA): it cannot be tested here"
@@ -46,22 +52,17 @@ fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, la
         values(inputs * outputs, seed + 1),
         values(outputs, seed + 2),
     );
-    let (input_layout, output_layout) = layouts;
-    let layouts = Layouts {
-        input: input_layout,
-        output: output_layout,
-    };
     let pointwise = Pointwise::with_layouts(inputs, outputs, &weights, &bias, clip, layouts).unwrap();
     let mut ours = vec![f32::NAN; outputs * pixels];
     pointwise.run(&x, &mut ours).expect("the lengths fit");
     for o in 0..outputs {
         for p in 0..pixels {
             let sum = (0..inputs).fold(f64::from(bias[o]), |sum, i| {
-                let input = x[at(input_layout, i, p, inputs, pixels)];
+                let input = x[at(layouts.input, i, p, inputs, pixels)];
                 sum + f64::from(weights[o * inputs + i]) * f64::from(input)
             });
             let expected = (sum as f32).max(clip.lo).min(clip.hi);
-            let got = ours[at(output_layout, o, p, outputs, pixels)];
+            let got = ours[at(layouts.output, o, p, outputs, pixels)];
             assert!(
                 within_rounding(got, expected, (inputs as f32).sqrt()),
                 "{inputs} -> {outputs} x {pixels}, {layouts:?}: out[{o}][{p}] ours {got}, definition {expected}"
@@ -86,10 +87,8 @@ fn the_models_shapes_match_the_definition() {
     .iter()
     .enumerate()
     {
-        for input in LAYOUTS {
-            for output in LAYOUTS {
-                check(inputs, outputs, pixels, relu6, seed as u64, (input, output));
-            }
+        for layouts in every_layouts() {
+            check(inputs, outputs, pixels, relu6, seed as u64, layouts);
         }
     }
 }
@@ -102,18 +101,9 @@ fn small_sizes_match_the_definition() {
     for inputs in [1, 2, 5, 8, 13] {
         for outputs in [1, 3, 4, 6, 7, 12, 13] {
             for pixels in [1, 7, 8, 9, 16, 17, 33] {
-                for input in LAYOUTS {
-                    for output in LAYOUTS {
-                        seed += 3;
-                        check(
-                            inputs,
-                            outputs,
-                            pixels,
-                            clips[seed as usize % 3],
-                            seed,
-                            (input, output),
-                        );
-                    }
+                for layouts in every_layouts() {
+                    seed += 3;
+                    check(inputs, outputs, pixels, clips[seed as usize % 3], seed, layouts);
                 }
             }
         }
@@ -154,10 +144,9 @@ mod any_sizes {
             pixels in 1usize..200,
             clip in prop_oneof![Just(Clip::NONE), Just(Clip { lo: 0.0, hi: 6.0 }), Just(Clip { lo: -0.5, hi: 0.25 })],
             seed in any::<u64>(),
-            input in prop_oneof![Just(Layout::ChannelsFirst), Just(Layout::ChannelsLast)],
-            output in prop_oneof![Just(Layout::ChannelsFirst), Just(Layout::ChannelsLast)],
+            layouts in proptest::sample::select(every_layouts()),
         ) {
-            check(inputs, outputs, pixels, clip, seed, (input, output));
+            check(inputs, outputs, pixels, clip, seed, layouts);
         }
     }
 }

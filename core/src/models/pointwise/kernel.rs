@@ -237,18 +237,13 @@ impl Pointwise {
                         }
                         Layout::ChannelsLast => {
                             let rows = &mut out[p * self.outputs..(p + cols) * self.outputs];
-                            let (stride, at, cols) = (self.outputs, first, channels);
-                            (
-                                block,
-                                weights,
-                                Bias::PerLane(bias),
-                                TileDst {
-                                    rows,
-                                    stride,
-                                    at,
-                                    cols,
-                                },
-                            )
+                            let dst = TileDst {
+                                rows,
+                                stride: self.outputs,
+                                at: first,
+                                cols: channels,
+                            };
+                            (block, weights, Bias::PerLane(bias), dst)
                         }
                     };
                     #[cfg_attr(
