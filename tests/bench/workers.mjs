@@ -4,7 +4,8 @@
 // reference clip forward then back (vtest frames 30-129, 640x480, 10 fps). Each layout is measured in
 // turn (A B A B ...), ROUNDS times, for WINDOW_S seconds once the track and every model are running.
 // Prints per layout: model runs per second, the person detector's frame-sent -> boxes-back latency and
-// wanted -> boxes-back delay (medians over every answer), and the page thread's ms per frame; writes
+// wanted -> boxes-back delay (medians over every answer), the page thread's ms per frame, and the cores
+// each Chromium thread used over the window (`thread_cpu.mjs`, Linux /proc); writes
 // tests/artifacts/workers_bench.json.
 //
 // Run through scripts/bench_workers.sh (it builds what this needs).
@@ -13,6 +14,7 @@ import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { fakeCameraArgs, forwardThenBackY4m, openPage, startBridge, testdata } from "../e2e/harness.mjs";
 import { median, PersonAnswers } from "../e2e/figures.mjs";
+import { coresBetween, snapshot } from "./thread_cpu.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const ROUNDS = Number(process.env.BENCH_ROUNDS ?? 3);
@@ -33,6 +35,7 @@ async function measure(bridge, clip, layout) {
     const state = () => page.evaluate(() => window.cobotsense.state());
     const first = await state();
     const started = Date.now();
+    const cpuBefore = snapshot();
     const answers = new PersonAnswers(first.detect_latency_ms);
     const threadMs = [];
     while (Date.now() - started < WINDOW_S * 1e3) {
@@ -41,12 +44,13 @@ async function measure(bridge, clip, layout) {
       threadMs.push(s.timings_ms.main_thread);
       await new Promise((r) => setTimeout(r, 50));
     }
+    const cores = coresBetween(cpuBefore, snapshot());
     const last = await state();
     const seconds = (Date.now() - started) / 1e3;
     const runsPerS = Object.fromEntries(["person", "classify", "objects"]
       .map((role) => [role, ((last.model_runs[role] ?? 0) - (first.model_runs[role] ?? 0)) / seconds]));
     if (errors.length) throw new Error(`${layout.name}: ${errors.join("\n")}`);
-    return { latencies: answers.latencies, delays: answers.delays, runsPerS, threadMs: median(threadMs), modelMs: last.timings_ms };
+    return { latencies: answers.latencies, delays: answers.delays, runsPerS, threadMs: median(threadMs), modelMs: last.timings_ms, cores };
   } finally {
     await browser.close();
   }
@@ -81,6 +85,13 @@ for (const result of results) {
   console.log([result.name, s.runs_per_s.person.toFixed(2), s.runs_per_s.classify.toFixed(2),
     s.runs_per_s.objects.toFixed(2), s.sent_to_boxes_ms.toFixed(0), s.wanted_to_boxes_ms.toFixed(0), s.answers,
     s.page_ms_per_frame.toFixed(2)].join(" | "));
+}
+for (const result of results) {
+  result.rounds.forEach((round, i) => {
+    const total = round.cores.reduce((sum, [, cores]) => sum + cores, 0);
+    const top = round.cores.slice(0, 8).map(([key, cores]) => `${key} ${cores.toFixed(2)}`).join(", ");
+    console.log(`${result.name}, round ${i + 1}: Chromium used ${total.toFixed(2)} cores: ${top}`);
+  });
 }
 const [one, two] = results.map((r) => r.summary);
 console.log(`two/one: wanted->boxes ${(two.wanted_to_boxes_ms / one.wanted_to_boxes_ms).toFixed(2)}x, ` +

@@ -1,7 +1,8 @@
-// The benchmark itself, in the page: for each model, the app's worker (tract) then onnxruntime-web, each
-// WARMUP runs then RUNS timed runs, one at a time. Ours is the model alone as the worker times it
-// (`model_ms`: the same span as onnxruntime-web's `session.run` on a tensor of the model's input shape);
-// the whole role (frame resize + normalisation, model, decoding + NMS) is kept beside it (`role_ms`).
+// The benchmark itself, in the page: for each model, the app's worker (tract) and onnxruntime-web, each in
+// its own worker, WARMUP then RUNS runs in pairs (one of each, one at a time, the order alternating from
+// pair to pair, so that both runtimes share the machine's good and bad seconds). Ours is the model alone
+// as the worker times it (`model_ms`: the same span as onnxruntime-web's `session.run` on a tensor of the
+// model's input shape); the whole role (frame resize + normalisation, model, decoding + NMS) is kept beside it (`role_ms`).
 const WARMUP = 3;
 const RUNS = 30;
 const MODELS = [
@@ -46,6 +47,24 @@ async function frameRgba(url) {
 
 const argmax = (values) => values.reduce((best, v, i) => (v > values[best] ? i : best), 0);
 
+/** One run of `role` in our worker on `frame`: the model alone and the whole role, ms, and its outcome. */
+async function runOurs(ours, fromOurs, frame, role, id) {
+  const pixels = frame.data.slice().buffer;
+  const json = JSON.stringify({ kind: "frame", id, width: frame.width, height: frame.height, roles: [role], threshold: 0.5 });
+  ours.postMessage({ json, pixels }, [pixels]);
+  const { outcome, ms, model_ms } = (await fromOurs()).outcomes[0];
+  if (outcome.output === "failed") throw new Error(`${role}: ${outcome.message}`);
+  return { modelMs: model_ms, roleMs: ms, outcome };
+}
+
+/** One message to onnxruntime-web's worker and its answer. */
+async function askOrt(ortWorker, fromOrt, message, what) {
+  ortWorker.postMessage(message);
+  const answer = await fromOrt();
+  if (answer.error) throw new Error(`onnxruntime-web, ${what}: ${answer.error}`);
+  return answer;
+}
+
 async function main() {
   const frame = await frameRgba("frame.png");
   const ours = new Worker("worker.js", { type: "module" });
@@ -59,45 +78,51 @@ async function main() {
   const results = [];
   for (const model of MODELS) {
     const card = await (await fetch(model.card)).json();
-    // Ours: load (download + compile), then frames.
+    // Ours: load (download + compile).
     ours.postMessage({ json: JSON.stringify({ kind: "load", role: model.role, card_url: model.card }) });
     let state;
     do state = (await fromOurs()).state; while (state.state === "downloading" || state.state === "compiling");
     if (state.state !== "ready") throw new Error(`${model.card}: ${JSON.stringify(state)}`);
-    const oursMs = [];
-    const oursRoleMs = [];
-    let lastOutcome;
-    for (let i = 0; i < WARMUP + RUNS; i++) {
-      const pixels = frame.data.slice().buffer;
-      const json = JSON.stringify({
-        kind: "frame", id: i, width: frame.width, height: frame.height, roles: [model.role], threshold: 0.5,
-      });
-      ours.postMessage({ json, pixels }, [pixels]);
-      const result = await fromOurs();
-      const { outcome, ms, model_ms } = result.outcomes[0];
-      if (outcome.output === "failed") throw new Error(`${model.role}: ${outcome.message}`);
-      lastOutcome = outcome;
-      if (i >= WARMUP) {
-        oursMs.push(model_ms);
-        oursRoleMs.push(ms);
-      }
-    }
-    log(`${card.name}: ours done`);
-    // onnxruntime-web: the same file.
+    // onnxruntime-web: a session of the same file.
     const { width, height, layout, name: inputName } = card.input;
     const shape = layout === "NCHW" ? [1, 3, height, width] : [1, height, width, 3];
     const input = model.role === "classify" ? await npy("cls_in.npy") : undefined;
     const file = model.card.replace(/[^/]*$/, card.file);
-    ortWorker.postMessage({ url: file, inputName, shape, input, warmup: WARMUP, runs: RUNS });
-    const ort = await fromOrt();
-    if (ort.error) throw new Error(`onnxruntime-web, ${file}: ${ort.error}`);
-    log(`${card.name}: onnxruntime-web done`);
+    const { createMs } = await askOrt(ortWorker, fromOrt, { kind: "load", url: file, inputName, shape, input }, file);
+    // Runs in pairs, one of each, the pair's order alternating: a burst of the machine's lands on both.
+    const oursMs = [];
+    const oursRoleMs = [];
+    const ortMs = [];
+    let lastOutcome;
+    let ortOutput;
+    for (let i = 0; i < WARMUP + RUNS; i++) {
+      const pair = [
+        async () => {
+          const run = await runOurs(ours, fromOurs, frame, model.role, i);
+          lastOutcome = run.outcome;
+          if (i >= WARMUP) {
+            oursMs.push(run.modelMs);
+            oursRoleMs.push(run.roleMs);
+          }
+        },
+        async () => {
+          const output = i === WARMUP + RUNS - 1;
+          const run = await askOrt(ortWorker, fromOrt, { kind: "run", output }, file);
+          if (output) ortOutput = run.firstOutput;
+          if (i >= WARMUP) ortMs.push(run.ms);
+        },
+      ];
+      if (i % 2) pair.reverse();
+      for (const step of pair) await step();
+    }
+    await askOrt(ortWorker, fromOrt, { kind: "release" }, file);
+    log(`${card.name}: done`);
     const checks = {};
     if (model.role === "classify") {
       // onnxruntime-web ran the model right: its logits for onnxruntime's own input tensor.
       const reference = await npy("cls_logits.npy");
-      checks.ort_web_vs_onnxruntime_max_abs_diff = Math.max(...ort.firstOutput.map((v, i) => Math.abs(v - reference[i])));
-      checks.ort_web_top1_id = argmax(ort.firstOutput);
+      checks.ort_web_vs_onnxruntime_max_abs_diff = Math.max(...ortOutput.map((v, i) => Math.abs(v - reference[i])));
+      checks.ort_web_top1_id = argmax(ortOutput);
       checks.ours_top1_id = lastOutcome.labels[0].id;
     } else {
       checks.ours_detections = lastOutcome.detections.length;
@@ -105,7 +130,7 @@ async function main() {
     results.push({
       role: model.role, name: card.name, file: card.file, shape,
       ours: { ms: oursMs, role_ms: oursRoleMs, compile_ms: state.compile_ms },
-      ort_web: { ms: ort.ms, create_ms: ort.createMs },
+      ort_web: { ms: ortMs, create_ms: createMs },
       checks,
     });
   }

@@ -1,34 +1,53 @@
 // onnxruntime-web in a Web Worker (as the app runs tract): wasm backend, one thread, every graph
-// optimisation. One message per model: {url, inputName, shape, input?, warmup, runs} -> the times.
+// optimisation. Messages, answered one for one:
+//   {kind: "load", url, inputName, shape, input?} -> {createMs}   (the session, fed `input` or a fixed pattern)
+//   {kind: "run", output?} -> {ms, firstOutput?}                 (one timed `session.run`; its first output if asked)
+//   {kind: "release"} -> {}
+// One run per message lets the page interleave these runs with ours (the same seconds of the machine).
 import * as ort from "./ort/ort.wasm.min.mjs";
 
 ort.env.wasm.numThreads = 1;
 ort.env.wasm.proxy = false;
 ort.env.wasm.wasmPaths = new URL("./ort/", self.location.href).href;
 
+let session;
+let feeds;
+
+async function load(data) {
+  const bytes = await (await fetch(data.url)).arrayBuffer();
+  const created = performance.now();
+  session = await ort.InferenceSession.create(new Uint8Array(bytes), {
+    executionProviders: ["wasm"],
+    graphOptimizationLevel: "all",
+  });
+  const createMs = performance.now() - created;
+  const size = data.shape.reduce((a, b) => a * b, 1);
+  const values = data.input ?? Float32Array.from({ length: size }, (_, i) => Math.sin(i * 0.37));
+  feeds = { [data.inputName]: new ort.Tensor("float32", values, data.shape) };
+  return { createMs };
+}
+
+async function run(data) {
+  if (!session) throw new Error("run before load");
+  const started = performance.now();
+  const outputs = await session.run(feeds);
+  const ms = performance.now() - started;
+  return { ms, firstOutput: data.output ? Array.from(outputs[session.outputNames[0]].data) : undefined };
+}
+
+async function release() {
+  await session?.release();
+  session = undefined;
+  return {};
+}
+
+const HANDLERS = { load, run, release };
+
 onmessage = async ({ data }) => {
   try {
-    const bytes = await (await fetch(data.url)).arrayBuffer();
-    const created = performance.now();
-    const session = await ort.InferenceSession.create(new Uint8Array(bytes), {
-      executionProviders: ["wasm"],
-      graphOptimizationLevel: "all",
-    });
-    const createMs = performance.now() - created;
-    const size = data.shape.reduce((a, b) => a * b, 1);
-    const values = data.input ?? Float32Array.from({ length: size }, (_, i) => Math.sin(i * 0.37));
-    const feeds = { [data.inputName]: new ort.Tensor("float32", values, data.shape) };
-    let outputs;
-    for (let i = 0; i < data.warmup; i++) outputs = await session.run(feeds);
-    const ms = [];
-    for (let i = 0; i < data.runs; i++) {
-      const started = performance.now();
-      outputs = await session.run(feeds);
-      ms.push(performance.now() - started);
-    }
-    const first = outputs[session.outputNames[0]];
-    postMessage({ ms, createMs, firstOutput: Array.from(first.data), outputNames: session.outputNames });
-    await session.release();
+    const handler = HANDLERS[data.kind];
+    if (!handler) throw new Error(`unknown message kind ${data.kind}`);
+    postMessage(await handler(data));
   } catch (error) {
     postMessage({ error: String(error?.stack ?? error) });
   }
