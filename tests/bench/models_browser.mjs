@@ -23,6 +23,11 @@ const testdata = resolve(here, "../data");
 // Pages in a row (BENCH_PAGES, default 1): more than one prints each page's medians and the slow pages.
 const PAGES = Number(process.env.BENCH_PAGES ?? 1);
 if (!Number.isInteger(PAGES) || PAGES < 1) throw new Error(`BENCH_PAGES=${process.env.BENCH_PAGES}: a whole number of pages, 1 or more`);
+// The runs' order in a page (BENCH_ORDER): `each` (a model's runs one after another, the default),
+// `interleaved` (one run of each model in turn, as the app's worker runs them), or `both` (pages of each
+// order alternating: what the other models' runs in between cost).
+const ORDERS = { each: ["each"], interleaved: ["interleaved"], both: ["each", "interleaved"] }[process.env.BENCH_ORDER ?? "each"];
+if (!ORDERS) throw new Error(`BENCH_ORDER=${process.env.BENCH_ORDER}: each, interleaved or both`);
 /** A page whose median is this many times the fastest page's is a slow page. */
 const SLOW = 1.3;
 /** Issue 21 point 3's goal for ours / onnxruntime-web in every page. */
@@ -58,7 +63,7 @@ function figures(model) {
 
 /** One page's full printout: the table, the roles, tract's profile in the worker, compile times. */
 function printPage(result) {
-  console.log(`${result.user_agent}\n${result.frame.join("x")} frame, ${result.warmup} warm-ups, medians of ${result.runs} runs in pairs (p95)`);
+  console.log(`${result.user_agent}\n${result.frame.join("x")} frame, ${result.warmup} warm-ups, medians of ${result.runs} runs in pairs (p95), runs ${result.order}`);
   console.log(`${"model alone".padEnd(46)} ${"ours (tract, worker)".padStart(22)} ${"onnxruntime-web".padStart(18)} ${"ours/ort-web".padStart(12)} ${"pairs".padStart(6)}`);
   const cell = ({ median: m, p95 }) => `${m.toFixed(1)} (${p95.toFixed(1)}) ms`;
   for (const model of result.models) {
@@ -89,8 +94,8 @@ function printPage(result) {
  * SLOW times its fastest page's or more (issue 21 point 3: tract's code held in a slower V8 state for the
  * whole page; onnxruntime-web slow in the same page points at the machine instead).
  */
-function printSummary(pages) {
-  console.log(`\n${pages.length} pages: ours / onnxruntime-web medians (ratio of medians, median of the pairs' ratios)`);
+function printSummary(pages, order) {
+  console.log(`\n${pages.length} pages, runs ${order}: ours / onnxruntime-web medians (ratio of medians, median of the pairs' ratios)`);
   const names = pages[0].models.map((m) => m.name);
   console.log(["page", ...names.map((n) => n.slice(0, 30).padStart(34))].join(" "));
   pages.forEach((page, p) => {
@@ -127,14 +132,15 @@ const pages = [];
 try {
   for (let p = 0; p < PAGES; p++) {
     // A new browser per page: each page starts from a new V8, as a user's visit does.
-    const { browser, page, errors } = await openPage(bridge.url, { args: [...CHROMIUM_ARGS, "--disable-gpu", ...extra] });
+    const order = ORDERS[p % ORDERS.length];
+    const { browser, page, errors } = await openPage(`${bridge.url}?order=${order}`, { args: [...CHROMIUM_ARGS, "--disable-gpu", ...extra] });
     try {
       await page.waitForFunction(() => window.benchResult, null, { timeout: 600_000, polling: 500 });
       const result = await page.evaluate(() => window.benchResult);
       if (result.error) throw new Error(`benchmark page: ${result.error}\n${errors.join("\n")}`);
       result.models.forEach(figures);
       if (PAGES === 1) printPage(result);
-      else console.log(`page ${p + 1} of ${PAGES}: ${result.models.map((m) => `${m.ours.stats.median.toFixed(1)} / ${m.ort_web.stats.median.toFixed(1)} ms`).join(", ")}`);
+      else console.log(`page ${p + 1} of ${PAGES} (${order}): ${result.models.map((m) => `${m.ours.stats.median.toFixed(1)} / ${m.ort_web.stats.median.toFixed(1)} ms`).join(", ")}`);
       const classify = result.models.find((m) => m.role === "classify");
       if (classify.checks.ort_web_vs_onnxruntime_max_abs_diff > 1e-3 || classify.checks.ort_web_top1_id !== classify.checks.ours_top1_id) {
         throw new Error(`the two runtimes disagree on ${IMAGE}: ${JSON.stringify(classify.checks)}`);
@@ -144,7 +150,9 @@ try {
       await browser.close();
     }
   }
-  const summary = PAGES > 1 ? printSummary(pages) : undefined;
+  const summary = PAGES > 1
+    ? Object.fromEntries(ORDERS.map((order) => [order, printSummary(pages.filter((page) => page.order === order), order)]))
+    : undefined;
   const artifacts = resolve(here, "../artifacts");
   mkdirSync(artifacts, { recursive: true });
   writeFileSync(join(artifacts, "models_browser.json"), JSON.stringify({ pages, summary }, null, 1));

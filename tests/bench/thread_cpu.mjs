@@ -6,12 +6,14 @@ import { readdirSync, readFileSync } from "node:fs";
 
 const TICKS_PER_S = 100; // USER_HZ: Linux reports utime and stime in 1/100 s
 
-/** A process's type from its command line (`--type=renderer`; none: the browser process). */
+/**
+ * A process's type from its command line (`--type=renderer`; none: the browser process). Chromium rewrites
+ * its children's titles, so the arguments may come back as one string: the flag is looked for anywhere.
+ */
 function processType(pid) {
-  const args = readFileSync(`/proc/${pid}/cmdline`, "utf8").split("\0");
-  if (!args[0] || !/chrom/i.test(args[0])) return undefined;
-  const type = args.find((a) => a.startsWith("--type="));
-  return type ? type.slice("--type=".length) : "browser";
+  const commandLine = readFileSync(`/proc/${pid}/cmdline`, "utf8").replaceAll("\0", " ");
+  if (!/^\S*chrom/i.test(commandLine)) return undefined;
+  return commandLine.match(/--type=([a-z-]+)/)?.[1] ?? "browser";
 }
 
 /** A thread's name and CPU ticks from its `stat` (the name sits in parentheses and may hold spaces). */

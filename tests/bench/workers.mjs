@@ -23,10 +23,14 @@ const LAYOUTS = [
   { name: "one worker (?workers=1)", query: "?workers=1" },
   { name: "two workers (?workers=2)", query: "?workers=2" },
 ];
+// BENCH_BEFORE_DIST: another build's dist/ (e.g. an older commit's `scripts/build-web.sh` output, whose page
+// knows `?workers=`), served by a second bridge and measured in the same rounds, so that a before/after
+// comparison shares the machine's seconds (this machine's speed moved by up to 3x within an hour).
+const BEFORE_DIST = process.env.BENCH_BEFORE_DIST;
 
 /** One page of `layout` for WINDOW_S seconds: every person answer's latency and delay, runs per role. */
-async function measure(bridge, clip, layout) {
-  const { browser, page, errors } = await openPage(bridge.url + layout.query, { args: fakeCameraArgs(clip) });
+async function measure(clip, layout) {
+  const { browser, page, errors } = await openPage(layout.bridge.url + layout.query, { args: fakeCameraArgs(clip) });
   try {
     await page.waitForFunction(() => {
       const s = window.cobotsense?.state();
@@ -57,14 +61,16 @@ async function measure(bridge, clip, layout) {
 }
 
 const clip = forwardThenBackY4m(testdata("video/vtest_f030-129_640x480.y4m"));
-const bridge = await startBridge(["--simulate"]);
-const results = LAYOUTS.map((layout) => ({ ...layout, rounds: [] }));
+const bridges = [{ build: "", bridge: await startBridge(["--simulate"]) }];
+if (BEFORE_DIST) bridges.push({ build: "before: ", bridge: await startBridge(["--simulate"], { staticDir: BEFORE_DIST }) });
+const results = bridges.flatMap(({ build, bridge }) =>
+  LAYOUTS.map((layout) => ({ ...layout, name: build + layout.name, bridge, rounds: [] })));
 try {
   for (let round = 0; round < ROUNDS; round++) {
-    for (const result of results) result.rounds.push(await measure(bridge, clip, result));
+    for (const result of results) result.rounds.push(await measure(clip, result));
   }
 } finally {
-  bridge.stop();
+  for (const { bridge } of bridges) bridge.stop();
   rmSync(clip, { force: true });
 }
 
@@ -93,9 +99,14 @@ for (const result of results) {
     console.log(`${result.name}, round ${i + 1}: Chromium used ${total.toFixed(2)} cores: ${top}`);
   });
 }
-const [one, two] = results.map((r) => r.summary);
+const [one, two, beforeOne, beforeTwo] = results.map((r) => r.summary);
+for (const [label, now, before] of [["one worker", one, beforeOne], ["two workers", two, beforeTwo]]) {
+  if (!before) continue;
+  console.log(`${label}, this build / before: sent->boxes ${(now.sent_to_boxes_ms / before.sent_to_boxes_ms).toFixed(2)}x, ` +
+    `wanted->boxes ${(now.wanted_to_boxes_ms / before.wanted_to_boxes_ms).toFixed(2)}x`);
+}
 console.log(`two/one: wanted->boxes ${(two.wanted_to_boxes_ms / one.wanted_to_boxes_ms).toFixed(2)}x, ` +
   `sent->boxes ${(two.sent_to_boxes_ms / one.sent_to_boxes_ms).toFixed(2)}x, background runs/s ` +
   `${((two.runs_per_s.classify + two.runs_per_s.objects) / (one.runs_per_s.classify + one.runs_per_s.objects)).toFixed(2)}x`);
 mkdirSync(join(here, "../artifacts"), { recursive: true });
-writeFileSync(join(here, "../artifacts/workers_bench.json"), JSON.stringify(results, null, 1));
+writeFileSync(join(here, "../artifacts/workers_bench.json"), JSON.stringify(results.map(({ bridge, ...r }) => r), null, 1));

@@ -65,6 +65,45 @@ async function askOrt(ortWorker, fromOrt, message, what) {
   return answer;
 }
 
+/** Loads `model` in both workers: its card, file, our load state and onnxruntime-web's session time. */
+async function prepare(model, { ours, fromOurs, ortWorker, fromOrt }) {
+  const card = await (await fetch(model.card)).json();
+  // Ours: load (download + compile).
+  ours.postMessage({ json: JSON.stringify({ kind: "load", role: model.role, card_url: model.card }) });
+  let state;
+  do state = (await fromOurs()).state; while (state.state === "downloading" || state.state === "compiling");
+  if (state.state !== "ready") throw new Error(`${model.card}: ${JSON.stringify(state)}`);
+  // onnxruntime-web: a session of the same file.
+  const { width, height, layout, name: inputName } = card.input;
+  const shape = layout === "NCHW" ? [1, 3, height, width] : [1, height, width, 3];
+  const input = model.role === "classify" ? await npy("cls_in.npy") : undefined;
+  const file = model.card.replace(/[^/]*$/, card.file);
+  const { createMs } = await askOrt(ortWorker, fromOrt, { kind: "load", url: file, inputName, shape, input }, file);
+  return { ...model, card, file, shape, state, createMs, oursMs: [], oursRoleMs: [], ortMs: [] };
+}
+
+/** Run `i` of `model`: one of each runtime back to back, the order alternating with `i`. */
+async function pair(model, i, frame, { ours, fromOurs, ortWorker, fromOrt }) {
+  const steps = [
+    async () => {
+      const run = await runOurs(ours, fromOurs, frame, model.role, i);
+      model.lastOutcome = run.outcome;
+      if (i >= WARMUP) {
+        model.oursMs.push(run.modelMs);
+        model.oursRoleMs.push(run.roleMs);
+      }
+    },
+    async () => {
+      const output = i === WARMUP + RUNS - 1;
+      const run = await askOrt(ortWorker, fromOrt, { kind: "run", url: model.file, output }, model.file);
+      if (output) model.ortOutput = run.firstOutput;
+      if (i >= WARMUP) model.ortMs.push(run.ms);
+    },
+  ];
+  if (i % 2) steps.reverse();
+  for (const step of steps) await step();
+}
+
 async function main() {
   const frame = await frameRgba("frame.png");
   const ours = new Worker("worker.js", { type: "module" });
@@ -73,64 +112,45 @@ async function main() {
   ours.postMessage({ module: await WebAssembly.compileStreaming(fetch("pkg/cobotsense_worker_bg.wasm")) });
   const ortWorker = new Worker("ort_worker.mjs", { type: "module" });
   const fromOrt = inbox(ortWorker);
+  const workers = { ours, fromOurs, ortWorker, fromOrt };
   const ready = await fromOurs();
   if (ready.kind !== "ready") throw new Error(`our worker: ${JSON.stringify(ready)}`);
-  const results = [];
-  for (const model of MODELS) {
-    const card = await (await fetch(model.card)).json();
-    // Ours: load (download + compile).
-    ours.postMessage({ json: JSON.stringify({ kind: "load", role: model.role, card_url: model.card }) });
-    let state;
-    do state = (await fromOurs()).state; while (state.state === "downloading" || state.state === "compiling");
-    if (state.state !== "ready") throw new Error(`${model.card}: ${JSON.stringify(state)}`);
-    // onnxruntime-web: a session of the same file.
-    const { width, height, layout, name: inputName } = card.input;
-    const shape = layout === "NCHW" ? [1, 3, height, width] : [1, height, width, 3];
-    const input = model.role === "classify" ? await npy("cls_in.npy") : undefined;
-    const file = model.card.replace(/[^/]*$/, card.file);
-    const { createMs } = await askOrt(ortWorker, fromOrt, { kind: "load", url: file, inputName, shape, input }, file);
-    // Runs in pairs, one of each, the pair's order alternating: a burst of the machine's lands on both.
-    const oursMs = [];
-    const oursRoleMs = [];
-    const ortMs = [];
-    let lastOutcome;
-    let ortOutput;
+  // ?order=interleaved: every model loaded, then one pair of each model in turn (as the app's worker takes
+  // them: each run after another model's, its weights no longer in the caches); else (`each`) a model's
+  // runs one after another, each model loaded and released in turn.
+  const interleaved = new URLSearchParams(location.search).get("order") === "interleaved";
+  const models = [];
+  if (interleaved) {
+    for (const model of MODELS) models.push(await prepare(model, workers));
     for (let i = 0; i < WARMUP + RUNS; i++) {
-      const pair = [
-        async () => {
-          const run = await runOurs(ours, fromOurs, frame, model.role, i);
-          lastOutcome = run.outcome;
-          if (i >= WARMUP) {
-            oursMs.push(run.modelMs);
-            oursRoleMs.push(run.roleMs);
-          }
-        },
-        async () => {
-          const output = i === WARMUP + RUNS - 1;
-          const run = await askOrt(ortWorker, fromOrt, { kind: "run", output }, file);
-          if (output) ortOutput = run.firstOutput;
-          if (i >= WARMUP) ortMs.push(run.ms);
-        },
-      ];
-      if (i % 2) pair.reverse();
-      for (const step of pair) await step();
+      for (const model of models) await pair(model, i, frame, workers);
     }
-    await askOrt(ortWorker, fromOrt, { kind: "release" }, file);
-    log(`${card.name}: done`);
+  } else {
+    for (const model of MODELS) {
+      const prepared = await prepare(model, workers);
+      for (let i = 0; i < WARMUP + RUNS; i++) await pair(prepared, i, frame, workers);
+      await askOrt(ortWorker, fromOrt, { kind: "release", url: prepared.file }, prepared.file);
+      models.push(prepared);
+    }
+  }
+  const results = [];
+  for (const model of models) {
+    if (interleaved) await askOrt(ortWorker, fromOrt, { kind: "release", url: model.file }, model.file);
+    log(`${model.card.name}: done`);
     const checks = {};
     if (model.role === "classify") {
       // onnxruntime-web ran the model right: its logits for onnxruntime's own input tensor.
       const reference = await npy("cls_logits.npy");
-      checks.ort_web_vs_onnxruntime_max_abs_diff = Math.max(...ortOutput.map((v, i) => Math.abs(v - reference[i])));
-      checks.ort_web_top1_id = argmax(ortOutput);
-      checks.ours_top1_id = lastOutcome.labels[0].id;
+      checks.ort_web_vs_onnxruntime_max_abs_diff = Math.max(...model.ortOutput.map((v, i) => Math.abs(v - reference[i])));
+      checks.ort_web_top1_id = argmax(model.ortOutput);
+      checks.ours_top1_id = model.lastOutcome.labels[0].id;
     } else {
-      checks.ours_detections = lastOutcome.detections.length;
+      checks.ours_detections = model.lastOutcome.detections.length;
     }
     results.push({
-      role: model.role, name: card.name, file: card.file, shape,
-      ours: { ms: oursMs, role_ms: oursRoleMs, compile_ms: state.compile_ms },
-      ort_web: { ms: ortMs, create_ms: createMs },
+      role: model.role, name: model.card.name, file: model.card.file, shape: model.shape,
+      ours: { ms: model.oursMs, role_ms: model.oursRoleMs, compile_ms: model.state.compile_ms },
+      ort_web: { ms: model.ortMs, create_ms: model.createMs },
       checks,
     });
   }
@@ -145,7 +165,10 @@ async function main() {
   }
   ours.terminate();
   ortWorker.terminate();
-  return { user_agent: navigator.userAgent, frame: [frame.width, frame.height], warmup: WARMUP, runs: RUNS, models: results };
+  return {
+    user_agent: navigator.userAgent, frame: [frame.width, frame.height], warmup: WARMUP, runs: RUNS,
+    order: interleaved ? "interleaved" : "each", models: results,
+  };
 }
 
 main().then(
