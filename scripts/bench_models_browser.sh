@@ -5,7 +5,7 @@
 # tests/artifacts/models_browser.json. onnxruntime-web is a benchmark-only package (tests/bench/package.json),
 # installed here on first use.
 #
-# Usage: scripts/bench_models_browser.sh
+# Usage: [BENCH_PAGES=20] [BENCH_ORDER=each|interleaved|both] scripts/bench_models_browser.sh
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"

@@ -4,7 +4,7 @@
 # second, the person detector's latency and delay, and the page thread's ms per frame per layout; the raw
 # figures go to tests/artifacts/workers_bench.json. BENCH_ROUNDS (3) and BENCH_WINDOW_S (20) set the size.
 #
-# Usage: scripts/bench_workers.sh
+# Usage: [BENCH_ROUNDS=3] [BENCH_WINDOW_S=20] [BENCH_BEFORE_DIST=an older build's dist/] scripts/bench_workers.sh
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"

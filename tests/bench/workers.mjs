@@ -5,7 +5,8 @@
 // turn (A B A B ...), ROUNDS times, for WINDOW_S seconds once the track and every model are running.
 // Prints per layout: model runs per second, the person detector's frame-sent -> boxes-back latency and
 // wanted -> boxes-back delay (medians over every answer), the page thread's ms per frame, and the cores
-// each Chromium thread used over the window (`thread_cpu.mjs`, Linux /proc); writes
+// each Chromium thread used over the window (`thread_cpu.mjs`, Linux /proc); with BENCH_BEFORE_DIST, the
+// same for an older build in the same rounds and this build's latency over its; writes
 // tests/artifacts/workers_bench.json.
 //
 // Run through scripts/bench_workers.sh (it builds what this needs).
