@@ -6,7 +6,8 @@
 //! Prints medians and p95 over 30 runs (after 3 warm-up runs), then one JSON line. The detectors' figures
 //! include their decoding and NMS; the preprocessing (not in the figures) is timed on its own.
 //! `COBOTSENSE_BENCH_OPS=tract` runs the models with tract's own convolutions instead of ours (the
-//! `use_ours(false)` switches), for the before/after comparison in BENCHMARKS.md.
+//! `use_ours(false)` switches), for the before/after comparison in BENCHMARKS.md;
+//! `COBOTSENSE_BENCH_ISA=avx2` keeps our 1x1 convolution on AVX2 where the CPU has AVX-512.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -99,6 +100,21 @@ fn node_detail(detail: &str) -> &str {
     &part[..part.floor_char_boundary(end)]
 }
 
+/// The widest tile our 1x1 convolution may use: `COBOTSENSE_BENCH_ISA=avx2` or `avx512` (the default:
+/// the widest the CPU has); which one it got, for the first line of the output.
+#[cfg(target_arch = "x86_64")]
+fn choose_isa() -> String {
+    use cobotsense_core::models::pointwise::{Isa, use_widest};
+    let widest = match std::env::var("COBOTSENSE_BENCH_ISA").as_deref() {
+        Ok("avx512") | Err(std::env::VarError::NotPresent) => None,
+        Ok("avx2") => Some(Isa::Avx2),
+        Ok(other) => panic!("COBOTSENSE_BENCH_ISA={other}: say `avx512` or `avx2`"),
+        Err(e) => panic!("COBOTSENSE_BENCH_ISA: {e}"),
+    };
+    use_widest(widest);
+    Isa::best().map_or_else(|| " (no ISA: tract's)".to_owned(), |isa| format!(" on {isa:?}"))
+}
+
 /// Which convolution ops the models run with: ours (the default) or, with `COBOTSENSE_BENCH_OPS=tract`,
 /// tract's own; said on the first line of the output.
 fn choose_ops() {
@@ -112,10 +128,14 @@ fn choose_ops() {
     cobotsense_core::models::image_conv::use_ours(!tract_ops);
     #[cfg(target_arch = "x86_64")]
     cobotsense_core::models::pointwise::use_ours(!tract_ops);
+    #[cfg(target_arch = "x86_64")]
+    let isa = choose_isa();
+    #[cfg(not(target_arch = "x86_64"))]
+    let isa = "";
     let ops = if tract_ops {
-        "tract's own"
+        "tract's own".to_owned()
     } else {
-        "ours (depthwise, 1x1, image)"
+        format!("ours (depthwise, 1x1{isa}, image)")
     };
     println!("convolution ops: {ops}");
 }

@@ -15,7 +15,7 @@
 )]
 
 use cobotsense_core::models::depthwise::Clip;
-use cobotsense_core::models::pointwise::{Layout, Layouts, Pointwise, PointwiseError};
+use cobotsense_core::models::pointwise::{Isa, Layout, Layouts, Pointwise, PointwiseError};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -42,17 +42,35 @@ fn at(layout: Layout, channel: usize, pixel: usize, channels: usize, pixels: usi
     }
 }
 
-fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, layouts: Layouts) {
+/// The ISAs this CPU has (natively AVX2 + FMA at least, AVX-512F where it has it): each is checked.
+fn isas_here() -> Vec<Isa> {
+    let here: Vec<Isa> = Isa::ALL.iter().copied().filter(|isa| isa.supported()).collect();
     assert!(
-        Pointwise::supported(),
+        !here.is_empty(),
         "this CPU lacks the kernel's instructions (natively AVX2 + FMA): it cannot be tested here"
     );
+    here
+}
+
+fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, layouts: Layouts) {
+    for isa in isas_here() {
+        check_on(isa, (inputs, outputs, pixels), clip, seed, layouts);
+    }
+}
+
+fn check_on(
+    isa: Isa,
+    (inputs, outputs, pixels): (usize, usize, usize),
+    clip: Clip,
+    seed: u64,
+    layouts: Layouts,
+) {
     let (x, weights, bias) = (
         values(inputs * pixels, seed),
         values(inputs * outputs, seed + 1),
         values(outputs, seed + 2),
     );
-    let pointwise = Pointwise::with_layouts(inputs, outputs, &weights, &bias, clip, layouts).unwrap();
+    let pointwise = Pointwise::with_isa(inputs, outputs, &weights, &bias, clip, layouts, isa).unwrap();
     let mut ours = vec![f32::NAN; outputs * pixels];
     pointwise.run(&x, &mut ours).expect("the lengths fit");
     for o in 0..outputs {
@@ -65,7 +83,7 @@ fn check(inputs: usize, outputs: usize, pixels: usize, clip: Clip, seed: u64, la
             let got = ours[at(layouts.output, o, p, outputs, pixels)];
             assert!(
                 within_rounding(got, expected, (inputs as f32).sqrt()),
-                "{inputs} -> {outputs} x {pixels}, {layouts:?}: out[{o}][{p}] ours {got}, definition {expected}"
+                "{isa:?}, {inputs} -> {outputs} x {pixels}, {layouts:?}: out[{o}][{p}] ours {got}, definition {expected}"
             );
         }
     }
@@ -99,14 +117,41 @@ fn small_sizes_match_the_definition() {
     let clips = [Clip::NONE, Clip { lo: 0.0, hi: 6.0 }, Clip { lo: -0.5, hi: 0.25 }];
     let mut seed = 0;
     for inputs in [1, 2, 5, 8, 13] {
-        for outputs in [1, 3, 4, 6, 7, 12, 13] {
-            for pixels in [1, 7, 8, 9, 16, 17, 33] {
+        for outputs in [1, 3, 4, 6, 7, 12, 13, 33] {
+            for pixels in [1, 7, 8, 9, 16, 17, 32, 33] {
                 for layouts in every_layouts() {
                     seed += 3;
                     check(inputs, outputs, pixels, clips[seed as usize % 3], seed, layouts);
                 }
             }
         }
+    }
+}
+
+/// A 1x1 convolution runs on the widest ISA the CPU has; `use_widest` caps it (and only for ops made
+/// after the call).
+#[test]
+fn the_widest_isa_here_is_chosen() {
+    let here = isas_here();
+    let made = || {
+        Pointwise::new(2, 3, &[0.5; 6], &[0.0; 3], Clip::NONE)
+            .unwrap()
+            .isa()
+    };
+    assert_eq!(Isa::best(), Some(here[0]));
+    assert_eq!(made(), here[0]);
+    #[cfg(target_arch = "x86_64")]
+    {
+        assert_eq!(
+            Isa::Avx512.supported(),
+            std::is_x86_feature_detected!("avx512f"),
+            "AVX-512F asked of the CPU"
+        );
+        cobotsense_core::models::pointwise::use_widest(Some(Isa::Avx2));
+        let capped = made();
+        cobotsense_core::models::pointwise::use_widest(None);
+        assert_eq!(capped, Isa::Avx2);
+        assert_eq!(made(), here[0]);
     }
 }
 

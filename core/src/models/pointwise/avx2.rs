@@ -4,16 +4,37 @@
 
 use std::arch::x86_64::*;
 
-use super::tile::{Bias, TileDst};
+use super::tile::{Bias, TileDst, TileIsa};
 use crate::models::depthwise::Clip;
 
 /// Rows per tile: broadcast values.
-pub(super) const TILE_ROWS: usize = 6;
+const TILE_ROWS: usize = 6;
 /// Lanes per tile: two AVX vectors.
-pub(super) const TILE_COLS: usize = 16;
+const TILE_COLS: usize = 16;
 
 /// Six rows of two vectors.
-pub(super) type Tile = [[__m256; 2]; TILE_ROWS];
+type Tile = [[__m256; 2]; TILE_ROWS];
+
+/// The tile's ISA for the sweep.
+pub(super) struct Avx2;
+
+impl TileIsa for Avx2 {
+    const ROWS: usize = TILE_ROWS;
+    const COLS: usize = TILE_COLS;
+    type Sums = Tile;
+
+    #[inline(always)]
+    unsafe fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
+        // SAFETY: the caller's contract: the CPU has AVX2 and FMA.
+        unsafe { accumulate(rows, lanes) }
+    }
+
+    #[inline(always)]
+    unsafe fn store(sums: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
+        // SAFETY: the caller's contract: the CPU has AVX2 and FMA.
+        unsafe { store(sums, bias, clip, dst) }
+    }
+}
 
 /// Whether this CPU has AVX2 and FMA.
 pub(super) fn supported() -> bool {
@@ -23,7 +44,7 @@ pub(super) fn supported() -> bool {
 /// A tile's sums over the input channels: `rows` (`[inputs][6]`) broadcast, `lanes`
 /// (`[inputs][16]`) as vectors.
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
+fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
     let mut acc = [[_mm256_setzero_ps(); 2]; TILE_ROWS];
     for (values, row) in rows.chunks_exact(TILE_ROWS).zip(lanes.chunks_exact(TILE_COLS)) {
         // SAFETY: `row` holds 16 floats: two unaligned loads of 8.
@@ -45,7 +66,7 @@ pub(super) fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
 /// Writes a tile's sums plus `bias`, clipped, where `dst` says. No closures here: a closure
 /// does not inherit this function's AVX2 (its intrinsics became calls).
 #[target_feature(enable = "avx2,fma")]
-pub(super) fn store(acc: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
+fn store(acc: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
     let clip = [_mm256_set1_ps(clip.lo), _mm256_set1_ps(clip.hi)];
     if dst.cols == TILE_COLS {
         for (r, (sums, row)) in acc.iter().zip(dst.rows.chunks_exact_mut(dst.stride)).enumerate() {

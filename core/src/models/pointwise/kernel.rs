@@ -1,34 +1,32 @@
 //! The arithmetic of a 1x1 convolution, `out[o][p] = clip(bias[o] + sum_i weight[o][i] * x[i][p])`,
 //! input and output each channels-first (`[channels][pixels]`, planes) or channels-last
-//! (`[pixels][channels]`), the same on each ISA: x86-64 with AVX2 + FMA ([`super::avx2`]) and wasm32
-//! with SIMD128 ([`super::simd128`]), each giving its tile: `TILE_ROWS` broadcast values by
-//! `TILE_COLS` vector lanes, summed over the input channels, stored with bias and clip (what the tiles
-//! share: [`super::tile`]).
+//! (`[pixels][channels]`), the same on each ISA ([`Isa`]): x86-64 with AVX-512F ([`super::avx512`]) or
+//! AVX2 + FMA ([`super::avx2`]), chosen at run time, and wasm32 with SIMD128 ([`super::simd128`]), each
+//! giving its tile ([`TileIsa`]): `ROWS` broadcast values by `COLS` vector lanes, summed over the input
+//! channels, stored with bias and clip (what the tiles share: [`super::tile`]).
 //!
 //! The tile lies along the output: into channels-first output its rows are output channels and its
 //! lanes pixels, into channels-last output its rows are pixels and its lanes output channels, so that
 //! each row of a tile is stored with whole-vector stores straight into the output. The weights are
-//! packed once when the op is made, in groups of as many output channels as the tile has along them
-//! (`[group][inputs][width]`, zeros past the last channel). Each chunk of pixels is copied once into
-//! panels of the tile's pixels x all input channels (`[inputs][width]`, zeros past the last pixel; a
-//! plain copy from channels-first input, a transposing one from channels-last), and every group of
-//! weights then sweeps the chunk's panels. Chunks are sized so that their panels stay in the L2 cache.
+//! packed once when the op is made, for one ISA's tile, in groups of as many output channels as the
+//! tile has along them (`[group][inputs][width]`, zeros past the last channel). Each chunk of pixels is
+//! copied once into panels of the tile's pixels x all input channels (`[inputs][width]`, zeros past the
+//! last pixel; a plain copy from channels-first input, a transposing one from channels-last), and every
+//! group of weights then sweeps the chunk's panels. Chunks are sized so that their panels stay in the L2
+//! cache.
 
 use std::mem::MaybeUninit;
 
-#[cfg(target_arch = "x86_64")]
-use super::avx2 as isa;
+pub use super::isa::Isa;
 #[cfg(target_arch = "wasm32")]
-use super::simd128 as isa;
-use super::tile::{Bias, TileDst};
+use super::simd128::Simd128;
+use super::tile::{Bias, TileDst, TileIsa};
+#[cfg(target_arch = "x86_64")]
+use super::{avx2::Avx2, avx512::Avx512};
 use crate::models::depthwise::Clip;
 pub use crate::models::depthwise::Layout;
 use crate::models::kernels::as_uninit;
 
-/// Broadcast values per tile (output channels, or pixels into channels-last output).
-pub(crate) const TILE_ROWS: usize = isa::TILE_ROWS;
-/// Vector lanes per tile (pixels, or output channels into channels-last output).
-pub(crate) const TILE_COLS: usize = isa::TILE_COLS;
 /// Bytes of input (all channels of a chunk of pixels) swept by every group of weights in turn: half
 /// a 512 KB L2.
 const CACHE_BLOCK_BYTES: usize = 256 * 1024;
@@ -51,12 +49,13 @@ impl Layouts {
 }
 
 /// A 1x1 convolution ready to run: `inputs` channels in, `outputs` out, weights packed for its output
-/// layout.
+/// layout and its ISA's tile.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pointwise {
     inputs: usize,
     outputs: usize,
     layouts: Layouts,
+    isa: Isa,
     /// `[outputs.div_ceil(group)][inputs][group]`, `group` the tile's extent along the output channels.
     packed: Vec<f32>,
     /// One per output channel, then zeros to a whole group.
@@ -91,7 +90,8 @@ impl Pointwise {
         Self::with_layouts(inputs, outputs, weights, bias, clip, Layouts::CHANNELS_FIRST)
     }
 
-    /// [`Pointwise::new`] reading and writing the given layouts.
+    /// [`Pointwise::new`] reading and writing the given layouts, on the widest ISA this CPU has
+    /// ([`Isa::best`]; where it has none, packed for the narrowest and [`Pointwise::run`] answers `None`).
     pub fn with_layouts(
         inputs: usize,
         outputs: usize,
@@ -99,6 +99,21 @@ impl Pointwise {
         bias: &[f32],
         clip: Clip,
         layouts: Layouts,
+    ) -> Result<Self, PointwiseError> {
+        let narrowest = Isa::ALL[Isa::ALL.len() - 1];
+        let isa = Isa::best().unwrap_or(narrowest);
+        Self::with_isa(inputs, outputs, weights, bias, clip, layouts, isa)
+    }
+
+    /// [`Pointwise::with_layouts`] on the given ISA (packed for its tile; run only where the CPU has it).
+    pub fn with_isa(
+        inputs: usize,
+        outputs: usize,
+        weights: &[f32],
+        bias: &[f32],
+        clip: Clip,
+        layouts: Layouts,
+        isa: Isa,
     ) -> Result<Self, PointwiseError> {
         if inputs == 0 || outputs == 0 {
             return Err(PointwiseError::Empty);
@@ -116,7 +131,7 @@ impl Pointwise {
                 outputs,
             });
         }
-        let (group, _) = extents(layouts.output);
+        let (group, _) = extents(layouts.output, isa.tile());
         let groups = outputs.div_ceil(group);
         let mut packed = vec![0.0; groups * inputs * group];
         for (o, row) in weights.chunks_exact(inputs).enumerate() {
@@ -130,6 +145,7 @@ impl Pointwise {
             inputs,
             outputs,
             layouts,
+            isa,
             packed,
             bias,
             clip,
@@ -139,6 +155,11 @@ impl Pointwise {
     /// The layouts of the input and the output.
     pub fn layouts(&self) -> Layouts {
         self.layouts
+    }
+
+    /// The ISA it runs on.
+    pub fn isa(&self) -> Isa {
+        self.isa
     }
 
     pub(crate) fn inputs(&self) -> usize {
@@ -153,14 +174,14 @@ impl Pointwise {
         self.clip
     }
 
-    /// Whether this CPU runs [`Pointwise::run`].
+    /// Whether this CPU has an ISA [`Pointwise::run`] runs on.
     pub fn supported() -> bool {
-        isa::supported()
+        Isa::best().is_some()
     }
 
     /// Convolves `x` (`[inputs][pixels]`, or `[pixels][inputs]` channels-last) into `out`
     /// (`[outputs][pixels]`, or `[pixels][outputs]`). `None` when the lengths do not fit or the CPU
-    /// lacks the ISA's instructions ([`Pointwise::supported`]).
+    /// lacks its ISA's instructions.
     pub fn run(&self, x: &[f32], out: &mut [f32]) -> Option<()> {
         self.run_into(x, as_uninit(out))
     }
@@ -169,43 +190,58 @@ impl Pointwise {
     /// been written.
     pub(crate) fn run_into(&self, x: &[f32], out: &mut [MaybeUninit<f32>]) -> Option<()> {
         let pixels = x.len() / self.inputs;
-        if x.len() != pixels * self.inputs || out.len() != pixels * self.outputs || !Self::supported() {
+        if x.len() != pixels * self.inputs || out.len() != pixels * self.outputs || !self.isa.supported() {
             return None;
         }
-        // SAFETY: the CPU has the ISA's instructions (`supported`, just above).
-        unsafe { self.sweep_compiled(x, out, pixels) };
+        match self.isa {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the CPU has AVX-512F (`supported`, just above).
+            Isa::Avx512 => unsafe { self.sweep_avx512(x, out, pixels) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the CPU has AVX2 and FMA (`supported`, just above).
+            Isa::Avx2 => unsafe { self.sweep_avx2(x, out, pixels) },
+            #[cfg(target_arch = "wasm32")]
+            // SAFETY: the build has SIMD128.
+            Isa::Simd128 => unsafe { self.sweep::<Simd128>(x, out, pixels) },
+        }
         Some(())
+    }
+
+    /// [`Pointwise::sweep`] compiled for AVX-512F.
+    ///
+    /// # Safety
+    /// The CPU has AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn sweep_avx512(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+        // SAFETY: this function's contract.
+        unsafe { self.sweep::<Avx512>(x, out, pixels) }
     }
 
     /// [`Pointwise::sweep`] compiled for AVX2 + FMA.
     ///
     /// # Safety
-    /// The CPU has AVX2 and FMA ([`isa::supported`]).
+    /// The CPU has AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn sweep_compiled(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+    unsafe fn sweep_avx2(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
         // SAFETY: this function's contract.
-        unsafe { self.sweep(x, out, pixels) }
+        unsafe { self.sweep::<Avx2>(x, out, pixels) }
     }
 
-    /// [`Pointwise::sweep`]: the build has SIMD128.
+    /// The whole convolution on `T`'s tile (the one the weights were packed for), `x` holding `pixels`
+    /// of every input channel: inlined into a function compiled for `T`'s instructions.
     ///
     /// # Safety
-    /// None beyond [`Pointwise::sweep`]'s, which the build's SIMD128 meets.
-    #[cfg(target_arch = "wasm32")]
-    unsafe fn sweep_compiled(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
-        // SAFETY: the build has SIMD128.
-        unsafe { self.sweep(x, out, pixels) }
-    }
-
-    /// The whole convolution, `x` holding `pixels` of every input channel: inlined into
-    /// [`Pointwise::sweep_compiled`], which compiles it for the ISA's instructions.
-    ///
-    /// # Safety
-    /// The CPU has the ISA's instructions ([`isa::supported`]).
+    /// The CPU has `T`'s instructions.
     #[inline(always)]
-    unsafe fn sweep(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
-        let (group, width) = extents(self.layouts.output);
+    unsafe fn sweep<T: TileIsa>(&self, x: &[f32], out: &mut [MaybeUninit<f32>], pixels: usize) {
+        debug_assert_eq!(
+            (T::ROWS, T::COLS),
+            self.isa.tile(),
+            "the weights are packed for another tile"
+        );
+        let (group, width) = extents(self.layouts.output, (T::ROWS, T::COLS));
         let panel = self.inputs * width;
         let chunk = (CACHE_BLOCK_BYTES / (panel * 4)).clamp(1, MAX_CHUNK / width) * width;
         let mut panels = vec![0.0; chunk.min(pixels.next_multiple_of(width)) * self.inputs];
@@ -246,14 +282,8 @@ impl Pointwise {
                             (block, weights, Bias::PerLane(bias), dst)
                         }
                     };
-                    #[cfg_attr(
-                        target_arch = "wasm32",
-                        allow(unused_unsafe, reason = "SIMD128's tile functions are safe: the build has it")
-                    )]
-                    // SAFETY: the CPU has the ISA's instructions (this function's contract).
-                    unsafe {
-                        isa::store(&isa::accumulate(rows, lanes), bias, self.clip, dst)
-                    };
+                    // SAFETY: the CPU has `T`'s instructions (this function's contract).
+                    unsafe { T::store(&T::accumulate(rows, lanes), bias, self.clip, dst) };
                 }
             }
         }
@@ -286,11 +316,11 @@ impl Pointwise {
     }
 }
 
-/// The tile's extents into an output of this layout: along the output channels (a group of packed
-/// weights), along the pixels (a panel).
-fn extents(output: Layout) -> (usize, usize) {
+/// A `(rows, cols)` tile's extents into an output of this layout: along the output channels (a group
+/// of packed weights), along the pixels (a panel).
+fn extents(output: Layout, (rows, cols): (usize, usize)) -> (usize, usize) {
     match output {
-        Layout::ChannelsFirst => (TILE_ROWS, TILE_COLS),
-        Layout::ChannelsLast => (TILE_COLS, TILE_ROWS),
+        Layout::ChannelsFirst => (rows, cols),
+        Layout::ChannelsLast => (cols, rows),
     }
 }

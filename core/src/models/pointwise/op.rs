@@ -17,14 +17,15 @@ impl PlanKernel for Pointwise {
     fn info(&self, output_shape: &[usize]) -> String {
         let (clip, layouts) = (self.clip(), self.layouts());
         format!(
-            "{} -> {} channels, {:?} -> {:?}, output {:?}, clip: [{}, {}]",
+            "{} -> {} channels, {:?} -> {:?}, output {:?}, clip: [{}, {}], {:?}",
             self.inputs(),
             self.outputs(),
             layouts.input,
             layouts.output,
             output_shape,
             clip.lo,
-            clip.hi
+            clip.hi,
+            self.isa()
         )
     }
 

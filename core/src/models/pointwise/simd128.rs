@@ -6,26 +6,40 @@
 
 use std::arch::wasm32::*;
 
-use super::tile::{Bias, TileDst};
+use super::tile::{Bias, TileDst, TileIsa};
 use crate::models::depthwise::Clip;
 
 /// Rows per tile: broadcast values.
-pub(super) const TILE_ROWS: usize = 4;
+const TILE_ROWS: usize = 4;
 /// Lanes per tile: two `v128`.
-pub(super) const TILE_COLS: usize = 8;
+const TILE_COLS: usize = 8;
 
 /// Four rows of two vectors.
-pub(super) type Tile = [[v128; 2]; TILE_ROWS];
+type Tile = [[v128; 2]; TILE_ROWS];
 
-/// Always: the build has SIMD128 (this module exists only then).
-pub(super) fn supported() -> bool {
-    true
+/// The tile's ISA for the sweep (always there: the build has SIMD128, this module exists only then).
+pub(super) struct Simd128;
+
+impl TileIsa for Simd128 {
+    const ROWS: usize = TILE_ROWS;
+    const COLS: usize = TILE_COLS;
+    type Sums = Tile;
+
+    #[inline(always)]
+    unsafe fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
+        accumulate(rows, lanes)
+    }
+
+    #[inline(always)]
+    unsafe fn store(sums: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
+        store(sums, bias, clip, dst)
+    }
 }
 
 /// A tile's sums over the input channels: `rows` (`[inputs][4]`) broadcast, `lanes`
 /// (`[inputs][8]`) as vectors.
 #[inline(always)]
-pub(super) fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
+fn accumulate(rows: &[f32], lanes: &[f32]) -> Tile {
     let mut acc = [[f32x4_splat(0.0); 2]; TILE_ROWS];
     for (values, row) in rows.chunks_exact(TILE_ROWS).zip(lanes.chunks_exact(TILE_COLS)) {
         // SAFETY: `row` holds 8 floats: two unaligned loads of 4.
@@ -65,7 +79,7 @@ fn finish(acc: &Tile, bias: Bias<'_>, clip: Clip) -> Tile {
 
 /// Writes a tile's sums plus `bias`, clipped, where `dst` says.
 #[inline(always)]
-pub(super) fn store(acc: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
+fn store(acc: &Tile, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>) {
     let vectors = finish(acc, bias, clip);
     if dst.cols < TILE_COLS {
         // The last lanes (pixels or channels): through plain floats, only the `cols` that exist.

@@ -1,7 +1,32 @@
-//! What the ISAs' tiles of the 1x1 convolution (`avx2`, `simd128`) share with its sweep (`kernel`): a
-//! tile's bias, where its rows go, and writing part tiles.
+//! What the ISAs' tiles of the 1x1 convolution (`avx512`, `avx2`, `simd128`) share with its sweep
+//! (`kernel`): what a tile is to the sweep, its bias, where its rows go, and writing part tiles.
 
 use std::mem::MaybeUninit;
+
+use crate::models::depthwise::Clip;
+
+/// One ISA's tile as the sweep runs it: `ROWS` broadcast values by `COLS` vector lanes.
+pub(super) trait TileIsa {
+    /// Broadcast values per tile.
+    const ROWS: usize;
+    /// Vector lanes per tile.
+    const COLS: usize;
+    /// A tile's sums, in vector registers.
+    type Sums;
+
+    /// The sums over the input channels of `rows` (`[inputs][ROWS]`, broadcast) by `lanes`
+    /// (`[inputs][COLS]`, as vectors).
+    ///
+    /// # Safety
+    /// The CPU has the ISA's instructions.
+    unsafe fn accumulate(rows: &[f32], lanes: &[f32]) -> Self::Sums;
+
+    /// Writes `sums` plus `bias`, clipped, where `dst` says.
+    ///
+    /// # Safety
+    /// The CPU has the ISA's instructions.
+    unsafe fn store(sums: &Self::Sums, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>);
+}
 
 /// A tile's bias: one per row (the rows are output channels) or one per lane (the lanes are).
 #[derive(Debug, Clone, Copy)]
