@@ -28,6 +28,10 @@ if (!Number.isInteger(PAGES) || PAGES < 1) throw new Error(`BENCH_PAGES=${proces
 // order alternating: what the other models' runs in between cost).
 const ORDERS = { each: ["each"], interleaved: ["interleaved"], both: ["each", "interleaved"] }[process.env.BENCH_ORDER ?? "each"];
 if (!ORDERS) throw new Error(`BENCH_ORDER=${process.env.BENCH_ORDER}: each, interleaved or both`);
+// Idle ms before each run (BENCH_GAP_MS, default 0): the workers waiting, as the app's worker waits for the
+// camera's next frame, against runs back to back.
+const GAP_MS = Number(process.env.BENCH_GAP_MS ?? 0);
+if (!Number.isFinite(GAP_MS) || GAP_MS < 0) throw new Error(`BENCH_GAP_MS=${process.env.BENCH_GAP_MS}: idle ms, 0 or more`);
 /** A page whose median is this many times the fastest page's is a slow page. */
 const SLOW = 1.3;
 /** Issue 21 point 3's goal for ours / onnxruntime-web in every page. */
@@ -133,7 +137,7 @@ try {
   for (let p = 0; p < PAGES; p++) {
     // A new browser per page: each page starts from a new V8, as a user's visit does.
     const order = ORDERS[p % ORDERS.length];
-    const { browser, page, errors } = await openPage(`${bridge.url}?order=${order}`, { args: [...CHROMIUM_ARGS, "--disable-gpu", ...extra] });
+    const { browser, page, errors } = await openPage(`${bridge.url}?order=${order}&gap_ms=${GAP_MS}`, { args: [...CHROMIUM_ARGS, "--disable-gpu", ...extra] });
     try {
       await page.waitForFunction(() => window.benchResult, null, { timeout: 600_000, polling: 500 });
       const result = await page.evaluate(() => window.benchResult);

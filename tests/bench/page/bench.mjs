@@ -11,6 +11,8 @@ const MODELS = [
   { role: "objects", card: "models/ssd_mbv2_oidv4.json" },
 ];
 
+const GAP_MS = Number(new URLSearchParams(location.search).get("gap_ms") ?? 0);
+
 const log = (line) => { document.getElementById("log").textContent += "\n" + line; };
 
 /** Messages of `worker`, awaited one at a time. */
@@ -101,7 +103,11 @@ async function pair(model, i, frame, { ours, fromOurs, ortWorker, fromOrt }) {
     },
   ];
   if (i % 2) steps.reverse();
-  for (const step of steps) await step();
+  for (const step of steps) {
+    // ?gap_ms=N: each run after N ms of idle workers, as the app's worker waits for the camera's next frame.
+    if (GAP_MS) await new Promise((resolve) => setTimeout(resolve, GAP_MS));
+    await step();
+  }
 }
 
 async function main() {
