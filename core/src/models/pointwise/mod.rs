@@ -8,8 +8,8 @@
 //! How: after tract's declutter, [`rewrite`] puts a [`PointwiseOp`] in place of each f32 `EinSum`
 //! `[i, h, w] x [o, i] -> [o, h, w]` with constant weights, with the per-channel `Add` (bias) and the
 //! `Max` / `Min` by constants after it; [`kernel`] reads the planes where they lie (no packing per
-//! run); [`avx512`], [`avx2`] and [`simd128`] give its tile on each ISA ([`tile`]: what they share;
-//! [`isa`]: which one a CPU runs). Elsewhere (x86-64 CPUs without AVX2/FMA, other architectures)
+//! run); [`avx512`], [`avx2`] (both written by [`x86`]) and [`simd128`] give its tile on each ISA
+//! ([`tile`]: what they share; [`isa`]: which one a CPU runs). Elsewhere (x86-64 CPUs without AVX2/FMA, other architectures)
 //! tract's products stay. [`use_ours`]`(false)` keeps tract's (comparisons; for
 //! models loaded after the call).
 
@@ -24,6 +24,8 @@ mod rewrite;
 #[cfg(target_arch = "wasm32")]
 mod simd128;
 mod tile;
+#[cfg(target_arch = "x86_64")]
+mod x86;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
