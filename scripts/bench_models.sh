@@ -3,7 +3,10 @@
 # ~/.cache/cobotsense/bench-venv made on first use), on the same input tensors in the same run. Prints both
 # and the ratio ours/onnxruntime for each of the three models.
 #
-# Usage: scripts/bench_models.sh   (COBOTSENSE_BENCH_OPS=tract: tract's own convolutions instead of ours, for comparison)
+# Usage: scripts/bench_models.sh   (COBOTSENSE_BENCH_OPS=tract: tract's own convolutions instead of ours, for comparison;
+#        COBOTSENSE_BENCH_ISA=avx2: our 1x1 convolution on AVX2 where the CPU has AVX-512;
+#        BENCH_ROUNDS=N: N rounds of both halves back to back, then each model's ratios over the rounds: a machine
+#        whose speed moves between the two halves of one round shows as the rounds' spread)
 set -euo pipefail
 # shellcheck source=scripts/env.sh
 source "$(dirname "$0")/env.sh"
@@ -17,9 +20,16 @@ fi
 
 # Build first, so the compiler does not share the cores with either timing.
 cargo bench -p cobotsense-bridge --bench models --no-run --quiet
-OURS="$(cargo bench -p cobotsense-bridge --bench models --quiet)"
-echo "$OURS" | grep -v '^\['
-"$VENV/bin/python" - "$(echo "$OURS" | grep '^\[')" <<'PY'
+ROUNDS="${BENCH_ROUNDS:-1}"
+[[ "$ROUNDS" =~ ^[1-9][0-9]*$ ]] || { echo "bench_models: BENCH_ROUNDS=$ROUNDS: a whole number of rounds, 1 or more" >&2; exit 2; }
+RATIOS="$(mktemp)"
+trap 'rm -f "$RATIOS"' EXIT
+for round in $(seq 1 "$ROUNDS"); do
+  [ "$ROUNDS" = 1 ] || echo "== round $round of $ROUNDS"
+  OURS="$(cargo bench -p cobotsense-bridge --bench models --quiet)"
+  # The profile (every line but the JSON one) once.
+  [ "$round" != 1 ] || echo "$OURS" | grep -v '^\['
+  "$VENV/bin/python" - "$(echo "$OURS" | grep '^\[')" "$RATIOS" <<'PY'
 import json, sys, time
 import numpy as np, onnxruntime as ort
 models = json.loads(sys.argv[1])
@@ -28,17 +38,32 @@ options.intra_op_num_threads = 1
 options.inter_op_num_threads = 1
 print(f"onnxruntime {ort.__version__}, 1 thread; medians of 30 runs (p95)")
 print(f"{'':46} {'tract':>16} {'onnxruntime':>16} {'tract/ort':>10}")
-for m in models:
-    session = ort.InferenceSession(m["onnx"], options, providers=["CPUExecutionProvider"])
-    x = np.fromfile(m["input"], dtype=np.float32).reshape(m["shape"])
-    for _ in range(3):
-        session.run(None, {m["input_name"]: x})
-    ms = []
-    for _ in range(30):
-        started = time.perf_counter()
-        session.run(None, {m["input_name"]: x})
-        ms.append((time.perf_counter() - started) * 1e3)
-    ms.sort()
-    median, p95 = ms[15], ms[int(29 * 0.95)]
-    print(f"{m['name']:46} {m['median_ms']:7.1f} ({m['p95_ms']:6.1f}) {median:7.1f} ({p95:6.1f}) {m['median_ms'] / median:10.2f}")
+with open(sys.argv[2], "a") as ratios:
+    for m in models:
+        session = ort.InferenceSession(m["onnx"], options, providers=["CPUExecutionProvider"])
+        x = np.fromfile(m["input"], dtype=np.float32).reshape(m["shape"])
+        for _ in range(3):
+            session.run(None, {m["input_name"]: x})
+        ms = []
+        for _ in range(30):
+            started = time.perf_counter()
+            session.run(None, {m["input_name"]: x})
+            ms.append((time.perf_counter() - started) * 1e3)
+        ms.sort()
+        median, p95 = ms[15], ms[int(29 * 0.95)]
+        print(f"{m['name']:46} {m['median_ms']:7.1f} ({m['p95_ms']:6.1f}) {median:7.1f} ({p95:6.1f}) {m['median_ms'] / median:10.2f}")
+        ratios.write(f"{m['median_ms'] / median}\t{m['name']}\n")
 PY
+done
+if [ "$ROUNDS" != 1 ]; then
+  "$VENV/bin/python" - "$RATIOS" <<'PY'
+import statistics, sys
+by_model = {}
+for line in open(sys.argv[1]):
+    ratio, name = line.rstrip("\n").split("\t")
+    by_model.setdefault(name, []).append(float(ratio))
+print(f"tract/ort over {len(next(iter(by_model.values())))} rounds: median (range)")
+for name, ratios in by_model.items():
+    print(f"{name:46} {statistics.median(ratios):6.2f} ({min(ratios):.2f}-{max(ratios):.2f})")
+PY
+fi
