@@ -131,6 +131,7 @@ async function main() {
     for (let i = 0; i < WARMUP + RUNS; i++) {
       for (const model of models) await pair(model, i, frame, workers);
     }
+    for (const model of models) await askOrt(ortWorker, fromOrt, { kind: "release", url: model.file }, model.file);
   } else {
     for (const model of MODELS) {
       const prepared = await prepare(model, workers);
@@ -141,7 +142,6 @@ async function main() {
   }
   const results = [];
   for (const model of models) {
-    if (interleaved) await askOrt(ortWorker, fromOrt, { kind: "release", url: model.file }, model.file);
     log(`${model.card.name}: done`);
     const checks = {};
     if (model.role === "classify") {
