@@ -7,7 +7,9 @@
 //! include their decoding and NMS; the preprocessing (not in the figures) is timed on its own.
 //! `COBOTSENSE_BENCH_OPS=tract` runs the models with tract's own convolutions instead of ours (the
 //! `use_ours(false)` switches), for the before/after comparison in BENCHMARKS.md;
-//! `COBOTSENSE_BENCH_ISA=avx2` keeps our 1x1 convolution on AVX2 where the CPU has AVX-512.
+//! `COBOTSENSE_BENCH_ISA=avx2` keeps our kernels on AVX2 where the CPU has AVX-512.
+//! `COBOTSENSE_BENCH_SERVE=1`: after the JSON line, runs model `i` once per stdin line `run i` and
+//! answers `ms <time>` (`scripts/bench_models.sh`'s paired runs against onnxruntime); ends at end of input.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -16,6 +18,7 @@
 )]
 
 use std::hint::black_box;
+use std::io::{BufRead, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -104,7 +107,7 @@ fn node_detail(detail: &str) -> &str {
 /// the widest the CPU has); which one it got, for the first line of the output.
 #[cfg(target_arch = "x86_64")]
 fn choose_isa() -> String {
-    use cobotsense_core::models::pointwise::{Isa, use_widest};
+    use cobotsense_core::models::isa::{Isa, use_widest};
     let widest = match std::env::var("COBOTSENSE_BENCH_ISA").as_deref() {
         Ok("avx512") | Err(std::env::VarError::NotPresent) => None,
         Ok("avx2") => Some(Isa::Avx2),
@@ -157,6 +160,8 @@ fn main() {
     )
     .unwrap();
     let mut results = Vec::new();
+    // One run of each model, for the paired runs (`serve`).
+    let mut runners: Vec<Box<dyn FnMut()>> = Vec::new();
 
     let (card, onnx, labels, path) = load("efficientnet_lite0");
     let classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
@@ -172,6 +177,9 @@ fn main() {
     )
     .unwrap();
     results.push((card, path, input, median, p95));
+    runners.push(Box::new(move || {
+        black_box(classifier.scores(black_box(&tensor)).unwrap());
+    }));
 
     for stem in ["person_ssdlite_mbv2", "ssd_mbv2_oidv4"] {
         let (card, onnx, labels, path) = load(stem);
@@ -200,6 +208,13 @@ fn main() {
         )
         .unwrap();
         results.push((card, path, input, median, p95));
+        runners.push(Box::new(move || {
+            black_box(
+                detector
+                    .detect_tensor(black_box(&tensor), (512, 512), Pick::BestClass, 0.5)
+                    .unwrap(),
+            );
+        }));
     }
 
     for (card, _, _, median, p95) in &results {
@@ -215,4 +230,26 @@ fn main() {
         })
         .collect();
     println!("{}", serde_json::Value::Array(json));
+    if std::env::var_os("COBOTSENSE_BENCH_SERVE").is_some() {
+        serve(&mut runners);
+    }
+}
+
+/// Runs model `i` once per stdin line `run i`, answering `ms <time>` on stdout, until the input ends.
+fn serve(runners: &mut [Box<dyn FnMut()>]) {
+    let mut stdout = std::io::stdout().lock();
+    for line in std::io::stdin().lock().lines() {
+        let line = line.unwrap();
+        let index: usize = line
+            .strip_prefix("run ")
+            .and_then(|i| i.trim().parse().ok())
+            .unwrap_or_else(|| panic!("serve: `{line}`: say `run <model index>`"));
+        let runner = runners
+            .get_mut(index)
+            .unwrap_or_else(|| panic!("serve: no model {index}"));
+        let started = Instant::now();
+        runner();
+        writeln!(stdout, "ms {}", started.elapsed().as_secs_f64() * 1e3).unwrap();
+        stdout.flush().unwrap();
+    }
 }

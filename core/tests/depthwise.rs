@@ -14,7 +14,7 @@ use proptest::prelude::*;
 
 #[path = "common/kernel_checks.rs"]
 mod kernel_checks;
-use kernel_checks::{source, values, within_rounding};
+use kernel_checks::{isas_here, source, values, within_rounding};
 
 struct Case {
     geometry: Geometry,
@@ -65,17 +65,23 @@ fn reference(case: &Case) -> Vec<f32> {
     out
 }
 
+/// Checks the case on every ISA this CPU has and in the portable code.
 fn check(case: &Case) {
-    let depthwise = Depthwise::new(case.geometry.clone(), &case.kernel, &case.bias, case.clip).unwrap();
-    let mut ours = vec![f32::NAN; case.images * case.geometry.output_len()];
-    depthwise.run(&case.input, &mut ours).expect("the lengths fit");
     let expected = reference(case);
-    for (i, (o, e)) in ours.iter().zip(&expected).enumerate() {
-        assert!(
-            within_rounding(*o, *e, 1.0),
-            "output {i}: ours {o}, definition {e} ({:?})",
-            case.geometry
-        );
+    for isa in isas_here() {
+        let depthwise = Depthwise::new(case.geometry.clone(), &case.kernel, &case.bias, case.clip)
+            .unwrap()
+            .on_isa(isa)
+            .expect("an ISA this CPU has");
+        let mut ours = vec![f32::NAN; case.images * case.geometry.output_len()];
+        depthwise.run(&case.input, &mut ours).expect("the lengths fit");
+        for (i, (o, e)) in ours.iter().zip(&expected).enumerate() {
+            assert!(
+                within_rounding(*o, *e, 1.0),
+                "{isa:?}, output {i}: ours {o}, definition {e} ({:?})",
+                case.geometry
+            );
+        }
     }
 }
 

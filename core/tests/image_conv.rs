@@ -15,9 +15,33 @@ use proptest::prelude::*;
 
 #[path = "common/kernel_checks.rs"]
 mod kernel_checks;
-use kernel_checks::{source, values, within_rounding};
+use cobotsense_core::models::isa::Isa;
+use kernel_checks::{isas_here, source, values, within_rounding};
 
+/// Checks the geometry on every ISA this CPU has and in the portable code.
 fn check(geometry: Geometry, outputs: usize, clip: Clip, seed: u64) {
+    let (inputs, [kh, kw]) = (geometry.channels, geometry.kernel_hw);
+    let input = values(geometry.input_len(), seed);
+    let kernel = values(outputs * inputs * kh * kw, seed + 1);
+    let bias = values(outputs, seed + 2);
+    let made = ImageConv::new(geometry.clone(), outputs, &kernel, &bias, clip).unwrap();
+    for isa in isas_here() {
+        let conv = made.clone().on_isa(isa).expect("an ISA this CPU has");
+        let mut ours = vec![f32::NAN; conv.output_len()];
+        conv.run(&input, &mut ours).expect("the lengths fit");
+        compare(&geometry, outputs, clip, [&input, &kernel, &bias], &ours, isa);
+    }
+}
+
+/// `ours` against the definition on `input`, `kernel`, `bias`.
+fn compare(
+    geometry: &Geometry,
+    outputs: usize,
+    clip: Clip,
+    [input, kernel, bias]: [&[f32]; 3],
+    ours: &[f32],
+    isa: Option<Isa>,
+) {
     let (inputs, [h, w], [kh, kw], [sh, sw], [pt, pl], [oh, ow]) = (
         geometry.channels,
         geometry.input_hw,
@@ -26,12 +50,6 @@ fn check(geometry: Geometry, outputs: usize, clip: Clip, seed: u64) {
         geometry.pad_before_hw,
         geometry.output_hw,
     );
-    let input = values(geometry.input_len(), seed);
-    let kernel = values(outputs * inputs * kh * kw, seed + 1);
-    let bias = values(outputs, seed + 2);
-    let conv = ImageConv::new(geometry.clone(), outputs, &kernel, &bias, clip).unwrap();
-    let mut ours = vec![f32::NAN; conv.output_len()];
-    conv.run(&input, &mut ours).expect("the lengths fit");
     for y in 0..oh {
         for x in 0..ow {
             for o in 0..outputs {
@@ -51,7 +69,7 @@ fn check(geometry: Geometry, outputs: usize, clip: Clip, seed: u64) {
                 let got = ours[(y * ow + x) * outputs + o];
                 assert!(
                     within_rounding(got, expected, 1.0),
-                    "out[{y}][{x}][{o}] ours {got}, definition {expected} ({geometry:?})"
+                    "{isa:?}: out[{y}][{x}][{o}] ours {got}, definition {expected} ({geometry:?})"
                 );
             }
         }

@@ -15,7 +15,8 @@
 )]
 
 use cobotsense_core::models::depthwise::Clip;
-use cobotsense_core::models::pointwise::{Isa, Layout, Layouts, Pointwise, PointwiseError};
+use cobotsense_core::models::isa::Isa;
+use cobotsense_core::models::pointwise::{Layout, Layouts, Pointwise, PointwiseError};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -44,7 +45,8 @@ fn at(layout: Layout, channel: usize, pixel: usize, channels: usize, pixels: usi
 
 /// The ISAs this CPU has (natively AVX2 + FMA at least, AVX-512F where it has it): each is checked.
 fn isas_here() -> Vec<Isa> {
-    let here: Vec<Isa> = Isa::ALL.iter().copied().filter(|isa| isa.supported()).collect();
+    // The 1x1 convolution has no portable code (tract's product runs there).
+    let here: Vec<Isa> = kernel_checks::isas_here().flatten().collect();
     assert!(
         !here.is_empty(),
         "this CPU lacks the kernel's instructions (natively AVX2 + FMA): it cannot be tested here"
@@ -147,9 +149,9 @@ fn the_widest_isa_here_is_chosen() {
             std::is_x86_feature_detected!("avx512f"),
             "AVX-512F asked of the CPU"
         );
-        cobotsense_core::models::pointwise::use_widest(Some(Isa::Avx2));
+        cobotsense_core::models::isa::use_widest(Some(Isa::Avx2));
         let capped = made();
-        cobotsense_core::models::pointwise::use_widest(None);
+        cobotsense_core::models::isa::use_widest(None);
         assert_eq!(capped, Isa::Avx2);
         assert_eq!(made(), here[0]);
     }

@@ -1,38 +1,33 @@
-//! What our convolution kernels (`depthwise`, `image_conv`, `pointwise`) share: asking the CPU for AVX2 +
-//! FMA, the multiply-add they compile either way, running an image kernel over whole images in the CPU's
-//! best code ([`ImageKernel`], [`run_images`]), and writing into memory not yet written. Plain Rust, no
-//! tract.
+//! What our convolution kernels (`depthwise`, `image_conv`) share: running an image kernel over whole
+//! images in the code of the ISA it was made for ([`ImageKernel`], [`run_images`]), and writing into
+//! memory not yet written. Plain Rust, no tract.
 
 use std::mem::MaybeUninit;
 
-/// Whether this CPU runs the kernels' AVX2 + FMA code (asked once, then cached by `std`).
+use crate::models::isa::Isa;
 #[cfg(target_arch = "x86_64")]
-pub(crate) fn avx2_fma() -> bool {
-    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
-}
+use crate::models::simd::{Avx2, Avx512};
+use crate::models::simd::{Portable, Simd};
 
-/// `k * x + acc`: one fused multiply-add where the caller's code is compiled for FMA.
-#[inline(always)]
-pub(crate) fn madd<const FMA: bool>(k: f32, x: f32, acc: f32) -> f32 {
-    if FMA { k.mul_add(x, acc) } else { k * x + acc }
-}
-
-/// A kernel that convolves images one after another, written once over `FMA` and compiled twice: plain,
-/// and inside a function built for AVX2 + FMA (where `FMA` is true, [`madd`] is one instruction and the
-/// loops vectorise for 256-bit registers).
+/// A kernel that convolves images one after another, written once over the vector operations `S`
+/// ([`Simd`]) and compiled per ISA: inside a function built for AVX-512F, one for AVX2 + FMA, and plain.
 pub(crate) trait ImageKernel {
     /// Values in one image of the input.
     fn input_len(&self) -> usize;
     /// Values in one image of the output.
     fn output_len(&self) -> usize;
+    /// The ISA it runs on (chosen when it was made: [`Isa::best`]); `None`: the portable code.
+    fn isa(&self) -> Option<Isa>;
     /// Every image of `input` into its place in `output`: the caller has checked that both hold the same
-    /// whole number of images. Mark it `#[inline(always)]`, so that each entry compiles it for its CPU.
-    fn convolve_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]);
+    /// whole number of images. Mark it `#[inline(always)]`, so that each entry compiles it for its ISA.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    unsafe fn convolve_images<S: Simd>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]);
 }
 
-/// Runs `kernel` over each image of `input` into `output`, in its AVX2 + FMA build where the CPU has
-/// both. `None` when the two do not hold the same whole number of images; when `Some`, every value of
-/// `output` has been written.
+/// Runs `kernel` over each image of `input` into `output`, in the build for its ISA. `None` when the two
+/// do not hold the same whole number of images; when `Some`, every value of `output` has been written.
 pub(crate) fn run_images<K: ImageKernel>(
     kernel: &K,
     input: &[f32],
@@ -43,20 +38,31 @@ pub(crate) fn run_images<K: ImageKernel>(
     if input.len() != images * input_len || output.len() != images * output_len {
         return None;
     }
-    #[cfg(target_arch = "x86_64")]
-    if avx2_fma() {
-        // SAFETY: the CPU has AVX2 and FMA, asked just above.
-        unsafe { convolve_avx2_fma(kernel, input, output) };
-        return Some(());
+    match kernel.isa() {
+        // SAFETY: the kernel's ISA is one the CPU has (`Isa::best` asked it).
+        #[cfg(target_arch = "x86_64")]
+        Some(Isa::Avx512) => unsafe { convolve_avx512(kernel, input, output) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Some(Isa::Avx2) => unsafe { convolve_avx2(kernel, input, output) },
+        // SAFETY: the portable code needs no instructions beyond the build's.
+        _ => unsafe { kernel.convolve_images::<Portable>(input, output) },
     }
-    kernel.convolve_images::<false>(input, output);
     Some(())
 }
 
 #[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+fn convolve_avx512<K: ImageKernel>(kernel: &K, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+    // SAFETY: this function is built for AVX-512F and only called where the CPU has it.
+    unsafe { kernel.convolve_images::<Avx512>(input, output) }
+}
+
+#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn convolve_avx2_fma<K: ImageKernel>(kernel: &K, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-    kernel.convolve_images::<true>(input, output);
+fn convolve_avx2<K: ImageKernel>(kernel: &K, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+    // SAFETY: this function is built for AVX2 + FMA and only called where the CPU has them.
+    unsafe { kernel.convolve_images::<Avx2>(input, output) }
 }
 
 /// `values` seen as memory to write: the kernels write through it, initialised values only.

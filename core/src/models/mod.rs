@@ -17,6 +17,8 @@ mod fusion;
 #[cfg(feature = "models")]
 pub mod image_conv;
 #[cfg(feature = "models")]
+pub mod isa;
+#[cfg(feature = "models")]
 mod kernel_op;
 #[cfg(feature = "models")]
 mod kernels;
@@ -33,6 +35,8 @@ pub mod output;
 ))]
 pub mod pointwise;
 pub mod resize;
+#[cfg(feature = "models")]
+mod simd;
 pub mod ssd;
 pub mod tensor;
 #[cfg(all(feature = "models", target_arch = "wasm32", target_feature = "simd128"))]

@@ -4,22 +4,24 @@
 //! Channels first (`[C, H, W]` planes, the models' layers after their first): each channel's zero-padded
 //! plane is split into `stride x stride` phase planes (`phase[pr][pc][r][c] = padded[r*s + pr][c*s + pc]`),
 //! so that at any stride every tap reads a run of one phase plane that moves one element per output.
-//! The plane is then swept as one flat run of `(out_h - 1) * phase_w + out_w` outputs in blocks of
-//! [`BLOCK`] (accumulators that stay in registers, all taps per block), the columns past `out_w` of
-//! each row computed and dropped. For the small planes of the late layers (7x7 with a 5x5 kernel) this
-//! keeps the vector lanes full where a row-by-row sweep would run 7-wide rows with border cases.
+//! The plane is then swept as one flat run of `(out_h - 1) * phase_w + out_w` outputs in blocks of four
+//! vectors (accumulators that stay in registers over all taps, bias and clip applied before the one
+//! store), then single vectors; the columns past `out_w` of each row are computed and dropped when the
+//! rows are copied out. For the small planes of the late layers (7x7 with a 5x5 kernel) this keeps the
+//! vector lanes full where a row-by-row sweep would run 7-wide rows with border cases.
 //!
 //! Channels last (`[H, W, C]`, the first depthwise layer of the models here): each output point is
 //! a vector over the channels, and only the taps inside the input are summed (no padding copy).
 //!
-//! Natively on x86-64 with AVX2 and FMA (asked of the CPU at run time) the same code is compiled with
-//! those features and fused multiply-adds; elsewhere (wasm32 + SIMD128 included) with a multiply and
-//! an add. Either differs from tract's own depthwise (multiply, then add, in another order) by float
-//! rounding only.
+//! The code is written over the vector operations of [`Simd`] and compiled per ISA (AVX-512F, AVX2 + FMA
+//! natively, chosen when the op is made; portable elsewhere). With FMA it differs from tract's own
+//! depthwise (multiply, then add, in another order) by float rounding only.
 
 use std::mem::MaybeUninit;
 
-use crate::models::kernels::{ImageKernel, as_uninit, madd, run_images};
+use crate::models::isa::Isa;
+use crate::models::kernels::{ImageKernel, as_uninit, run_images};
+use crate::models::simd::{self, Simd};
 
 /// Where the channel axis is, relative to the image's rows and columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -105,12 +107,32 @@ impl Geometry {
     fn taps(&self) -> usize {
         self.kernel_hw[0] * self.kernel_hw[1]
     }
+
+    /// The output columns whose kernel window lies inside the input's columns (no padding read).
+    pub(crate) fn interior_columns(&self) -> std::ops::Range<usize> {
+        let ([_, w], [_, kw], [_, sw], [_, pl]) =
+            (self.input_hw, self.kernel_hw, self.stride_hw, self.pad_before_hw);
+        let first = pl.div_ceil(sw);
+        // Columns x with x * sw + kw <= w + pl.
+        let end = (w + pl).checked_sub(kw).map_or(0, |room| room / sw + 1);
+        first..end.min(self.output_hw[1]).max(first)
+    }
 }
 
-/// Outputs summed per block in the channels-first sweep: four AVX vectors, eight SIMD128 ones.
-pub(crate) const BLOCK: usize = 32;
-/// Channels per block in the channels-last sweep.
+/// Vectors summed per block in the channels-first sweep.
+const BLOCK_VECTORS: usize = 4;
+/// The most floats in a block of the channels-first sweep (four AVX-512 vectors): the zeros the phase
+/// planes end with, so that the last block may read past the run.
+const MAX_BLOCK: usize = BLOCK_VECTORS * 16;
+/// Channels per block of one point in the channels-last sweep.
 const CHANNEL_BLOCK: usize = 32;
+
+/// Neighbouring output points of a row summed together in a block where their windows lie inside the
+/// input's columns: as many as keep two vectors of sums each, the weights and the inputs in `S`'s
+/// registers (8 with AVX-512's 32, 4 with 16).
+pub(crate) const fn points_per_block<S: Simd>() -> usize {
+    if S::REGISTERS >= 32 { 8 } else { 4 }
+}
 
 /// What the output is clipped to after the bias: `min(max(x, lo), hi)` (ReLU6 is `[0, 6]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -175,6 +197,8 @@ pub struct Depthwise {
     weights: Vec<f32>,
     bias: Vec<f32>,
     clip: Clip,
+    /// What it runs on: [`Isa::best`] when it was made.
+    isa: Option<Isa>,
 }
 
 impl ImageKernel for Depthwise {
@@ -186,20 +210,26 @@ impl ImageKernel for Depthwise {
         self.geometry.output_len()
     }
 
+    fn isa(&self) -> Option<Isa> {
+        self.isa
+    }
+
     #[inline(always)]
-    fn convolve_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+    unsafe fn convolve_images<S: Simd>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
         let inputs = input.chunks_exact(self.geometry.input_len());
         let outputs = output.chunks_exact_mut(self.geometry.output_len());
         match self.geometry.layout {
             Layout::ChannelsFirst => {
                 let mut phases = PhasePlanes::new(&self.geometry);
                 for (image, out) in inputs.zip(outputs) {
-                    self.channels_first::<FMA>(image, out, &mut phases);
+                    // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                    unsafe { self.channels_first::<S>(image, out, &mut phases) };
                 }
             }
             Layout::ChannelsLast => {
                 for (image, out) in inputs.zip(outputs) {
-                    self.channels_last::<FMA>(image, out);
+                    // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                    unsafe { self.channels_last::<S>(image, out) };
                 }
             }
         }
@@ -234,7 +264,23 @@ impl Depthwise {
             weights,
             bias: bias.to_vec(),
             clip,
+            isa: Isa::best(),
         })
+    }
+
+    /// The same convolution on `isa` (`None`: the portable code) where the CPU has it, `None` where it
+    /// has not: comparisons of the ISAs on one CPU (the tests check each).
+    pub fn on_isa(mut self, isa: Option<Isa>) -> Option<Self> {
+        if isa.is_some_and(|isa| !isa.supported()) {
+            return None;
+        }
+        self.isa = isa;
+        Some(self)
+    }
+
+    /// What it runs on (`None`: the portable code).
+    pub fn isa(&self) -> Option<Isa> {
+        self.isa
     }
 
     pub(crate) fn geometry(&self) -> &Geometry {
@@ -257,8 +303,10 @@ impl Depthwise {
         run_images(self, input, output)
     }
 
+    /// # Safety
+    /// The CPU has `S`'s instructions.
     #[inline(always)]
-    fn channels_first<const FMA: bool>(
+    unsafe fn channels_first<S: Simd>(
         &self,
         image: &[f32],
         out: &mut [MaybeUninit<f32>],
@@ -269,60 +317,157 @@ impl Depthwise {
         let [out_h, out_w] = g.output_hw;
         let taps = g.taps();
         let phase_w = phases.width;
-        let run = phases.run;
         for (c, (plane, out_plane)) in image
             .chunks_exact(h * w)
             .zip(out.chunks_exact_mut(out_h * out_w))
             .enumerate()
         {
-            phases.fill(g, plane);
             let kernel = &self.weights[c * taps..(c + 1) * taps];
-            let bias = self.bias[c];
-            for start in (0..run).step_by(BLOCK) {
-                let mut acc = [bias; BLOCK];
-                for (&weight, &offset) in kernel.iter().zip(&phases.tap_offsets) {
-                    let src = &phases.values[offset + start..offset + start + BLOCK];
-                    for (a, &x) in acc.iter_mut().zip(src) {
-                        *a = madd::<FMA>(weight, x, *a);
-                    }
-                }
-                phases.sums[start..start + BLOCK].copy_from_slice(&acc);
-            }
+            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+            unsafe { phases.fill::<S>(g, plane) };
+            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+            unsafe { phases.sweep::<S>(kernel, self.bias[c], self.clip) };
             for (row, out_row) in out_plane.chunks_exact_mut(out_w).enumerate() {
-                let sums = &phases.sums[row * phase_w..row * phase_w + out_w];
-                for (o, &s) in out_row.iter_mut().zip(sums) {
-                    o.write(self.clip.apply(s));
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                unsafe { simd::copy::<S>(out_row, &phases.sums[row * phase_w..]) };
+            }
+        }
+    }
+
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn channels_last<S: Simd>(&self, image: &[f32], out: &mut [MaybeUninit<f32>]) {
+        // SAFETY: the caller's contract.
+        unsafe {
+            if points_per_block::<S>() == 8 {
+                self.channels_last_by::<S, 8>(image, out);
+            } else {
+                self.channels_last_by::<S, 4>(image, out);
+            }
+        }
+    }
+
+    /// [`Depthwise::channels_last`] in blocks of `P` points where their windows lie inside the input.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn channels_last_by<S: Simd, const P: usize>(&self, image: &[f32], out: &mut [MaybeUninit<f32>]) {
+        let g = &self.geometry;
+        let channels = g.channels;
+        let [out_h, out_w] = g.output_hw;
+        let interior = g.interior_columns();
+        let pair = 2 * S::LANES;
+        for (y, out_row) in out.chunks_exact_mut(out_w * channels).enumerate().take(out_h) {
+            let mut x = 0;
+            while x < out_w {
+                let points = &mut out_row[x * channels..];
+                if interior.contains(&x) && x + P <= interior.end {
+                    let rows = Taps::of(g, y, x).rows;
+                    let mut c = 0;
+                    while c + pair <= channels {
+                        // SAFETY: the caller's contract.
+                        unsafe { self.points_block::<S, P>(image, [y, x], rows.clone(), c, points) };
+                        c += pair;
+                    }
+                    for p in 0..P {
+                        self.point_from::<S>(
+                            image,
+                            [y, x + p],
+                            c,
+                            &mut points[p * channels..(p + 1) * channels],
+                        );
+                    }
+                    x += P;
+                } else {
+                    self.point_from::<S>(image, [y, x], 0, &mut points[..channels]);
+                    x += 1;
                 }
             }
         }
     }
 
+    /// Channels `c..` of the output point `(y, x)`, channels last, in blocks of [`CHANNEL_BLOCK`], 8 and 1.
     #[inline(always)]
-    fn channels_last<const FMA: bool>(&self, image: &[f32], out: &mut [MaybeUninit<f32>]) {
+    fn point_from<S: Simd>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        mut c: usize,
+        out_point: &mut [MaybeUninit<f32>],
+    ) {
         let g = &self.geometry;
         let channels = g.channels;
-        let [_, out_w] = g.output_hw;
-        for (point, out_point) in out.chunks_exact_mut(channels).enumerate() {
-            let taps = Taps::of(g, point / out_w, point % out_w);
-            let mut c = 0;
-            while c + CHANNEL_BLOCK <= channels {
-                self.channel_block::<FMA, CHANNEL_BLOCK>(image, &taps, c, out_point);
-                c += CHANNEL_BLOCK;
+        let taps = Taps::of(g, y, x);
+        while c + CHANNEL_BLOCK <= channels {
+            self.channel_block::<S, CHANNEL_BLOCK>(image, &taps, c, out_point);
+            c += CHANNEL_BLOCK;
+        }
+        while c + 8 <= channels {
+            self.channel_block::<S, 8>(image, &taps, c, out_point);
+            c += 8;
+        }
+        while c < channels {
+            self.channel_block::<S, 1>(image, &taps, c, out_point);
+            c += 1;
+        }
+    }
+
+    /// Channels `c..c + 2 * S::LANES` (two vectors) of the `P` output points from `(y, x)` along the row,
+    /// channels last, whose windows lie inside the input's columns; `rows` are the kernel rows inside its
+    /// rows. `points` starts at the first point's channels. Each tap's weights are loaded once for all
+    /// `P` points.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn points_block<S: Simd, const P: usize>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        rows: std::ops::Range<usize>,
+        c: usize,
+        points: &mut [MaybeUninit<f32>],
+    ) {
+        let g = &self.geometry;
+        let (channels, lanes) = (g.channels, S::LANES);
+        let ([_, w], [_, kw], [sh, sw], [pt, pl]) = (g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw);
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let bias = unsafe { [S::load(&self.bias[c..]), S::load(&self.bias[c + lanes..])] };
+        let mut acc = [bias; P];
+        for a in rows {
+            let iy = y * sh + a - pt;
+            for b in 0..kw {
+                let tap = &self.weights[(a * kw + b) * channels + c..];
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                let weights = unsafe { [S::load(tap), S::load(&tap[lanes..])] };
+                // The first point's input at this tap; the others follow `sw` points apart.
+                let at = (iy * w + x * sw + b - pl) * channels + c;
+                let values = &image[at..at + (P - 1) * sw * channels + 2 * lanes];
+                for (p, sums) in acc.iter_mut().enumerate() {
+                    let point = &values[p * sw * channels..];
+                    for (v, (sum, &weight)) in sums.iter_mut().zip(&weights).enumerate() {
+                        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                        *sum = unsafe { S::madd(weight, S::load(&point[v * lanes..]), *sum) };
+                    }
+                }
             }
-            while c + 8 <= channels {
-                self.channel_block::<FMA, 8>(image, &taps, c, out_point);
-                c += 8;
-            }
-            while c < channels {
-                self.channel_block::<FMA, 1>(image, &taps, c, out_point);
-                c += 1;
+        }
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let (lo, hi) = unsafe { (S::splat(self.clip.lo), S::splat(self.clip.hi)) };
+        for (p, sums) in acc.iter().enumerate() {
+            let point = &mut points[p * channels + c..];
+            for (v, &sum) in sums.iter().enumerate() {
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                unsafe { S::store(&mut point[v * lanes..], S::clip(sum, lo, hi)) };
             }
         }
     }
 
     /// Channels `c..c + N` of one output point, channels last: the bias plus the taps inside the input.
     #[inline(always)]
-    fn channel_block<const FMA: bool, const N: usize>(
+    fn channel_block<S: Simd, const N: usize>(
         &self,
         image: &[f32],
         taps: &Taps,
@@ -342,7 +487,7 @@ impl Depthwise {
                 let ix = taps.origin[1] + b - pl;
                 let at = (iy * w + ix) * channels + c;
                 let tap = (a * kw + b) * channels + c;
-                block::<FMA, N>(&mut acc, &self.weights[tap..tap + N], &image[at..at + N]);
+                block::<S, N>(&mut acc, &self.weights[tap..tap + N], &image[at..at + N]);
             }
         }
         for (o, &s) in out_point[c..c + N].iter_mut().zip(&acc) {
@@ -382,17 +527,17 @@ fn inside(origin: usize, pad: usize, len: usize, k: usize) -> std::ops::Range<us
 
 /// `N` lanes of `acc += k * x`, written with fixed-size arrays so the compiler keeps them in registers.
 #[inline(always)]
-fn block<const FMA: bool, const N: usize>(acc: &mut [f32; N], ks: &[f32], xs: &[f32]) {
+fn block<S: Simd, const N: usize>(acc: &mut [f32; N], ks: &[f32], xs: &[f32]) {
     let (ks, xs) = (&ks[..N], &xs[..N]);
     for i in 0..N {
-        acc[i] = madd::<FMA>(ks[i], xs[i], acc[i]);
+        acc[i] = S::madd_scalar(ks[i], xs[i], acc[i]);
     }
 }
 
 /// The scratch of the channels-first sweep: one channel's phase planes, the offsets of each tap into
 /// them, and the flat run of sums.
 struct PhasePlanes {
-    /// Phase planes one after the other, then [`BLOCK`] zeros so the last block may read past the run.
+    /// Phase planes one after the other, then [`MAX_BLOCK`] zeros so the last block may read past the run.
     values: Vec<f32>,
     /// Per tap (row-major over the kernel): where its run starts in `values`.
     tap_offsets: Vec<usize>,
@@ -401,8 +546,9 @@ struct PhasePlanes {
     width: usize,
     /// Phases along rows and columns (the stride, or the kernel size where it is smaller).
     phases_hw: [usize; 2],
-    /// Sums computed per channel: `(out_h - 1) * width + out_w`.
+    /// Outputs computed per channel: `(out_h - 1) * width + out_w`.
     run: usize,
+    /// The run's outputs (bias added, clipped), then room for the last block's.
     sums: Vec<f32>,
 }
 
@@ -426,19 +572,64 @@ impl PhasePlanes {
         let run = (out_h - 1) * width + out_w;
         Self {
             // Zeros once: the padding's places are never written, the input's are rewritten per channel.
-            values: vec![0.0; phases_hw[0] * phases_hw[1] * plane + BLOCK],
+            values: vec![0.0; phases_hw[0] * phases_hw[1] * plane + MAX_BLOCK],
             tap_offsets,
             height,
             width,
             phases_hw,
             run,
-            sums: vec![0.0; run.div_ceil(BLOCK) * BLOCK],
+            sums: vec![0.0; run.div_ceil(MAX_BLOCK) * MAX_BLOCK],
+        }
+    }
+
+    /// The run of one channel into [`PhasePlanes::sums`]: `sums[i] = clip(bias + sum over taps t of
+    /// kernel[t] * values[tap_offsets[t] + i])`, in blocks of four vectors, then single vectors.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn sweep<S: Simd>(&mut self, kernel: &[f32], bias: f32, clip: Clip) {
+        let lanes = S::LANES;
+        let block = BLOCK_VECTORS * lanes;
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let (bias, lo, hi) = unsafe { (S::splat(bias), S::splat(clip.lo), S::splat(clip.hi)) };
+        let (whole, vectors) = (self.run / block, self.run.div_ceil(lanes));
+        for start in (0..whole).map(|b| b * block) {
+            let mut acc = [bias; BLOCK_VECTORS];
+            for (&weight, &offset) in kernel.iter().zip(&self.tap_offsets) {
+                let src = &self.values[offset + start..offset + start + block];
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                let weight = unsafe { S::splat(weight) };
+                for (v, a) in acc.iter_mut().enumerate() {
+                    // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                    *a = unsafe { S::madd(weight, S::load(&src[v * lanes..]), *a) };
+                }
+            }
+            let dst = as_uninit(&mut self.sums[start..start + block]);
+            for (v, &a) in acc.iter().enumerate() {
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                unsafe { S::store(&mut dst[v * lanes..], S::clip(a, lo, hi)) };
+            }
+        }
+        for start in (whole * BLOCK_VECTORS..vectors).map(|v| v * lanes) {
+            let mut acc = bias;
+            for (&weight, &offset) in kernel.iter().zip(&self.tap_offsets) {
+                let src = &self.values[offset + start..offset + start + lanes];
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                acc = unsafe { S::madd(S::splat(weight), S::load(src), acc) };
+            }
+            let dst = as_uninit(&mut self.sums[start..start + lanes]);
+            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+            unsafe { S::store(dst, S::clip(acc, lo, hi)) };
         }
     }
 
     /// Copies one channel's `plane` into the phase planes (`phase[pr][pc][r][c] = padded[r*sh + pr][c*sw + pc]`).
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
     #[inline(always)]
-    fn fill(&mut self, g: &Geometry, plane: &[f32]) {
+    unsafe fn fill<S: Simd>(&mut self, g: &Geometry, plane: &[f32]) {
         let [h, w] = g.input_hw;
         let [sh, sw] = g.stride_hw;
         let [pt, pl] = g.pad_before_hw;
@@ -460,32 +651,28 @@ impl PhasePlanes {
                     let row = (padded_row - pt) * w;
                     let src = &plane[row + first * sw + pc - pl..row + w];
                     let dst = &mut self.values[phase + r * self.width + first..phase + r * self.width + last];
-                    gather(dst, src, sw);
+                    // SAFETY: the caller's contract.
+                    unsafe { gather::<S>(as_uninit(dst), src, sw) };
                 }
             }
         }
     }
 }
 
-/// `dst[i] = src[i * step]` for every `i` of `dst` (`src` holds them all): a copy at step 1, and at
-/// step 2 a loop the compiler turns into vector loads and shuffles.
+/// `dst[i] = src[i * step]` for every `i` of `dst` (`src` holds them all): vector copies at steps 1 and 2.
+///
+/// # Safety
+/// The CPU has `S`'s instructions.
 #[inline(always)]
-fn gather(dst: &mut [f32], src: &[f32], step: usize) {
+unsafe fn gather<S: Simd>(dst: &mut [MaybeUninit<f32>], src: &[f32], step: usize) {
     match step {
-        1 => dst.copy_from_slice(&src[..dst.len()]),
-        2 => {
-            let pairs = src.chunks_exact(2);
-            let whole = dst.len().min(pairs.len());
-            for (d, pair) in dst[..whole].iter_mut().zip(pairs) {
-                *d = pair[0];
-            }
-            if let Some(d) = dst.get_mut(whole) {
-                *d = src[2 * whole];
-            }
-        }
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        1 => unsafe { simd::copy::<S>(dst, src) },
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        2 => unsafe { simd::copy_evens::<S>(dst, src) },
         _ => {
             for (d, &s) in dst.iter_mut().zip(src.iter().step_by(step)) {
-                *d = s;
+                d.write(s);
             }
         }
     }

@@ -4,7 +4,7 @@
 use std::mem::MaybeUninit;
 
 use super::kernel::Depthwise;
-use crate::models::kernel_op::{KernelOp, PlanKernel};
+use crate::models::kernel_op::{KernelOp, PlanKernel, isa_name};
 
 /// Name of the operator in a plan's profile (`cargo bench --bench models`).
 pub const OP_NAME: &str = "CobotsenseDepthwise";
@@ -17,8 +17,15 @@ impl PlanKernel for Depthwise {
     fn info(&self, _output_shape: &[usize]) -> String {
         let (g, clip) = (self.geometry(), self.clip());
         format!(
-            "{:?} input: {:?} kernel: {:?} strides: {:?} pad: {:?} clip: [{}, {}]",
-            g.layout, g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw, clip.lo, clip.hi
+            "{:?} input: {:?} kernel: {:?} strides: {:?} pad: {:?} clip: [{}, {}], {}",
+            g.layout,
+            g.input_hw,
+            g.kernel_hw,
+            g.stride_hw,
+            g.pad_before_hw,
+            clip.lo,
+            clip.hi,
+            isa_name(self.isa())
         )
     }
 

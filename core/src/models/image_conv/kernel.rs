@@ -2,15 +2,20 @@
 //! `[H', W', C_out]` out): the models' first layer, a 3x3 stride-2 convolution of the RGB image to 32
 //! channels. Each output point is a vector over the output channels; every input value inside the
 //! kernel's window is broadcast once and multiplies a row of weights (`[tap][C_in][C_out]`, reordered when
-//! the op is made). Bias and clip fused; AVX2 + FMA at run time natively, as in `depthwise::kernel`.
+//! the op is made). Where the windows of 4 or 8 neighbouring points of a row lie inside the input,
+//! they are summed together, two vectors of channels at a time, each row of weights loaded once for all
+//! of them. Bias and clip fused; written over [`Simd`] and compiled per ISA (AVX-512F, AVX2 + FMA
+//! natively, chosen when the op is made), as in `depthwise::kernel`.
 
 use std::mem::MaybeUninit;
 
-use crate::models::depthwise::kernel::Taps;
+use crate::models::depthwise::kernel::{Taps, points_per_block};
 use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
-use crate::models::kernels::{ImageKernel, as_uninit, madd, run_images};
+use crate::models::isa::Isa;
+use crate::models::kernels::{ImageKernel, as_uninit, run_images};
+use crate::models::simd::Simd;
 
-/// Output channels per block (four AVX vectors).
+/// Output channels per block of one point.
 const BLOCK: usize = 32;
 
 /// One convolution ready to run: geometry (`channels` the input's), weights, bias and clip.
@@ -22,6 +27,8 @@ pub struct ImageConv {
     weights: Vec<f32>,
     bias: Vec<f32>,
     clip: Clip,
+    /// What it runs on: [`Isa::best`] when it was made.
+    isa: Option<Isa>,
 }
 
 impl ImageKernel for ImageConv {
@@ -33,35 +40,64 @@ impl ImageKernel for ImageConv {
         ImageConv::output_len(self)
     }
 
+    fn isa(&self) -> Option<Isa> {
+        self.isa
+    }
+
     #[inline(always)]
-    fn convolve_images<const FMA: bool>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        let g = &self.geometry;
-        let out_w = g.output_hw[1];
-        for (image, out) in input
-            .chunks_exact(g.input_len())
-            .zip(output.chunks_exact_mut(self.output_len()))
-        {
-            for (point, out_point) in out.chunks_exact_mut(self.outputs).enumerate() {
-                let taps = Taps::of(g, point / out_w, point % out_w);
-                let mut o = 0;
-                while o + BLOCK <= self.outputs {
-                    self.block::<FMA, BLOCK>(image, &taps, o, out_point);
-                    o += BLOCK;
-                }
-                while o + 8 <= self.outputs {
-                    self.block::<FMA, 8>(image, &taps, o, out_point);
-                    o += 8;
-                }
-                while o < self.outputs {
-                    self.block::<FMA, 1>(image, &taps, o, out_point);
-                    o += 1;
-                }
+    unsafe fn convolve_images<S: Simd>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+        // SAFETY: the caller's contract.
+        unsafe {
+            if points_per_block::<S>() == 8 {
+                self.convolve_by::<S, 8>(input, output);
+            } else {
+                self.convolve_by::<S, 4>(input, output);
             }
         }
     }
 }
 
 impl ImageConv {
+    /// [`ImageKernel::convolve_images`] in blocks of `P` points where their windows lie inside the input.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn convolve_by<S: Simd, const P: usize>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
+        let g = &self.geometry;
+        let [out_h, out_w] = g.output_hw;
+        let interior = g.interior_columns();
+        let pair = 2 * S::LANES;
+        for (image, out) in input
+            .chunks_exact(g.input_len())
+            .zip(output.chunks_exact_mut(self.output_len()))
+        {
+            for (y, out_row) in out.chunks_exact_mut(out_w * self.outputs).enumerate().take(out_h) {
+                let mut x = 0;
+                while x < out_w {
+                    let points = &mut out_row[x * self.outputs..];
+                    if interior.contains(&x) && x + P <= interior.end {
+                        let rows = Taps::of(g, y, x).rows;
+                        let mut o = 0;
+                        while o + pair <= self.outputs {
+                            // SAFETY: the caller's contract.
+                            unsafe { self.points_block::<S, P>(image, [y, x], rows.clone(), o, points) };
+                            o += pair;
+                        }
+                        for p in 0..P {
+                            let point = &mut points[p * self.outputs..(p + 1) * self.outputs];
+                            self.point_from::<S>(image, [y, x + p], o, point);
+                        }
+                        x += P;
+                    } else {
+                        self.point_from::<S>(image, [y, x], 0, &mut points[..self.outputs]);
+                        x += 1;
+                    }
+                }
+            }
+        }
+    }
+
     /// `kernel` is ONNX's `[C_out, C_in, kh, kw]`, `bias` one per output channel; the geometry must be
     /// channels last.
     pub fn new(
@@ -106,7 +142,23 @@ impl ImageConv {
             weights,
             bias: bias.to_vec(),
             clip,
+            isa: Isa::best(),
         })
+    }
+
+    /// The same convolution on `isa` (`None`: the portable code) where the CPU has it, `None` where it
+    /// has not: comparisons of the ISAs on one CPU (the tests check each).
+    pub fn on_isa(mut self, isa: Option<Isa>) -> Option<Self> {
+        if isa.is_some_and(|isa| !isa.supported()) {
+            return None;
+        }
+        self.isa = isa;
+        Some(self)
+    }
+
+    /// What it runs on (`None`: the portable code).
+    pub fn isa(&self) -> Option<Isa> {
+        self.isa
     }
 
     pub(crate) fn geometry(&self) -> &Geometry {
@@ -138,9 +190,87 @@ impl ImageConv {
         run_images(self, input, output)
     }
 
+    /// Output channels `o..` of the output point `(y, x)`, blocks of [`BLOCK`], 8 and 1 channels.
+    #[inline(always)]
+    fn point_from<S: Simd>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        mut o: usize,
+        out_point: &mut [MaybeUninit<f32>],
+    ) {
+        let taps = Taps::of(&self.geometry, y, x);
+        while o + BLOCK <= self.outputs {
+            self.block::<S, BLOCK>(image, &taps, o, out_point);
+            o += BLOCK;
+        }
+        while o + 8 <= self.outputs {
+            self.block::<S, 8>(image, &taps, o, out_point);
+            o += 8;
+        }
+        while o < self.outputs {
+            self.block::<S, 1>(image, &taps, o, out_point);
+            o += 1;
+        }
+    }
+
+    /// Output channels `o..o + 2 * S::LANES` (two vectors) of the `P` output points from `(y, x)`
+    /// along the row, whose windows lie inside the input's columns; `rows` are the kernel rows inside its
+    /// rows. `points` starts at the first point's channels.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn points_block<S: Simd, const P: usize>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        rows: std::ops::Range<usize>,
+        o: usize,
+        points: &mut [MaybeUninit<f32>],
+    ) {
+        let g = &self.geometry;
+        let (inputs, outputs, lanes) = (g.channels, self.outputs, S::LANES);
+        let ([_, w], [_, kw], [sh, sw], [pt, pl]) = (g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw);
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let bias = unsafe { [S::load(&self.bias[o..]), S::load(&self.bias[o + lanes..])] };
+        let mut acc = [bias; P];
+        for a in rows {
+            let iy = y * sh + a - pt;
+            for b in 0..kw {
+                let tap = a * kw + b;
+                // The first point's input values at this tap; the others follow `sw` points apart.
+                let at = (iy * w + x * sw + b - pl) * inputs;
+                let values = &image[at..at + ((P - 1) * sw + 1) * inputs];
+                for i in 0..inputs {
+                    let row = &self.weights[(tap * inputs + i) * outputs + o..];
+                    // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                    let weights = unsafe { [S::load(row), S::load(&row[lanes..])] };
+                    for (p, sums) in acc.iter_mut().enumerate() {
+                        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                        let value = unsafe { S::splat(values[p * sw * inputs + i]) };
+                        for (sum, &weight) in sums.iter_mut().zip(&weights) {
+                            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                            *sum = unsafe { S::madd(weight, value, *sum) };
+                        }
+                    }
+                }
+            }
+        }
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let (lo, hi) = unsafe { (S::splat(self.clip.lo), S::splat(self.clip.hi)) };
+        for (p, sums) in acc.iter().enumerate() {
+            let point = &mut points[p * outputs + o..];
+            for (v, &sum) in sums.iter().enumerate() {
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                unsafe { S::store(&mut point[v * lanes..], S::clip(sum, lo, hi)) };
+            }
+        }
+    }
+
     /// Output channels `o..o + N` of one output point.
     #[inline(always)]
-    fn block<const FMA: bool, const N: usize>(
+    fn block<S: Simd, const N: usize>(
         &self,
         image: &[f32],
         taps: &Taps,
@@ -163,7 +293,7 @@ impl ImageConv {
                 let tap = (a * kw + b) * inputs;
                 for (i, &x) in values.iter().enumerate() {
                     let row = (tap + i) * outputs + o;
-                    axpy::<FMA, N>(&mut acc, &self.weights[row..row + N], x);
+                    axpy::<S, N>(&mut acc, &self.weights[row..row + N], x);
                 }
             }
         }
@@ -175,9 +305,9 @@ impl ImageConv {
 
 /// `acc += weights * x` over `N` lanes, fixed-size so the compiler keeps `acc` in vector registers.
 #[inline(always)]
-fn axpy<const FMA: bool, const N: usize>(acc: &mut [f32; N], weights: &[f32], x: f32) {
+fn axpy<S: Simd, const N: usize>(acc: &mut [f32; N], weights: &[f32], x: f32) {
     let weights = &weights[..N];
     for i in 0..N {
-        acc[i] = madd::<FMA>(weights[i], x, acc[i]);
+        acc[i] = S::madd_scalar(weights[i], x, acc[i]);
     }
 }

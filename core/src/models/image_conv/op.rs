@@ -4,7 +4,7 @@
 use std::mem::MaybeUninit;
 
 use super::kernel::ImageConv;
-use crate::models::kernel_op::{KernelOp, PlanKernel};
+use crate::models::kernel_op::{KernelOp, PlanKernel, isa_name};
 
 /// Name of the operator in a plan's profile (`cargo bench --bench models`).
 pub const OP_NAME: &str = "CobotsenseImageConv";
@@ -17,14 +17,15 @@ impl PlanKernel for ImageConv {
     fn info(&self, _output_shape: &[usize]) -> String {
         let (g, clip) = (self.geometry(), self.clip());
         format!(
-            "{} -> {} channels, input: {:?} kernel: {:?} strides: {:?} clip: [{}, {}]",
+            "{} -> {} channels, input: {:?} kernel: {:?} strides: {:?} clip: [{}, {}], {}",
             g.channels,
             self.outputs(),
             g.input_hw,
             g.kernel_hw,
             g.stride_hw,
             clip.lo,
-            clip.hi
+            clip.hi,
+            isa_name(self.isa())
         )
     }
 

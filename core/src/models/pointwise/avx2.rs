@@ -6,8 +6,3 @@ super::x86::x86_tile! {
     zero: _mm256_setzero_ps, load: _mm256_loadu_ps, store: _mm256_storeu_ps, splat: _mm256_set1_ps,
     fmadd: _mm256_fmadd_ps, add: _mm256_add_ps, min: _mm256_min_ps, max: _mm256_max_ps,
 }
-
-/// Whether this CPU has AVX2 and FMA.
-pub(super) fn supported() -> bool {
-    crate::models::kernels::avx2_fma()
-}

@@ -7,8 +7,3 @@ super::x86::x86_tile! {
     zero: _mm512_setzero_ps, load: _mm512_loadu_ps, store: _mm512_storeu_ps, splat: _mm512_set1_ps,
     fmadd: _mm512_fmadd_ps, add: _mm512_add_ps, min: _mm512_min_ps, max: _mm512_max_ps,
 }
-
-/// Whether this CPU has AVX-512F (asked once, then cached by `std`).
-pub(super) fn supported() -> bool {
-    std::is_x86_feature_detected!("avx512f")
-}

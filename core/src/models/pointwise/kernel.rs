@@ -17,7 +17,6 @@
 
 use std::mem::MaybeUninit;
 
-pub use super::isa::Isa;
 #[cfg(target_arch = "wasm32")]
 use super::simd128::Simd128;
 use super::tile::{Bias, TileDst, TileIsa};
@@ -25,6 +24,7 @@ use super::tile::{Bias, TileDst, TileIsa};
 use super::{avx2::Avx2, avx512::Avx512};
 use crate::models::depthwise::Clip;
 pub use crate::models::depthwise::Layout;
+use crate::models::isa::Isa;
 use crate::models::kernels::as_uninit;
 
 /// Bytes of input (all channels of a chunk of pixels) swept by every group of weights in turn: half

@@ -9,7 +9,7 @@
 //! `[i, h, w] x [o, i] -> [o, h, w]` with constant weights, with the per-channel `Add` (bias) and the
 //! `Max` / `Min` by constants after it; [`kernel`] reads the planes where they lie (no packing per
 //! run); [`avx512`], [`avx2`] (both written by [`x86`]) and [`simd128`] give its tile on each ISA
-//! ([`tile`]: what they share; [`isa`]: which one a CPU runs). Elsewhere (x86-64 CPUs without AVX2/FMA, other architectures)
+//! ([`tile`]: what they share; [`crate::models::isa`]: which one a CPU runs). Elsewhere (x86-64 CPUs without AVX2/FMA, other architectures)
 //! tract's products stay. [`use_ours`]`(false)` keeps tract's (comparisons; for
 //! models loaded after the call).
 
@@ -17,7 +17,6 @@
 mod avx2;
 #[cfg(target_arch = "x86_64")]
 mod avx512;
-mod isa;
 pub(crate) mod kernel;
 mod op;
 mod rewrite;
@@ -29,8 +28,7 @@ mod x86;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-pub use isa::use_widest;
-pub use kernel::{Isa, Layout, Layouts, Pointwise, PointwiseError};
+pub use kernel::{Layout, Layouts, Pointwise, PointwiseError};
 pub use op::OP_NAME;
 pub(crate) use rewrite::rewrite;
 
