@@ -63,6 +63,20 @@ pub struct Pointwise {
     clip: Clip,
 }
 
+impl Isa {
+    /// Its tile: broadcast values (rows) by vector lanes (columns).
+    fn tile(self) -> (usize, usize) {
+        match self {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512 => (Avx512::ROWS, Avx512::COLS),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => (Avx2::ROWS, Avx2::COLS),
+            #[cfg(target_arch = "wasm32")]
+            Isa::Simd128 => (Simd128::ROWS, Simd128::COLS),
+        }
+    }
+}
+
 /// Why weights do not make a 1x1 convolution.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum PointwiseError {

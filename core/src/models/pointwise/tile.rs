@@ -3,12 +3,7 @@
 
 use std::mem::MaybeUninit;
 
-#[cfg(target_arch = "wasm32")]
-use super::simd128::Simd128;
-#[cfg(target_arch = "x86_64")]
-use super::{avx2::Avx2, avx512::Avx512};
 use crate::models::depthwise::Clip;
-use crate::models::isa::Isa;
 
 /// One ISA's tile as the sweep runs it: `ROWS` broadcast values by `COLS` vector lanes.
 pub(super) trait TileIsa {
@@ -31,20 +26,6 @@ pub(super) trait TileIsa {
     /// # Safety
     /// The CPU has the ISA's instructions.
     unsafe fn store(sums: &Self::Sums, bias: Bias<'_>, clip: Clip, dst: TileDst<'_>);
-}
-
-impl Isa {
-    /// Its tile: broadcast values (rows) by vector lanes (columns).
-    pub(super) fn tile(self) -> (usize, usize) {
-        match self {
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx512 => (Avx512::ROWS, Avx512::COLS),
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 => (Avx2::ROWS, Avx2::COLS),
-            #[cfg(target_arch = "wasm32")]
-            Isa::Simd128 => (Simd128::ROWS, Simd128::COLS),
-        }
-    }
 }
 
 /// A tile's bias: one per row (the rows are output channels) or one per lane (the lanes are).
