@@ -61,3 +61,19 @@ pub fn use_widest(isa: Option<Isa>) {
         .unwrap_or(0);
     WIDEST.store(from, Ordering::Relaxed);
 }
+
+/// Every ISA this CPU has, widest first, then `None`: the portable code (the ISAs a kernel can be made
+/// for here: the tests check each, the kernels bench times each).
+pub fn here() -> impl Iterator<Item = Option<Isa>> {
+    Isa::ALL
+        .iter()
+        .copied()
+        .filter(|isa| isa.supported())
+        .map(Some)
+        .chain([None])
+}
+
+/// What a profile calls the ISA a kernel runs on: its name, or `portable`.
+pub fn describe(isa: Option<Isa>) -> String {
+    isa.map_or_else(|| "portable".to_owned(), |isa| format!("{isa:?}"))
+}

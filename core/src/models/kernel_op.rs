@@ -22,11 +22,6 @@ pub(crate) trait PlanKernel: Debug + Clone + PartialEq + Send + Sync + 'static {
     fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()>;
 }
 
-/// What a profile calls the ISA a kernel runs on: its name, or `portable`.
-pub(crate) fn isa_name(isa: Option<crate::models::isa::Isa>) -> String {
-    isa.map_or_else(|| "portable".to_owned(), |isa| format!("{isa:?}"))
-}
-
 /// The op: a kernel and the output shape it writes.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct KernelOp<K> {

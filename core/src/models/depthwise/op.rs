@@ -4,7 +4,8 @@
 use std::mem::MaybeUninit;
 
 use super::kernel::Depthwise;
-use crate::models::kernel_op::{KernelOp, PlanKernel, isa_name};
+use crate::models::isa;
+use crate::models::kernel_op::{KernelOp, PlanKernel};
 
 /// Name of the operator in a plan's profile (`cargo bench --bench models`).
 pub const OP_NAME: &str = "CobotsenseDepthwise";
@@ -25,7 +26,7 @@ impl PlanKernel for Depthwise {
             g.pad_before_hw,
             clip.lo,
             clip.hi,
-            isa_name(self.isa())
+            isa::describe(self.isa())
         )
     }
 
