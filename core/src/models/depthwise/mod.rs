@@ -8,7 +8,7 @@
 //! How: after tract's declutter, [`rewrite`] puts a [`DepthwiseOp`] in place of each f32 depthwise
 //! `Conv` and the ReLU / ReLU6 (`Max` and `Min` by constants) after it; the arithmetic is in
 //! [`kernel`] (padding copied once per channel into phase planes, one flat vector sweep, bias and clip
-//! fused; AVX2 + FMA where the CPU has them). tract then optimises the rest of the model as before.
+//! fused; AVX-512F or AVX2 + FMA where the CPU has them, [`crate::models::simd`]). tract then optimises the rest of the model as before.
 //! [`use_ours`]`(false)` keeps tract's own op (comparisons; for models loaded after the call).
 
 pub(crate) mod kernel;
