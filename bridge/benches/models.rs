@@ -10,6 +10,8 @@
 //! `COBOTSENSE_BENCH_ISA=avx2` keeps our kernels on AVX2 where the CPU has AVX-512.
 //! `COBOTSENSE_BENCH_SERVE=1`: after the JSON line, runs model `i` once per stdin line `run i` and
 //! answers `ms <time>` (`scripts/bench_models.sh`'s paired runs against onnxruntime); ends at end of input.
+//! `COBOTSENSE_BENCH_AB=channels-last`: then each model also loaded without the channels-last blocks
+//! (`models::channels_last`), the two run alternately in this process (40 pairs): their medians and ratio.
 #![allow(
     clippy::unwrap_used,
     clippy::expect_used,
@@ -230,8 +232,74 @@ fn main() {
         })
         .collect();
     println!("{}", serde_json::Value::Array(json));
+    match std::env::var("COBOTSENSE_BENCH_AB").as_deref() {
+        #[cfg(target_arch = "x86_64")]
+        Ok("channels-last") => compare_without_channels_last(&mut runners, &results, &frame),
+        Ok(other) => panic!("COBOTSENSE_BENCH_AB={other}: say `channels-last`"),
+        Err(_) => {}
+    }
     if std::env::var_os("COBOTSENSE_BENCH_SERVE").is_some() {
         serve(&mut runners);
+    }
+}
+
+/// The models as loaded (`runners`) against the same models loaded without the channels-last blocks, one
+/// run of each in turn, 40 pairs after 3: each one's median and the ratio of the medians.
+#[cfg(target_arch = "x86_64")]
+fn compare_without_channels_last<T>(
+    runners: &mut [Box<dyn FnMut()>],
+    results: &[(ModelCard, T, T, f64, f64)],
+    frame: &PackedFrame,
+) {
+    cobotsense_core::models::channels_last::use_ours(false);
+    let mut without = Vec::new();
+    for (card, ..) in results {
+        let stem = card.file.trim_end_matches(".onnx");
+        let (card, onnx, labels, _) = load(stem);
+        let run: Box<dyn FnMut()> = match card.task() {
+            cobotsense_core::models::Task::Classify => {
+                let classifier = ImageClassifier::new(&card, &onnx, labels).unwrap();
+                let tensor = npy_f32(&testdata::path("refs/models/skimage_astronaut.cls_in.npy"));
+                Box::new(move || {
+                    black_box(classifier.scores(black_box(&tensor)).unwrap());
+                })
+            }
+            _ => {
+                let detector = Detector::new(&card, &onnx, labels).unwrap();
+                let tensor = ModelInput::default().prepare(frame, &card.input).to_vec();
+                Box::new(move || {
+                    black_box(
+                        detector
+                            .detect_tensor(black_box(&tensor), (512, 512), Pick::BestClass, 0.5)
+                            .unwrap(),
+                    );
+                })
+            }
+        };
+        without.push(run);
+    }
+    cobotsense_core::models::channels_last::use_ours(true);
+    println!("with / without the channels-last blocks, alternating in this process (40 pairs), ms");
+    for (((card, ..), with), without) in results.iter().zip(runners).zip(&mut without) {
+        let mut ms = [Vec::new(), Vec::new()];
+        for pair in 0..43 {
+            for (times, run) in ms.iter_mut().zip([&mut *with, &mut *without]) {
+                let started = Instant::now();
+                run();
+                if pair >= 3 {
+                    times.push(started.elapsed().as_secs_f64() * 1e3);
+                }
+            }
+        }
+        let [with_ms, without_ms] = ms.map(|mut times| {
+            times.sort_by(f64::total_cmp);
+            times[times.len() / 2]
+        });
+        println!(
+            "{:48} {with_ms:7.2} {without_ms:7.2} {:6.3}",
+            card.name,
+            with_ms / without_ms
+        );
     }
 }
 

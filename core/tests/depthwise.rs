@@ -207,3 +207,51 @@ proptest! {
         }
     }
 }
+
+/// A depthwise convolution moved to the other layout (`in_layout`, as the channels-last blocks do) is
+/// the one made for it, and gives the same values on the transposed input.
+#[test]
+fn moved_to_the_other_layout_it_is_the_one_made_for_it() {
+    let relu6 = Clip { lo: 0.0, hi: 6.0 };
+    let (channels, size) = (37, 11);
+    let first = case(
+        Layout::ChannelsFirst,
+        channels,
+        [size, size],
+        [3, 3],
+        [2, 2],
+        [0, 0],
+        [1, 1],
+        1,
+        relu6,
+        40,
+    )
+    .unwrap();
+    let made =
+        |case: &Case| Depthwise::new(case.geometry.clone(), &case.kernel, &case.bias, case.clip).unwrap();
+    let last_geometry = Geometry {
+        layout: Layout::ChannelsLast,
+        ..first.geometry.clone()
+    };
+    let moved = made(&first).in_layout(Layout::ChannelsLast).unwrap();
+    let direct = Depthwise::new(last_geometry, &first.kernel, &first.bias, relu6).unwrap();
+    assert_eq!(moved, direct);
+    assert_eq!(moved.in_layout(Layout::ChannelsFirst).unwrap(), made(&first));
+    // [C][H][W] -> [H][W][C], and the outputs likewise.
+    let pixels = size * size;
+    let input_last: Vec<f32> = (0..pixels * channels)
+        .map(|at| first.input[(at % channels) * pixels + at / channels])
+        .collect();
+    let [oh, ow] = first.geometry.output_hw;
+    let (mut out_first, mut out_last) = (vec![0.0; channels * oh * ow], vec![0.0; channels * oh * ow]);
+    made(&first).run(&first.input, &mut out_first).unwrap();
+    moved.run(&input_last, &mut out_last).unwrap();
+    for (at, &value) in out_last.iter().enumerate() {
+        let (point, c) = (at / channels, at % channels);
+        let expected = out_first[c * oh * ow + point];
+        assert!(
+            within_rounding(value, expected, 1.0),
+            "point {point} channel {c}: {value} against {expected}"
+        );
+    }
+}

@@ -202,6 +202,53 @@ fn our_resize_gives_pillows_input_tensor() {
     }
 }
 
+/// Natively the blocks' depthwise convolutions run channels-last between their 1x1 convolutions
+/// (`models::channels_last`), the large stride-1 planes' excepted; the outputs are checked against
+/// onnxruntime's by the tests around this one.
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn the_blocks_depthwise_convolutions_run_channels_last() {
+    let (card, onnx, labels) = model("person_ssdlite_mbv2");
+    let people = cobotsense_core::models::Detector::new(&card, &onnx, labels).unwrap();
+    let tensor = vec![0.0f32; 300 * 300 * 3];
+    let ticks = std::cell::Cell::new(0.0);
+    let clock = || {
+        ticks.set(ticks.get() + 1.0);
+        ticks.get()
+    };
+    let nodes = people
+        .network()
+        .profile(&tensor, 1, usize::MAX, clock)
+        .unwrap()
+        .slowest;
+    let depthwise = |layout: &str| {
+        nodes
+            .iter()
+            .filter(|n| n.kind == cobotsense_core::models::depthwise::OP_NAME && n.detail.starts_with(layout))
+            .count()
+    };
+    let expansions = nodes
+        .iter()
+        .filter(|n| n.detail.contains("ChannelsFirst -> ChannelsLast"))
+        .count();
+    let projections = nodes
+        .iter()
+        .filter(|n| n.detail.contains("ChannelsLast -> ChannelsFirst"))
+        .count();
+    // 33 depthwise convolutions: the first (after the channels-last image convolution) and those of
+    // the SSD heads were channels-last already or stay as they are; the blocks' all but the 75x75 one.
+    assert!(
+        depthwise("ChannelsLast") >= 16,
+        "{:?}",
+        nodes.iter().map(|n| &n.detail).collect::<Vec<_>>()
+    );
+    assert!(depthwise("ChannelsFirst") >= 1);
+    assert!(
+        expansions >= 15 && projections >= 15,
+        "{expansions} expansions, {projections} projections"
+    );
+}
+
 #[test]
 fn classifier_top1_and_person_boxes_match_onnxruntime_end_to_end() {
     let (card, onnx, labels) = model("efficientnet_lite0");

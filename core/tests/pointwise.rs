@@ -197,3 +197,37 @@ mod any_sizes {
         }
     }
 }
+
+/// A 1x1 convolution moved to other layouts (`in_layouts`, as the channels-last blocks do) computes what
+/// one made for them does, on every ISA here.
+#[test]
+fn moved_to_other_layouts_it_computes_the_same() {
+    let (inputs, outputs, pixels) = (19, 37, 45);
+    let weights = values(inputs * outputs, 7);
+    let bias = values(outputs, 8);
+    let relu6 = Clip { lo: 0.0, hi: 6.0 };
+    let x = values(inputs * pixels, 9);
+    let all = [Layout::ChannelsFirst, Layout::ChannelsLast];
+    for isa in isas_here() {
+        let first = Pointwise::with_isa(
+            inputs,
+            outputs,
+            &weights,
+            &bias,
+            relu6,
+            Layouts::CHANNELS_FIRST,
+            isa,
+        )
+        .unwrap();
+        for (input, output) in all.iter().flat_map(|&i| all.iter().map(move |&o| (i, o))) {
+            let layouts = Layouts { input, output };
+            let made = Pointwise::with_isa(inputs, outputs, &weights, &bias, relu6, layouts, isa).unwrap();
+            let moved = first.in_layouts(layouts).unwrap();
+            assert_eq!(moved, made, "{isa:?} {layouts:?}");
+            let (mut a, mut b) = (vec![0.0; outputs * pixels], vec![1.0; outputs * pixels]);
+            moved.run(&x, &mut a).unwrap();
+            made.run(&x, &mut b).unwrap();
+            assert_eq!(a, b, "{isa:?} {layouts:?}");
+        }
+    }
+}

@@ -5,6 +5,14 @@
 //! (tract); cards, labels, resizing, SSD decoding and the result types are always there.
 
 pub mod card;
+#[cfg(all(
+    feature = "models",
+    any(
+        target_arch = "x86_64",
+        all(target_arch = "wasm32", target_feature = "simd128")
+    )
+))]
+pub mod channels_last;
 #[cfg(feature = "models")]
 pub(crate) mod classify;
 #[cfg(feature = "models")]

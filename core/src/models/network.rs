@@ -100,6 +100,9 @@ impl Network {
         ))]
         if super::pointwise::ours() {
             super::pointwise::rewrite(&mut typed).map_err(ModelError::onnx)?;
+            if super::channels_last::ours() {
+                super::channels_last::rewrite(&mut typed).map_err(ModelError::onnx)?;
+            }
         }
         typed.optimize().map_err(ModelError::onnx)?;
         let output_shapes = (0..outputs.len())

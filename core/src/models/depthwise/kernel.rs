@@ -268,6 +268,29 @@ impl Depthwise {
         })
     }
 
+    /// The same convolution over the other layout (`layout`, the weights reordered for its sweep), on the
+    /// same ISA.
+    pub fn in_layout(&self, layout: Layout) -> Result<Self, WeightsError> {
+        let (channels, taps) = (self.geometry.channels, self.geometry.taps());
+        // Back to `[C][kh * kw]`, the order `new` takes.
+        let kernel: Vec<f32> = match self.geometry.layout {
+            Layout::ChannelsFirst => self.weights.clone(),
+            Layout::ChannelsLast => (0..channels)
+                .flat_map(|c| (0..taps).map(move |tap| tap * channels + c))
+                .map(|at| self.weights[at])
+                .collect(),
+        };
+        let geometry = Geometry {
+            layout,
+            ..self.geometry.clone()
+        };
+        let made = Self::new(geometry, &kernel, &self.bias, self.clip)?;
+        Ok(Self {
+            isa: self.isa,
+            ..made
+        })
+    }
+
     /// The same convolution on `isa` (`None`: the portable code) where the CPU has it, `None` where it
     /// has not: comparisons of the ISAs on one CPU (the tests check each).
     pub fn on_isa(mut self, isa: Option<Isa>) -> Option<Self> {

@@ -18,6 +18,7 @@ mod rewrite;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use kernel::{Clip, Depthwise, Geometry, GeometryError, Layout, WeightsError};
+pub(crate) use op::DepthwiseOp;
 pub use op::OP_NAME;
 pub(crate) use rewrite::rewrite;
 

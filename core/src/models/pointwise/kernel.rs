@@ -166,6 +166,26 @@ impl Pointwise {
         })
     }
 
+    /// The same convolution reading and writing `layouts` (its weights packed again for them), on the
+    /// same ISA.
+    pub fn in_layouts(&self, layouts: Layouts) -> Result<Self, PointwiseError> {
+        let (group, _) = extents(self.layouts.output, self.isa.tile());
+        let weights: Vec<f32> = (0..self.outputs)
+            .flat_map(|o| (0..self.inputs).map(move |i| ((o / group) * self.inputs + i) * group + o % group))
+            .map(|at| self.packed[at])
+            .collect();
+        let bias = &self.bias[..self.outputs];
+        Self::with_isa(
+            self.inputs,
+            self.outputs,
+            &weights,
+            bias,
+            self.clip,
+            layouts,
+            self.isa,
+        )
+    }
+
     /// The layouts of the input and the output.
     pub fn layouts(&self) -> Layouts {
         self.layouts

@@ -30,6 +30,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use kernel::{Layout, Layouts, Pointwise, PointwiseError};
 pub use op::OP_NAME;
+pub(crate) use op::PointwiseOp;
 pub(crate) use rewrite::rewrite;
 
 static USE_OURS: AtomicBool = AtomicBool::new(true);
