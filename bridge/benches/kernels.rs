@@ -1,5 +1,6 @@
-//! Our convolution kernels alone, on the person detector's (SSDLite-MobileNetV2, 300x300) shapes, on every
-//! ISA this CPU has and in the portable code: `cargo bench -p cobotsense-bridge --bench kernels`.
+//! Our convolution kernels alone, on the person detector's (SSDLite-MobileNetV2, 300x300) shapes in the
+//! layouts its plan runs them (and two channels-first for comparison), on every ISA this CPU has and in the
+//! portable code: `cargo bench -p cobotsense-bridge --bench kernels`.
 //! The ISAs' runs alternate (one run of each in turn, 40 rounds), so that a slow spell of the machine
 //! lands on all of them; prints each one's median (ms) and its ratio to AVX2. Before each run a 4 MB
 //! buffer is swept, so that the run's input and output come from the L3 cache, not L1/L2, as in a plan
@@ -112,12 +113,15 @@ fn main() {
     let cases = [
         image_conv(),
         depthwise(Layout::ChannelsLast, 32, 150, 1, [1, 1]),
+        // The blocks' (models::channels_last): channels-last in the plans, channels-first for comparison.
+        depthwise(Layout::ChannelsLast, 96, 150, 2, [0, 1]),
         depthwise(Layout::ChannelsFirst, 96, 150, 2, [0, 1]),
         depthwise(Layout::ChannelsFirst, 144, 75, 1, [1, 1]),
-        depthwise(Layout::ChannelsFirst, 144, 75, 2, [1, 1]),
-        depthwise(Layout::ChannelsFirst, 192, 38, 1, [1, 1]),
+        depthwise(Layout::ChannelsLast, 144, 75, 2, [1, 1]),
+        depthwise(Layout::ChannelsLast, 192, 38, 1, [1, 1]),
+        depthwise(Layout::ChannelsLast, 576, 19, 1, [1, 1]),
         depthwise(Layout::ChannelsFirst, 576, 19, 1, [1, 1]),
-        depthwise(Layout::ChannelsFirst, 960, 10, 1, [1, 1]),
+        depthwise(Layout::ChannelsLast, 960, 10, 1, [1, 1]),
     ];
     let mut sweep = vec![0u8; 4 << 20];
     println!(

@@ -34,6 +34,8 @@ pub(crate) mod labels;
 #[cfg(feature = "models")]
 pub mod network;
 pub mod output;
+#[cfg(feature = "models")]
+mod points;
 #[cfg(all(
     feature = "models",
     any(

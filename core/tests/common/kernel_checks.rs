@@ -2,17 +2,7 @@
 //! test values, the ISAs to check, the input position a convolution tap reads, and the tolerance between a
 //! kernel's f32 sums and the definition summed in f64.
 
-use cobotsense_core::models::isa::Isa;
-
-/// Every ISA this CPU has, widest first, then `None` (the portable code).
-pub fn isas_here() -> impl Iterator<Item = Option<Isa>> {
-    Isa::ALL
-        .iter()
-        .copied()
-        .filter(|isa| isa.supported())
-        .map(Some)
-        .chain([None])
-}
+pub use cobotsense_core::models::isa::here as isas_here;
 
 /// `n` floats in [-2, 2) from a 64-bit linear congruential generator seeded with `seed` (every case's
 /// input, weights and bias).

@@ -21,6 +21,7 @@ use std::mem::MaybeUninit;
 
 use crate::models::isa::Isa;
 use crate::models::kernels::{ImageKernel, as_uninit, run_images};
+use crate::models::points::{self, PointKernel};
 use crate::models::simd::{self, Simd};
 
 /// Where the channel axis is, relative to the image's rows and columns.
@@ -124,15 +125,6 @@ const BLOCK_VECTORS: usize = 4;
 /// The most floats in a block of the channels-first sweep (four AVX-512 vectors): the zeros the phase
 /// planes end with, so that the last block may read past the run.
 const MAX_BLOCK: usize = BLOCK_VECTORS * 16;
-/// Channels per block of one point in the channels-last sweep.
-const CHANNEL_BLOCK: usize = 32;
-
-/// Neighbouring output points of a row summed together in a block where their windows lie inside the
-/// input's columns: as many as keep two vectors of sums each, the weights and the inputs in `S`'s
-/// registers (8 with AVX-512's 32, 4 with 16).
-pub(crate) const fn points_per_block<S: Simd>() -> usize {
-    if S::REGISTERS >= 32 { 8 } else { 4 }
-}
 
 /// What the output is clipped to after the bias: `min(max(x, lo), hi)` (ReLU6 is `[0, 6]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -229,7 +221,7 @@ impl ImageKernel for Depthwise {
             Layout::ChannelsLast => {
                 for (image, out) in inputs.zip(outputs) {
                     // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                    unsafe { self.channels_last::<S>(image, out) };
+                    unsafe { points::sweep::<S, _>(self, image, out) };
                 }
             }
         }
@@ -357,137 +349,6 @@ impl Depthwise {
         }
     }
 
-    /// # Safety
-    /// The CPU has `S`'s instructions.
-    #[inline(always)]
-    unsafe fn channels_last<S: Simd>(&self, image: &[f32], out: &mut [MaybeUninit<f32>]) {
-        // SAFETY: the caller's contract.
-        unsafe {
-            if points_per_block::<S>() == 8 {
-                self.channels_last_by::<S, 8>(image, out);
-            } else {
-                self.channels_last_by::<S, 4>(image, out);
-            }
-        }
-    }
-
-    /// [`Depthwise::channels_last`] in blocks of `P` points where their windows lie inside the input.
-    ///
-    /// # Safety
-    /// The CPU has `S`'s instructions.
-    #[inline(always)]
-    unsafe fn channels_last_by<S: Simd, const P: usize>(&self, image: &[f32], out: &mut [MaybeUninit<f32>]) {
-        let g = &self.geometry;
-        let channels = g.channels;
-        let [out_h, out_w] = g.output_hw;
-        let interior = g.interior_columns();
-        let pair = 2 * S::LANES;
-        for (y, out_row) in out.chunks_exact_mut(out_w * channels).enumerate().take(out_h) {
-            let mut x = 0;
-            while x < out_w {
-                let points = &mut out_row[x * channels..];
-                if interior.contains(&x) && x + P <= interior.end {
-                    let rows = Taps::of(g, y, x).rows;
-                    let mut c = 0;
-                    while c + pair <= channels {
-                        // SAFETY: the caller's contract.
-                        unsafe { self.points_block::<S, P>(image, [y, x], rows.clone(), c, points) };
-                        c += pair;
-                    }
-                    for p in 0..P {
-                        self.point_from::<S>(
-                            image,
-                            [y, x + p],
-                            c,
-                            &mut points[p * channels..(p + 1) * channels],
-                        );
-                    }
-                    x += P;
-                } else {
-                    self.point_from::<S>(image, [y, x], 0, &mut points[..channels]);
-                    x += 1;
-                }
-            }
-        }
-    }
-
-    /// Channels `c..` of the output point `(y, x)`, channels last, in blocks of [`CHANNEL_BLOCK`], 8 and 1.
-    #[inline(always)]
-    fn point_from<S: Simd>(
-        &self,
-        image: &[f32],
-        [y, x]: [usize; 2],
-        mut c: usize,
-        out_point: &mut [MaybeUninit<f32>],
-    ) {
-        let g = &self.geometry;
-        let channels = g.channels;
-        let taps = Taps::of(g, y, x);
-        while c + CHANNEL_BLOCK <= channels {
-            self.channel_block::<S, CHANNEL_BLOCK>(image, &taps, c, out_point);
-            c += CHANNEL_BLOCK;
-        }
-        while c + 8 <= channels {
-            self.channel_block::<S, 8>(image, &taps, c, out_point);
-            c += 8;
-        }
-        while c < channels {
-            self.channel_block::<S, 1>(image, &taps, c, out_point);
-            c += 1;
-        }
-    }
-
-    /// Channels `c..c + 2 * S::LANES` (two vectors) of the `P` output points from `(y, x)` along the row,
-    /// channels last, whose windows lie inside the input's columns; `rows` are the kernel rows inside its
-    /// rows. `points` starts at the first point's channels. Each tap's weights are loaded once for all
-    /// `P` points.
-    ///
-    /// # Safety
-    /// The CPU has `S`'s instructions.
-    #[inline(always)]
-    unsafe fn points_block<S: Simd, const P: usize>(
-        &self,
-        image: &[f32],
-        [y, x]: [usize; 2],
-        rows: std::ops::Range<usize>,
-        c: usize,
-        points: &mut [MaybeUninit<f32>],
-    ) {
-        let g = &self.geometry;
-        let (channels, lanes) = (g.channels, S::LANES);
-        let ([_, w], [_, kw], [sh, sw], [pt, pl]) = (g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw);
-        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-        let bias = unsafe { [S::load(&self.bias[c..]), S::load(&self.bias[c + lanes..])] };
-        let mut acc = [bias; P];
-        for a in rows {
-            let iy = y * sh + a - pt;
-            for b in 0..kw {
-                let tap = &self.weights[(a * kw + b) * channels + c..];
-                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                let weights = unsafe { [S::load(tap), S::load(&tap[lanes..])] };
-                // The first point's input at this tap; the others follow `sw` points apart.
-                let at = (iy * w + x * sw + b - pl) * channels + c;
-                let values = &image[at..at + (P - 1) * sw * channels + 2 * lanes];
-                for (p, sums) in acc.iter_mut().enumerate() {
-                    let point = &values[p * sw * channels..];
-                    for (v, (sum, &weight)) in sums.iter_mut().zip(&weights).enumerate() {
-                        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                        *sum = unsafe { S::madd(weight, S::load(&point[v * lanes..]), *sum) };
-                    }
-                }
-            }
-        }
-        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-        let (lo, hi) = unsafe { (S::splat(self.clip.lo), S::splat(self.clip.hi)) };
-        for (p, sums) in acc.iter().enumerate() {
-            let point = &mut points[p * channels + c..];
-            for (v, &sum) in sums.iter().enumerate() {
-                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                unsafe { S::store(&mut point[v * lanes..], S::clip(sum, lo, hi)) };
-            }
-        }
-    }
-
     /// Channels `c..c + N` of one output point, channels last: the bias plus the taps inside the input.
     #[inline(always)]
     fn channel_block<S: Simd, const N: usize>(
@@ -516,6 +377,81 @@ impl Depthwise {
         for (o, &s) in out_point[c..c + N].iter_mut().zip(&acc) {
             o.write(self.clip.apply(s));
         }
+    }
+}
+
+/// Channels last: each output point a run of channels ([`points::sweep`]).
+impl PointKernel for Depthwise {
+    fn output_hw(&self) -> [usize; 2] {
+        self.geometry.output_hw
+    }
+
+    fn interior_columns(&self) -> std::ops::Range<usize> {
+        self.geometry.interior_columns()
+    }
+
+    fn kernel_rows(&self, y: usize) -> std::ops::Range<usize> {
+        Taps::of(&self.geometry, y, 0).rows
+    }
+
+    fn point_len(&self) -> usize {
+        self.geometry.channels
+    }
+
+    #[inline(always)]
+    fn point_block<S: Simd, const N: usize>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        at: usize,
+        out_point: &mut [MaybeUninit<f32>],
+    ) {
+        let taps = Taps::of(&self.geometry, y, x);
+        self.channel_block::<S, N>(image, &taps, at, out_point);
+    }
+
+    /// Channels `c..c + V * S::LANES` (`V` vectors) of the `P` output points from `(y, x)` along the row,
+    /// channels last, whose windows lie inside the input's columns; `rows` are the kernel rows inside its
+    /// rows. `points` starts at the first point's channels. Each tap's weights are loaded once for all
+    /// `P` points.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn points_block<S: Simd, const P: usize, const V: usize>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        rows: std::ops::Range<usize>,
+        c: usize,
+        points: &mut [MaybeUninit<f32>],
+    ) {
+        let g = &self.geometry;
+        let (channels, lanes) = (g.channels, S::LANES);
+        let ([_, w], [_, kw], [sh, sw], [pt, pl]) = (g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw);
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let mut acc = [unsafe { points::load_vectors::<S, V>(&self.bias[c..]) }; P];
+        for a in rows {
+            let iy = y * sh + a - pt;
+            for b in 0..kw {
+                let tap = &self.weights[(a * kw + b) * channels + c..];
+                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                let weights = unsafe { points::load_vectors::<S, V>(tap) };
+                // The first point's input at this tap; the others follow `sw` points apart.
+                let at = (iy * w + x * sw + b - pl) * channels + c;
+                let values = &image[at..at + (P - 1) * sw * channels + V * lanes];
+                for (p, sums) in acc.iter_mut().enumerate() {
+                    let point = &values[p * sw * channels..];
+                    for (v, (sum, &weight)) in sums.iter_mut().zip(&weights).enumerate() {
+                        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                        *sum = unsafe { S::madd(weight, S::load(&point[v * lanes..]), *sum) };
+                    }
+                }
+            }
+        }
+        let clip = [self.clip.lo, self.clip.hi];
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        unsafe { points::store_points::<S, P, V>(&acc, clip, points, [channels, c]) };
     }
 }
 

@@ -9,14 +9,12 @@
 
 use std::mem::MaybeUninit;
 
-use crate::models::depthwise::kernel::{Taps, points_per_block};
+use crate::models::depthwise::kernel::Taps;
 use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
 use crate::models::isa::Isa;
 use crate::models::kernels::{ImageKernel, as_uninit, run_images};
+use crate::models::points::{self, PointKernel};
 use crate::models::simd::Simd;
-
-/// Output channels per block of one point.
-const BLOCK: usize = 32;
 
 /// One convolution ready to run: geometry (`channels` the input's), weights, bias and clip.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,58 +44,15 @@ impl ImageKernel for ImageConv {
 
     #[inline(always)]
     unsafe fn convolve_images<S: Simd>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        // SAFETY: the caller's contract.
-        unsafe {
-            if points_per_block::<S>() == 8 {
-                self.convolve_by::<S, 8>(input, output);
-            } else {
-                self.convolve_by::<S, 4>(input, output);
-            }
+        let images = input.chunks_exact(self.geometry.input_len());
+        for (image, out) in images.zip(output.chunks_exact_mut(self.output_len())) {
+            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+            unsafe { points::sweep::<S, _>(self, image, out) };
         }
     }
 }
 
 impl ImageConv {
-    /// [`ImageKernel::convolve_images`] in blocks of `P` points where their windows lie inside the input.
-    ///
-    /// # Safety
-    /// The CPU has `S`'s instructions.
-    #[inline(always)]
-    unsafe fn convolve_by<S: Simd, const P: usize>(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) {
-        let g = &self.geometry;
-        let [out_h, out_w] = g.output_hw;
-        let interior = g.interior_columns();
-        let pair = 2 * S::LANES;
-        for (image, out) in input
-            .chunks_exact(g.input_len())
-            .zip(output.chunks_exact_mut(self.output_len()))
-        {
-            for (y, out_row) in out.chunks_exact_mut(out_w * self.outputs).enumerate().take(out_h) {
-                let mut x = 0;
-                while x < out_w {
-                    let points = &mut out_row[x * self.outputs..];
-                    if interior.contains(&x) && x + P <= interior.end {
-                        let rows = Taps::of(g, y, x).rows;
-                        let mut o = 0;
-                        while o + pair <= self.outputs {
-                            // SAFETY: the caller's contract.
-                            unsafe { self.points_block::<S, P>(image, [y, x], rows.clone(), o, points) };
-                            o += pair;
-                        }
-                        for p in 0..P {
-                            let point = &mut points[p * self.outputs..(p + 1) * self.outputs];
-                            self.point_from::<S>(image, [y, x + p], o, point);
-                        }
-                        x += P;
-                    } else {
-                        self.point_from::<S>(image, [y, x], 0, &mut points[..self.outputs]);
-                        x += 1;
-                    }
-                }
-            }
-        }
-    }
-
     /// `kernel` is ONNX's `[C_out, C_in, kh, kw]`, `bias` one per output channel; the geometry must be
     /// channels last.
     pub fn new(
@@ -190,84 +145,6 @@ impl ImageConv {
         run_images(self, input, output)
     }
 
-    /// Output channels `o..` of the output point `(y, x)`, blocks of [`BLOCK`], 8 and 1 channels.
-    #[inline(always)]
-    fn point_from<S: Simd>(
-        &self,
-        image: &[f32],
-        [y, x]: [usize; 2],
-        mut o: usize,
-        out_point: &mut [MaybeUninit<f32>],
-    ) {
-        let taps = Taps::of(&self.geometry, y, x);
-        while o + BLOCK <= self.outputs {
-            self.block::<S, BLOCK>(image, &taps, o, out_point);
-            o += BLOCK;
-        }
-        while o + 8 <= self.outputs {
-            self.block::<S, 8>(image, &taps, o, out_point);
-            o += 8;
-        }
-        while o < self.outputs {
-            self.block::<S, 1>(image, &taps, o, out_point);
-            o += 1;
-        }
-    }
-
-    /// Output channels `o..o + 2 * S::LANES` (two vectors) of the `P` output points from `(y, x)`
-    /// along the row, whose windows lie inside the input's columns; `rows` are the kernel rows inside its
-    /// rows. `points` starts at the first point's channels.
-    ///
-    /// # Safety
-    /// The CPU has `S`'s instructions.
-    #[inline(always)]
-    unsafe fn points_block<S: Simd, const P: usize>(
-        &self,
-        image: &[f32],
-        [y, x]: [usize; 2],
-        rows: std::ops::Range<usize>,
-        o: usize,
-        points: &mut [MaybeUninit<f32>],
-    ) {
-        let g = &self.geometry;
-        let (inputs, outputs, lanes) = (g.channels, self.outputs, S::LANES);
-        let ([_, w], [_, kw], [sh, sw], [pt, pl]) = (g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw);
-        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-        let bias = unsafe { [S::load(&self.bias[o..]), S::load(&self.bias[o + lanes..])] };
-        let mut acc = [bias; P];
-        for a in rows {
-            let iy = y * sh + a - pt;
-            for b in 0..kw {
-                let tap = a * kw + b;
-                // The first point's input values at this tap; the others follow `sw` points apart.
-                let at = (iy * w + x * sw + b - pl) * inputs;
-                let values = &image[at..at + ((P - 1) * sw + 1) * inputs];
-                for i in 0..inputs {
-                    let row = &self.weights[(tap * inputs + i) * outputs + o..];
-                    // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                    let weights = unsafe { [S::load(row), S::load(&row[lanes..])] };
-                    for (p, sums) in acc.iter_mut().enumerate() {
-                        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                        let value = unsafe { S::splat(values[p * sw * inputs + i]) };
-                        for (sum, &weight) in sums.iter_mut().zip(&weights) {
-                            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                            *sum = unsafe { S::madd(weight, value, *sum) };
-                        }
-                    }
-                }
-            }
-        }
-        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-        let (lo, hi) = unsafe { (S::splat(self.clip.lo), S::splat(self.clip.hi)) };
-        for (p, sums) in acc.iter().enumerate() {
-            let point = &mut points[p * outputs + o..];
-            for (v, &sum) in sums.iter().enumerate() {
-                // SAFETY: the caller's contract: the CPU has `S`'s instructions.
-                unsafe { S::store(&mut point[v * lanes..], S::clip(sum, lo, hi)) };
-            }
-        }
-    }
-
     /// Output channels `o..o + N` of one output point.
     #[inline(always)]
     fn block<S: Simd, const N: usize>(
@@ -300,6 +177,84 @@ impl ImageConv {
         for (out, &sum) in out_point[o..o + N].iter_mut().zip(&acc) {
             out.write(self.clip.apply(sum));
         }
+    }
+}
+
+/// Each output point a run of output channels ([`points::sweep`]).
+impl PointKernel for ImageConv {
+    fn output_hw(&self) -> [usize; 2] {
+        self.geometry.output_hw
+    }
+
+    fn interior_columns(&self) -> std::ops::Range<usize> {
+        self.geometry.interior_columns()
+    }
+
+    fn kernel_rows(&self, y: usize) -> std::ops::Range<usize> {
+        Taps::of(&self.geometry, y, 0).rows
+    }
+
+    fn point_len(&self) -> usize {
+        self.outputs
+    }
+
+    #[inline(always)]
+    fn point_block<S: Simd, const N: usize>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        at: usize,
+        out_point: &mut [MaybeUninit<f32>],
+    ) {
+        let taps = Taps::of(&self.geometry, y, x);
+        self.block::<S, N>(image, &taps, at, out_point);
+    }
+
+    /// Output channels `o..o + V * S::LANES` (`V` vectors) of the `P` output points from `(y, x)`
+    /// along the row, whose windows lie inside the input's columns; `rows` are the kernel rows inside its
+    /// rows. `points` starts at the first point's channels.
+    ///
+    /// # Safety
+    /// The CPU has `S`'s instructions.
+    #[inline(always)]
+    unsafe fn points_block<S: Simd, const P: usize, const V: usize>(
+        &self,
+        image: &[f32],
+        [y, x]: [usize; 2],
+        rows: std::ops::Range<usize>,
+        o: usize,
+        points: &mut [MaybeUninit<f32>],
+    ) {
+        let g = &self.geometry;
+        let (inputs, outputs) = (g.channels, self.outputs);
+        let ([_, w], [_, kw], [sh, sw], [pt, pl]) = (g.input_hw, g.kernel_hw, g.stride_hw, g.pad_before_hw);
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        let mut acc = [unsafe { points::load_vectors::<S, V>(&self.bias[o..]) }; P];
+        for a in rows {
+            let iy = y * sh + a - pt;
+            for b in 0..kw {
+                let tap = a * kw + b;
+                // The first point's input values at this tap; the others follow `sw` points apart.
+                let at = (iy * w + x * sw + b - pl) * inputs;
+                let values = &image[at..at + ((P - 1) * sw + 1) * inputs];
+                for i in 0..inputs {
+                    let row = &self.weights[(tap * inputs + i) * outputs + o..];
+                    // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                    let weights = unsafe { points::load_vectors::<S, V>(row) };
+                    for (p, sums) in acc.iter_mut().enumerate() {
+                        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                        let value = unsafe { S::splat(values[p * sw * inputs + i]) };
+                        for (sum, &weight) in sums.iter_mut().zip(&weights) {
+                            // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+                            *sum = unsafe { S::madd(weight, value, *sum) };
+                        }
+                    }
+                }
+            }
+        }
+        let clip = [self.clip.lo, self.clip.hi];
+        // SAFETY: the caller's contract: the CPU has `S`'s instructions.
+        unsafe { points::store_points::<S, P, V>(&acc, clip, points, [outputs, o]) };
     }
 }
 
