@@ -77,11 +77,13 @@ if [ "$PAIRS" != 0 ]; then
 import json, os, statistics, subprocess, sys, time
 import numpy as np, onnxruntime as ort
 pairs = int(sys.argv[1])
-# Our bench as a server: one run of model i per line `run i`, answered `ms <time>`.
+# Our bench as a server: one run of model i per line `run i`, answered `ms <time>` (nothing else on its
+# stdout after the JSON line: no A/B comparison).
+server_env = {k: v for k, v in os.environ.items() if k != "COBOTSENSE_BENCH_AB"}
 ours = subprocess.Popen(
     ["cargo", "bench", "-p", "cobotsense-bridge", "--bench", "models", "--quiet"],
     stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
-    env={**os.environ, "COBOTSENSE_BENCH_SERVE": "1"},
+    env={**server_env, "COBOTSENSE_BENCH_SERVE": "1"},
 )
 models = next(json.loads(line) for line in ours.stdout if line.startswith("["))
 options = ort.SessionOptions()
