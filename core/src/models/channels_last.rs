@@ -10,9 +10,9 @@
 //! the switch: the expansion writes channels-last, the projection reads it; the block's input and output
 //! stay as they were.
 //!
-//! How: after the three rewrites, for each channels-first [`DepthwiseOp`] worth switching ([`worth`])
-//! whose input is a [`PointwiseOp`]'s channels-first output read by it alone, and whose output only
-//! [`PointwiseOp`]s read (channels-first), one patch puts the three (or more) ops in their other layouts.
+//! How: after the three rewrites, for each channels-first `DepthwiseOp` worth switching (`worth`)
+//! whose input is a `PointwiseOp`'s channels-first output read by it alone, and whose output only
+//! `PointwiseOp`s read (channels-first), one patch puts the three (or more) ops in their other layouts.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 

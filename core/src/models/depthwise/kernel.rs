@@ -10,8 +10,9 @@
 //! rows are copied out. For the small planes of the late layers (7x7 with a 5x5 kernel) this keeps the
 //! vector lanes full where a row-by-row sweep would run 7-wide rows with border cases.
 //!
-//! Channels last (`[H, W, C]`, the first depthwise layer of the models here): each output point is
-//! a vector over the channels, and only the taps inside the input are summed (no padding copy).
+//! Channels last (`[H, W, C]`: the models' first depthwise layer, and the blocks' that
+//! `models::channels_last` switches): each output point is vectors over the channels, only the taps inside
+//! the input summed (no padding copy), 4-8 neighbouring points per block ([`points::sweep`]).
 //!
 //! The code is written over the vector operations of [`Simd`] and compiled per ISA (AVX-512F, AVX2 + FMA
 //! natively, chosen when the op is made; portable elsewhere). With FMA it differs from tract's own
