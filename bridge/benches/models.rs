@@ -140,7 +140,7 @@ fn choose_ops() {
     let ops = if tract_ops {
         "tract's own".to_owned()
     } else {
-        format!("ours (depthwise, 1x1{isa}, image)")
+        format!("ours (depthwise, 1x1, image){isa}")
     };
     println!("convolution ops: {ops}");
 }
