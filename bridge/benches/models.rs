@@ -105,7 +105,7 @@ fn node_detail(detail: &str) -> &str {
     &part[..part.floor_char_boundary(end)]
 }
 
-/// The widest tile our 1x1 convolution may use: `COBOTSENSE_BENCH_ISA=avx2` or `avx512` (the default:
+/// The widest ISA our kernels may use: `COBOTSENSE_BENCH_ISA=avx2` or `avx512` (the default:
 /// the widest the CPU has); which one it got, for the first line of the output.
 #[cfg(target_arch = "x86_64")]
 fn choose_isa() -> String {
