@@ -23,6 +23,8 @@ mod error;
 #[cfg(feature = "models")]
 mod fusion;
 #[cfg(feature = "models")]
+mod geometry;
+#[cfg(feature = "models")]
 pub mod image_conv;
 #[cfg(feature = "models")]
 pub mod isa;

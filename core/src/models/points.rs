@@ -6,51 +6,48 @@
 //! ([`PointKernel::point_from`]). `P` is 8 where the ISA has 32 vector registers, else 4.
 
 use std::mem::MaybeUninit;
-
 use std::ops::Range;
 
+use crate::models::geometry::{Geometry, Taps};
 use crate::models::simd::Simd;
 
 /// A kernel [`sweep`] runs.
 pub(crate) trait PointKernel {
-    /// Output rows and columns.
-    fn output_hw(&self) -> [usize; 2];
-    /// The output columns whose kernel window lies inside the input's columns.
-    fn interior_columns(&self) -> Range<usize>;
-    /// The kernel rows of output row `y` that fall inside the input.
-    fn kernel_rows(&self, y: usize) -> Range<usize>;
+    /// Its geometry (channels last).
+    fn geometry(&self) -> &Geometry;
     /// Output values per point.
     fn point_len(&self) -> usize;
-    /// Values `at..at + N` of the output point `(y, x)` (`out_point` holds the point's values): the taps
-    /// inside the input, `N` lanes held in registers.
+    /// Values `at..at + N` of one output point (`out_point` holds the point's values): the bias plus its
+    /// `taps` inside the input, `N` lanes held in registers.
     fn point_block<S: Simd, const N: usize>(
         &self,
         image: &[f32],
-        yx: [usize; 2],
+        taps: &Taps,
         at: usize,
         out_point: &mut [MaybeUninit<f32>],
     );
 
-    /// Values `at..` of the output point `(y, x)`, in blocks of 32, 8 and 1.
+    /// Values `at..` of the output point `(y, x)`, in blocks of 32, 8 and 1 over its taps (found once).
     #[inline(always)]
     fn point_from<S: Simd>(
         &self,
         image: &[f32],
-        yx: [usize; 2],
+        [y, x]: [usize; 2],
         mut at: usize,
         out_point: &mut [MaybeUninit<f32>],
     ) {
         let len = self.point_len();
+        let taps = Taps::of(self.geometry(), y, x);
         while at + 32 <= len {
-            self.point_block::<S, 32>(image, yx, at, out_point);
+            self.point_block::<S, 32>(image, &taps, at, out_point);
             at += 32;
         }
         while at + 8 <= len {
-            self.point_block::<S, 8>(image, yx, at, out_point);
+            self.point_block::<S, 8>(image, &taps, at, out_point);
             at += 8;
         }
         while at < len {
-            self.point_block::<S, 1>(image, yx, at, out_point);
+            self.point_block::<S, 1>(image, &taps, at, out_point);
             at += 1;
         }
     }
@@ -103,16 +100,18 @@ unsafe fn sweep_by<S: Simd, const P: usize, K: PointKernel>(
     image: &[f32],
     out: &mut [MaybeUninit<f32>],
 ) {
+    let g = kernel.geometry();
     let len = kernel.point_len();
-    let [out_h, out_w] = kernel.output_hw();
-    let interior = kernel.interior_columns();
+    let [out_h, out_w] = g.output_hw;
+    let interior = g.interior_columns();
     let pair = 2 * S::LANES;
     for (y, out_row) in out.chunks_exact_mut(out_w * len).enumerate().take(out_h) {
+        // The kernel rows inside the input: the same for every point of the row.
+        let rows = Taps::of(g, y, 0).rows;
         let mut x = 0;
         while x < out_w {
             let points = &mut out_row[x * len..];
             if interior.contains(&x) && x + P <= interior.end {
-                let rows = kernel.kernel_rows(y);
                 let mut at = 0;
                 while at + pair <= len {
                     // SAFETY: the caller's contract: the CPU has `S`'s instructions.

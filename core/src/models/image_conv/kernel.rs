@@ -9,8 +9,8 @@
 
 use std::mem::MaybeUninit;
 
-use crate::models::depthwise::kernel::Taps;
 use crate::models::depthwise::{Clip, Geometry, Layout, WeightsError};
+use crate::models::geometry::Taps;
 use crate::models::isa::Isa;
 use crate::models::kernels::{ImageKernel, as_uninit, run_images};
 use crate::models::points::{self, PointKernel};
@@ -144,10 +144,21 @@ impl ImageConv {
     pub(crate) fn run_into(&self, input: &[f32], output: &mut [MaybeUninit<f32>]) -> Option<()> {
         run_images(self, input, output)
     }
+}
+
+/// Each output point a run of output channels ([`points::sweep`]).
+impl PointKernel for ImageConv {
+    fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    fn point_len(&self) -> usize {
+        self.outputs
+    }
 
     /// Output channels `o..o + N` of one output point.
     #[inline(always)]
-    fn block<S: Simd, const N: usize>(
+    fn point_block<S: Simd, const N: usize>(
         &self,
         image: &[f32],
         taps: &Taps,
@@ -177,37 +188,6 @@ impl ImageConv {
         for (out, &sum) in out_point[o..o + N].iter_mut().zip(&acc) {
             out.write(self.clip.apply(sum));
         }
-    }
-}
-
-/// Each output point a run of output channels ([`points::sweep`]).
-impl PointKernel for ImageConv {
-    fn output_hw(&self) -> [usize; 2] {
-        self.geometry.output_hw
-    }
-
-    fn interior_columns(&self) -> std::ops::Range<usize> {
-        self.geometry.interior_columns()
-    }
-
-    fn kernel_rows(&self, y: usize) -> std::ops::Range<usize> {
-        Taps::of(&self.geometry, y, 0).rows
-    }
-
-    fn point_len(&self) -> usize {
-        self.outputs
-    }
-
-    #[inline(always)]
-    fn point_block<S: Simd, const N: usize>(
-        &self,
-        image: &[f32],
-        [y, x]: [usize; 2],
-        at: usize,
-        out_point: &mut [MaybeUninit<f32>],
-    ) {
-        let taps = Taps::of(&self.geometry, y, x);
-        self.block::<S, N>(image, &taps, at, out_point);
     }
 
     /// Output channels `o..o + V * S::LANES` (`V` vectors) of the `P` output points from `(y, x)`
